@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.25)
+project(litstream VERSION 0.1.0 LANGUAGES CXX)
+
+# One build: the litstream binary, its tests, and (optionally) the fuzzers.
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(LITSTREAM_BUILD_TESTS "Build the test suite" ON)
+option(LITSTREAM_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+set(LITSTREAM_SANITIZE "" CACHE STRING "Sanitizers: '', 'address,undefined' or 'thread'")
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+
+# Every dependency comes from Debian's packages; nothing is downloaded.
+find_package(OpenGL REQUIRED COMPONENTS EGL)
+find_package(GLES3 REQUIRED)
+find_package(glm REQUIRED)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(libjpeg-turbo REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(PNG REQUIRED)
+find_package(Threads REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(LITSTREAM_FUZZERS)
+  # Everything the fuzzers link is instrumented for coverage and checked by ASan + UBSan.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(LITSTREAM_SANITIZE)
+  add_compile_options(-fsanitize=${LITSTREAM_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${LITSTREAM_SANITIZE})
+endif()
+
+# Where the binary finds shaders/, web_client/ and textures/ when run from the build tree;
+# an installed or containerised binary is pointed elsewhere by options or LITSTREAM_* variables.
+set(LITSTREAM_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+
+add_subdirectory(server)
+
+if(LITSTREAM_BUILD_TESTS OR LITSTREAM_FUZZERS)
+  enable_testing()
+endif()
+if(LITSTREAM_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(LITSTREAM_FUZZERS)
+  add_subdirectory(tests/fuzz)
+endif()
+
+install(TARGETS litstream RUNTIME DESTINATION bin)
+install(DIRECTORY shaders web_client textures DESTINATION share/litstream)

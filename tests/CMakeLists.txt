@@ -1,0 +1,20 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# A unit test binary: litstream_unit_test(NAME SOURCES ... LIBS ...)
+function(litstream_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    LITSTREAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    LITSTREAM_BINARY="$<TARGET_FILE:litstream>")
+  # PRE_TEST: listing the tests needs no GL at build time.
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "${T_LABELS}"
+                       TIMEOUT 300)
+endfunction()
+
+add_subdirectory(unit)
+add_subdirectory(integration)
+add_subdirectory(e2e)
+add_subdirectory(container)

@@ -1,0 +1,25 @@
+# libFuzzer targets (clang only): configure with -DLITSTREAM_FUZZERS=ON and CXX=clang++.
+# Each is also a ctest that fuzzes for LITSTREAM_FUZZ_SECONDS from the committed seed corpus.
+set(LITSTREAM_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzzer runs under ctest")
+
+function(litstream_fuzzer name)
+  cmake_parse_arguments(F "" "CORPUS" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${F_SOURCES})
+  target_link_libraries(${name} PRIVATE ${F_LIBS})
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  # Fuzz into a scratch copy so the committed seed corpus only changes by hand.
+  set(work ${CMAKE_CURRENT_BINARY_DIR}/${name}-corpus)
+  add_test(NAME ${name}
+           COMMAND sh -c "mkdir -p '${work}' && exec \"$0\" -max_total_time=${LITSTREAM_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 '${work}' '${F_CORPUS}'"
+                   $<TARGET_FILE:${name}>)
+  set_tests_properties(${name} PROPERTIES LABELS fuzz TIMEOUT 600)
+endfunction()
+
+litstream_fuzzer(fuzz_params SOURCES fuzz_params.cpp LIBS litstream_params
+                 CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/params)
+litstream_fuzzer(fuzz_http SOURCES fuzz_http.cpp LIBS litstream_net
+                 CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/http)
+target_compile_definitions(fuzz_http PRIVATE LITSTREAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+litstream_fuzzer(fuzz_ws SOURCES fuzz_ws.cpp ${PROJECT_SOURCE_DIR}/server/net/client_message.cpp
+                 LIBS litstream_stream
+                 CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/ws)

@@ -1,0 +1,88 @@
+// libFuzzer target: raw bytes -> Beast request parser with the server's limits -> route ->
+// the REST handler (no sockets; the render thread is not started, so frame requests queue and
+// then get 503). Requests may be pipelined. Checked: every request gets one response that
+// serialises; a refused request (status >= 400) leaves the room's parameters unchanged.
+#include <boost/beast/http.hpp>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include "net/api.hpp"
+#include "net/http_types.hpp"
+#include "net/routes.hpp"
+#include "net/server_state.hpp"
+#include "stream/room.hpp"
+
+using namespace litstream;
+using namespace litstream::net;
+
+namespace {
+
+ServerState& server_state() {
+  static ServerState state([] {
+    ServeConfig c;
+    c.web_root = LITSTREAM_SOURCE_DIR "/web_client";
+    c.shader_dir = LITSTREAM_SOURCE_DIR "/shaders";
+    c.texture_dir = LITSTREAM_SOURCE_DIR "/textures";
+    return c;
+  }());
+  return state;
+}
+
+// The status HttpSession answers for a parser error, or 0 when it just closes.
+int refusal_status(beast::error_code ec) {
+  if (ec == http::error::header_limit) return 431;
+  if (ec == http::error::body_limit) return 413;
+  if (ec.category() == http::make_error_code(http::error::bad_target).category()) return 400;
+  return 0;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  ServerState& state = server_state();
+  asio::const_buffer in(data, size);
+  for (int n = 0; n < 4 && in.size() > 0; ++n) {  // up to four pipelined requests
+    http::request_parser<http::string_body> parser;
+    parser.header_limit(static_cast<std::uint32_t>(state.config.header_limit));
+    parser.body_limit(state.config.body_limit);
+    parser.eager(true);
+    beast::error_code ec;
+    while (in.size() > 0 && !parser.is_done()) {
+      const std::size_t used = parser.put(in, ec);
+      in += used;
+      if (ec || used == 0) break;
+    }
+    if (ec == http::error::need_more || (!ec && !parser.is_done())) {
+      ec = {};
+      parser.put_eof(ec);
+    }
+    if (ec || !parser.is_done()) {
+      (void)refusal_status(ec);
+      return 0;
+    }
+    Request req = parser.release();
+    const Route r = route(std::string_view(req.target().data(), req.target().size()));
+    std::uint64_t version_before = 0;
+    if (auto room = state.rooms.find(r.room)) version_before = room->state()->version;
+    const bool has_room = version_before != 0;
+    auto out = std::make_shared<std::optional<Response>>();
+    handle_request(state, r, std::move(req), [out](Response&& res) { *out = std::move(res); });
+    if (!*out) {
+      // Only a frame request may answer later (queued for the render thread, which is off).
+      if (r.resource != Resource::Frame) __builtin_trap();
+      continue;
+    }
+    Response& res = **out;
+    std::ostringstream wire;
+    wire << res;
+    if (wire.str().empty()) __builtin_trap();
+    if (res.result_int() >= 400 && has_room) {
+      auto room = state.rooms.find(r.room);
+      if (!room || room->state()->version != version_before) __builtin_trap();  // half-applied
+    }
+  }
+  return 0;
+}
