@@ -1,0 +1,222 @@
+// EGL display selection and ES 3.0 context creation (see egl_context.hpp).
+#include "render/egl_context.hpp"
+
+#include <EGL/eglext.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "log.hpp"
+
+namespace litstream::render {
+
+namespace {
+
+bool has_extension(const char* list, const char* name) {
+  if (!list) return false;
+  const std::size_t len = std::strlen(name);
+  for (const char* p = list; (p = std::strstr(p, name)) != nullptr; p += len) {
+    if ((p == list || p[-1] == ' ') && (p[len] == ' ' || p[len] == '\0')) return true;
+  }
+  return false;
+}
+
+std::string egl_error_name(EGLint e) {
+  switch (e) {
+    case EGL_SUCCESS: return "EGL_SUCCESS";
+    case EGL_NOT_INITIALIZED: return "EGL_NOT_INITIALIZED";
+    case EGL_BAD_ACCESS: return "EGL_BAD_ACCESS";
+    case EGL_BAD_ALLOC: return "EGL_BAD_ALLOC";
+    case EGL_BAD_ATTRIBUTE: return "EGL_BAD_ATTRIBUTE";
+    case EGL_BAD_CONFIG: return "EGL_BAD_CONFIG";
+    case EGL_BAD_CONTEXT: return "EGL_BAD_CONTEXT";
+    case EGL_BAD_DISPLAY: return "EGL_BAD_DISPLAY";
+    case EGL_BAD_MATCH: return "EGL_BAD_MATCH";
+    case EGL_BAD_PARAMETER: return "EGL_BAD_PARAMETER";
+    case EGL_BAD_SURFACE: return "EGL_BAD_SURFACE";
+    default: return "EGL error 0x" + std::to_string(e);
+  }
+}
+
+// One candidate display: how to get it and what to call it in the log.
+struct Candidate {
+  std::string name;
+  EGLDisplay display = EGL_NO_DISPLAY;
+};
+
+struct DeviceFns {
+  PFNEGLQUERYDEVICESEXTPROC query_devices = nullptr;
+  PFNEGLQUERYDEVICESTRINGEXTPROC query_device_string = nullptr;
+  PFNEGLGETPLATFORMDISPLAYEXTPROC get_platform_display = nullptr;
+};
+
+DeviceFns load_device_fns() {
+  DeviceFns f;
+  f.query_devices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(
+      eglGetProcAddress("eglQueryDevicesEXT"));
+  f.query_device_string = reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(
+      eglGetProcAddress("eglQueryDeviceStringEXT"));
+  f.get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
+      eglGetProcAddress("eglGetPlatformDisplayEXT"));
+  return f;
+}
+
+// EGL devices in preference order: hardware before Mesa's software device, or only the
+// device LITSTREAM_EGL_DEVICE names. Appends to `failures` when the path is unusable.
+std::vector<Candidate> device_candidates(const char* client_ext, std::vector<std::string>& failures) {
+  std::vector<Candidate> out;
+  if (!has_extension(client_ext, "EGL_EXT_platform_device") ||
+      !has_extension(client_ext, "EGL_EXT_device_enumeration")) {
+    failures.push_back("EGL_EXT_platform_device: not supported by the EGL client library");
+    return out;
+  }
+  const DeviceFns f = load_device_fns();
+  if (!f.query_devices || !f.get_platform_display) {
+    failures.push_back("EGL_EXT_platform_device: entry points missing");
+    return out;
+  }
+  EGLint count = 0;
+  if (!f.query_devices(0, nullptr, &count) || count <= 0) {
+    failures.push_back("EGL_EXT_platform_device: no devices");
+    return out;
+  }
+  std::vector<EGLDeviceEXT> devices(static_cast<std::size_t>(count));
+  f.query_devices(count, devices.data(), &count);
+
+  std::optional<int> forced;
+  if (const char* env = std::getenv("LITSTREAM_EGL_DEVICE"); env && *env) {
+    char* end = nullptr;
+    const long n = std::strtol(env, &end, 10);
+    if (*end != '\0' || n < 0 || n >= count) {
+      failures.push_back("EGL_EXT_platform_device: LITSTREAM_EGL_DEVICE=" + std::string(env) +
+                         " is not a device index in [0, " + std::to_string(count - 1) + "]");
+      log::warn("render", failures.back());
+      return out;
+    }
+    forced = int(n);
+  }
+  std::vector<Candidate> software;
+  for (int i = 0; i < count; ++i) {
+    if (forced && *forced != i) continue;
+    const char* ext = f.query_device_string
+                          ? f.query_device_string(devices[std::size_t(i)], EGL_EXTENSIONS)
+                          : nullptr;
+    const bool is_software = has_extension(ext, "EGL_MESA_device_software");
+    Candidate c;
+    c.name = "EGL_EXT_platform_device #" + std::to_string(i) + (is_software ? " (software)" : "");
+    c.display = f.get_platform_display(EGL_PLATFORM_DEVICE_EXT, devices[std::size_t(i)], nullptr);
+    if (c.display == EGL_NO_DISPLAY) {
+      failures.push_back(c.name + ": eglGetPlatformDisplayEXT failed: " +
+                         egl_error_name(eglGetError()));
+      continue;
+    }
+    (is_software ? software : out).push_back(std::move(c));
+  }
+  for (auto& c : software) out.push_back(std::move(c));
+  return out;
+}
+
+}  // namespace
+
+EglContext::EglContext() {
+  std::vector<std::string> failures;
+  const char* client_ext = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+  std::vector<Candidate> candidates = device_candidates(client_ext, failures);
+  if (has_extension(client_ext, "EGL_MESA_platform_surfaceless")) {
+    const DeviceFns f = load_device_fns();
+    EGLDisplay d = f.get_platform_display
+                       ? f.get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr)
+                       : EGL_NO_DISPLAY;
+    if (d != EGL_NO_DISPLAY) {
+      candidates.push_back({"EGL_MESA_platform_surfaceless", d});
+    } else {
+      failures.push_back("EGL_MESA_platform_surfaceless: no display: " + egl_error_name(eglGetError()));
+    }
+  } else {
+    failures.push_back("EGL_MESA_platform_surfaceless: not supported by the EGL client library");
+  }
+  if (EGLDisplay d = eglGetDisplay(EGL_DEFAULT_DISPLAY); d != EGL_NO_DISPLAY) {
+    candidates.push_back({"default display", d});
+  } else {
+    failures.push_back("default display: eglGetDisplay failed: " + egl_error_name(eglGetError()));
+  }
+
+  for (const auto& c : candidates) {
+    auto fail = [&](const std::string& what) {
+      failures.push_back(c.name + ": " + what + ": " + egl_error_name(eglGetError()));
+    };
+    EGLint major = 0, minor = 0;
+    if (!eglInitialize(c.display, &major, &minor)) {
+      fail("eglInitialize failed");
+      continue;
+    }
+    // From here on a failure must release the display again.
+    auto give_up = [&](const std::string& what) {
+      fail(what);
+      eglTerminate(c.display);
+    };
+    if (!eglBindAPI(EGL_OPENGL_ES_API)) {
+      give_up("eglBindAPI(EGL_OPENGL_ES_API) failed");
+      continue;
+    }
+    const bool surfaceless =
+        has_extension(eglQueryString(c.display, EGL_EXTENSIONS), "EGL_KHR_surfaceless_context");
+    const EGLint config_attribs[] = {EGL_SURFACE_TYPE, surfaceless ? 0 : EGL_PBUFFER_BIT,
+                                     EGL_RENDERABLE_TYPE, EGL_OPENGL_ES3_BIT,
+                                     EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8,
+                                     EGL_NONE};
+    EGLConfig config = nullptr;
+    EGLint num_configs = 0;
+    if (!eglChooseConfig(c.display, config_attribs, &config, 1, &num_configs) || num_configs < 1) {
+      give_up("no OpenGL ES 3 config");
+      continue;
+    }
+    const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 0,
+                                      EGL_NONE};
+    EGLContext ctx = eglCreateContext(c.display, config, EGL_NO_CONTEXT, context_attribs);
+    if (ctx == EGL_NO_CONTEXT) {
+      give_up("eglCreateContext (ES 3.0) failed");
+      continue;
+    }
+    EGLSurface surface = EGL_NO_SURFACE;
+    if (!surfaceless) {
+      const EGLint pbuffer_attribs[] = {EGL_WIDTH, 1, EGL_HEIGHT, 1, EGL_NONE};
+      surface = eglCreatePbufferSurface(c.display, config, pbuffer_attribs);
+      if (surface == EGL_NO_SURFACE) {
+        eglDestroyContext(c.display, ctx);
+        give_up("no surfaceless context and eglCreatePbufferSurface failed");
+        continue;
+      }
+    }
+    if (!eglMakeCurrent(c.display, surface, surface, ctx)) {
+      if (surface != EGL_NO_SURFACE) eglDestroySurface(c.display, surface);
+      eglDestroyContext(c.display, ctx);
+      give_up("eglMakeCurrent failed");
+      continue;
+    }
+    display_ = c.display;
+    context_ = ctx;
+    surface_ = surface;
+    path_ = c.name + (surfaceless ? "" : " (pbuffer)");
+    for (const auto& f : failures) log::debug("render", "EGL path not taken: " + f);
+    return;
+  }
+
+  std::string message = "no usable EGL display for OpenGL ES 3.0; tried:";
+  for (const auto& f : failures) message += "\n  " + f;
+  throw std::runtime_error(message);
+}
+
+EglContext::~EglContext() {
+  if (display_ == EGL_NO_DISPLAY) return;
+  eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+  if (surface_ != EGL_NO_SURFACE) eglDestroySurface(display_, surface_);
+  if (context_ != EGL_NO_CONTEXT) eglDestroyContext(display_, context_);
+  eglTerminate(display_);
+}
+
+}  // namespace litstream::render

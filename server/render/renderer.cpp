@@ -1,0 +1,126 @@
+// The renderer: context, programs, meshes, textures and framebuffer wired into one frame
+// (see renderer.hpp).
+#include "render/renderer.hpp"
+
+#include <GLES3/gl3.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <array>
+#include <chrono>
+#include <stdexcept>
+
+#include "log.hpp"
+#include "render/egl_context.hpp"
+#include "render/gpu_mesh.hpp"
+#include "render/render_target.hpp"
+#include "render/scene_layout.hpp"
+#include "render/scene_program.hpp"
+#include "render/texture_cache.hpp"
+#include "render/transforms.hpp"
+
+namespace litstream::render {
+
+namespace {
+
+std::string gl_string(GLenum name) {
+  const auto* s = reinterpret_cast<const char*>(glGetString(name));
+  return s ? s : "?";
+}
+
+}  // namespace
+
+struct Renderer::Impl {
+  explicit Impl(const RendererOptions& options)
+      : scene_program(options.shader_dir),
+        marker_program(options.shader_dir),
+        // Vertex counts matter on a software rasteriser, whose vertex stage is not threaded.
+        meshes{GpuMesh(make_sphere(96, 72)), GpuMesh(make_sphere(48, 32)), GpuMesh(make_cube(16)),
+               GpuMesh(make_torus(1.1f, 0.45f, 96, 48)), GpuMesh(make_sphere(24, 16)),
+               GpuMesh(make_cube(4))},
+        textures(options.texture_dir) {
+    draws.reserve(kSpiralObjects + 1);
+  }
+
+  const GpuMesh& mesh(MeshKind kind) const { return meshes[std::size_t(kind)]; }
+
+  EglContext context;  // first member: created first, destroyed last
+  ContextInfo info{context.path(), gl_string(GL_RENDERER), gl_string(GL_VERSION)};
+  SceneProgram scene_program;
+  MarkerProgram marker_program;
+  std::array<GpuMesh, 6> meshes;  // indexed by MeshKind
+  TextureCache textures;
+  RenderTarget target;
+  std::vector<DrawItem> draws;
+  RenderStageTimes times;
+};
+
+Renderer::Renderer(const RendererOptions& options) : impl_(std::make_unique<Impl>(options)) {
+  log::info("render", "EGL path: " + impl_->info.egl_path + "; GL_RENDERER: " +
+                          impl_->info.gl_renderer + "; " + impl_->info.gl_version);
+}
+
+Renderer::~Renderer() = default;
+
+const ContextInfo& Renderer::info() const { return impl_->info; }
+
+const RenderStageTimes& Renderer::last_times() const { return impl_->times; }
+
+void Renderer::render(const params::Params& params, double t, RgbaFrame& out) {
+  Impl& r = *impl_;
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  const int width = params.stream.width, height = params.stream.height;
+  const GLuint texture = r.textures.get(params.texture);  // may throw before any GL state changes
+
+  r.target.begin(width, height, params.render.samples);
+  const auto& bg = params.render.background;
+  glClearColor(float(bg[0]), float(bg[1]), float(bg[2]), 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
+  glFrontFace(GL_CCW);
+
+  const glm::mat4 projection = projection_matrix(params.camera.fov, double(width) / height);
+  const glm::mat4 view = view_matrix(params.camera);
+  const float phase = float(params.animation.speed * t);
+  layout_scene(params, t, r.draws);
+
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, texture);
+  r.scene_program.use_for_frame(params, projection, phase);
+  for (const DrawItem& item : r.draws) {
+    r.scene_program.set_object(view * item.model);
+    r.mesh(item.mesh).draw();
+  }
+
+  if (params.light.marker) {
+    const auto& lp = params.light.position;
+    glm::mat4 mv = glm::translate(glm::mat4(1.0f), glm::vec3(float(lp[0]), float(lp[1]), float(lp[2])));
+    mv = glm::scale(mv, glm::vec3(0.08f));
+    const auto& d = params.light.diffuse;
+    const glm::vec3 colour = glm::mix(glm::vec3(float(d[0]), float(d[1]), float(d[2])), glm::vec3(1.0f), 0.5f);
+    r.marker_program.use(mv, projection, colour);
+    r.mesh(MeshKind::SmallSphere).draw();
+  }
+  glBindVertexArray(0);
+
+  r.target.resolve();
+  // glReadPixels waits for the GPU anyway; finishing first splits draw from readback in time.
+  glFinish();
+  const auto drawn = Clock::now();
+  const std::size_t bytes = std::size_t(width) * std::size_t(height) * 4;
+  if (out.pixels.size() != bytes) out.pixels.resize(bytes);
+  out.width = width;
+  out.height = height;
+  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, out.pixels.data());
+  const auto read = Clock::now();
+  r.times.draw_ms = std::chrono::duration<double, std::milli>(drawn - start).count();
+  r.times.readback_ms = std::chrono::duration<double, std::milli>(read - drawn).count();
+  if (const GLenum error = glGetError(); error != GL_NO_ERROR) {
+    throw std::runtime_error("GL error 0x" + std::to_string(error) + " while rendering a frame");
+  }
+}
+
+}  // namespace litstream::render

@@ -1,0 +1,65 @@
+// The headless renderer: owns the EGL context and every GL object, draws the scene for given
+// parameters at animation time t, and reads the frame back. Use it from one thread only.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "params/params.hpp"
+
+namespace litstream::render {
+
+// An RGBA8 frame as read back from GL: rows bottom-up (row 0 is the bottom of the picture).
+struct RgbaFrame {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> pixels;  // width * height * 4, reused between frames
+};
+
+// Where the last Renderer::render went, wall clock: drawing until the GPU finished (glFinish)
+// and reading the pixels back (glReadPixels), milliseconds. For `litstream bench`.
+struct RenderStageTimes {
+  double draw_ms = 0.0;
+  double readback_ms = 0.0;
+};
+
+struct RendererOptions {
+  std::filesystem::path shader_dir;   // GLSL ES 3.00 sources
+  std::filesystem::path texture_dir;  // *.jpg textures; may be missing (built-ins only)
+};
+
+// Which EGL path was taken and what GL reports, for logs and /healthz.
+struct ContextInfo {
+  std::string egl_path;  // e.g. "EGL_EXT_platform_device #1 (NVIDIA)", "surfaceless", "default"
+  std::string gl_renderer;
+  std::string gl_version;
+};
+
+class Renderer {
+ public:
+  // Throws std::runtime_error listing every EGL path tried and why it failed, or naming the
+  // shader file, line and driver log of a compile/link error.
+  explicit Renderer(const RendererOptions& options);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // Draws `params` at animation time `t` (seconds) at params.stream.width x height and reads
+  // the frame into `out` (resized only when the size changes). The animation phase is
+  // animation.speed * t; animation.playing is for the caller's clock (a paused room keeps
+  // passing the same t), it is not read here. The same params and t give the same pixels.
+  // Throws std::runtime_error for a texture that cannot be loaded; the renderer stays usable.
+  void render(const params::Params& params, double t, RgbaFrame& out);
+
+  const ContextInfo& info() const;
+  const RenderStageTimes& last_times() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace litstream::render
