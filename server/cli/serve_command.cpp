@@ -1,0 +1,92 @@
+// litstream serve: options (command line and LITSTREAM_* environment variables) -> net::serve.
+#include <algorithm>
+#include <boost/program_options.hpp>
+#include <cctype>
+#include <iostream>
+#include <thread>
+
+#include "cli/commands.hpp"
+#include "net/server.hpp"
+#include "stream/token.hpp"
+
+namespace litstream::cli {
+
+namespace po = boost::program_options;
+
+int run_serve(int argc, char** argv) {
+  const auto data = default_data_dir();
+  net::ServeConfig cfg;
+  std::string web_root, shaders, textures, admin_token, state_dir;
+  int port = 8080;
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  po::options_description desc(
+      "litstream serve: stream the lit, animated scene over HTTP and WebSocket.\n"
+      "Every option can also come from an environment variable: --max-rooms from\n"
+      "LITSTREAM_MAX_ROOMS, and so on (the command line wins).\nOptions");
+  desc.add_options()
+      ("help,h", "show this help")
+      ("host", po::value(&cfg.host)->default_value("127.0.0.1"), "address to listen on (0.0.0.0 for all)")
+      ("port", po::value(&port)->default_value(8080), "TCP port; 0 picks a free one")
+      ("threads", po::value(&cfg.io_threads)->default_value(std::min(cores, 4)), "I/O threads")
+      ("encoders", po::value(&cfg.encoder_threads)->default_value(std::min(cores, 4)), "JPEG encoder threads")
+      ("web-root", po::value(&web_root)->default_value((data / "web_client").string()), "folder served at /")
+      ("shaders", po::value(&shaders)->default_value((data / "shaders").string()), "GLSL ES 3.00 shader folder")
+      ("textures", po::value(&textures)->default_value((data / "textures").string()), "texture folder (*.jpg)")
+      ("max-rooms", po::value(&cfg.max_rooms)->default_value(cfg.max_rooms), "rooms, \"default\" included")
+      ("max-viewers", po::value(&cfg.max_viewers)->default_value(cfg.max_viewers), "WebSocket + MJPEG viewers, all rooms")
+      ("max-fps", po::value(&cfg.max_fps)->default_value(cfg.max_fps), "highest stream.fps a client may ask for")
+      ("max-viewers-per-room", po::value(&cfg.max_viewers_per_room)->default_value(0), "viewers of one room (0: only --max-viewers)")
+      ("frame-budget", po::value(&cfg.frame_budget)->default_value(0.0), "rendered frames per second, all rooms together, shared fairly (0: no limit)")
+      ("admin-token", po::value(&admin_token), "admin mode: creating/deleting rooms needs Authorization: Bearer TOKEN, unknown rooms are 404; the admin may change every room (prefer LITSTREAM_ADMIN_TOKEN: a command line is visible to other users)")
+      ("state-dir", po::value(&state_dir), "save rooms and their parameters in DIR/rooms.json and load them at start (no persistence when unset)")
+      ("http-timeout", po::value(&cfg.http_idle_timeout_s)->default_value(cfg.http_idle_timeout_s), "seconds an idle HTTP connection stays open");
+  po::variables_map vm;
+  try {
+    po::store(po::parse_command_line(argc, argv, desc), vm);
+    po::store(po::parse_environment(desc, [&desc](const std::string& env) -> std::string {
+                static constexpr std::string_view prefix = "LITSTREAM_";
+                if (!env.starts_with(prefix)) return {};
+                std::string name = env.substr(prefix.size());
+                for (char& c : name) c = c == '_' ? '-' : static_cast<char>(std::tolower(c));
+                if (name == "help") return {};
+                return desc.find_nothrow(name, false) ? name : std::string{};
+              }),
+              vm);
+    if (vm.count("help")) {
+      std::cout << desc << "\n";
+      return 0;
+    }
+    po::notify(vm);
+  } catch (const po::error& e) {
+    std::cerr << "litstream serve: " << e.what() << "\n" << desc << "\n";
+    return 2;
+  }
+  if (port < 0 || port > 65535) {
+    std::cerr << "litstream serve: --port must be 0..65535, got " << port << "\n";
+    return 2;
+  }
+  if (cfg.io_threads < 1 || cfg.encoder_threads < 1 || cfg.max_rooms < 1 || cfg.max_fps < 1) {
+    std::cerr << "litstream serve: --threads, --encoders, --max-rooms and --max-fps must be at least 1\n";
+    return 2;
+  }
+  if (cfg.frame_budget < 0.0 || !(cfg.frame_budget < 1e6)) {
+    std::cerr << "litstream serve: --frame-budget must be 0 (none) or a positive number of frames per second\n";
+    return 2;
+  }
+  if (vm.count("admin-token")) {
+    if (admin_token.empty()) {
+      std::cerr << "litstream serve: --admin-token must not be empty\n";
+      return 2;
+    }
+    cfg.admin_token = stream::hash_token(admin_token);
+    std::fill(admin_token.begin(), admin_token.end(), '\0');
+  }
+  cfg.state_dir = state_dir;
+  cfg.port = static_cast<std::uint16_t>(port);
+  cfg.web_root = web_root;
+  cfg.shader_dir = shaders;
+  cfg.texture_dir = textures;
+  return net::serve(cfg);
+}
+
+}  // namespace litstream::cli

@@ -1,0 +1,439 @@
+#include "net/api.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "log.hpp"
+#include "net/static_files.hpp"
+#include "params/param_json.hpp"
+
+namespace litstream::net {
+
+namespace {
+
+using nlohmann::json;
+
+Response base(http::status status, const Request& req, std::string_view content_type) {
+  Response res{status, req.version()};
+  res.set(http::field::server, kServerName);
+  res.set(http::field::content_type, bsv(content_type));
+  res.keep_alive(req.keep_alive());
+  return res;
+}
+
+Response error(const Request& req, http::status status, std::string_view message,
+               std::string_view path = "") {
+  return json_error(status, req.version(), req.keep_alive(), message, path);
+}
+
+Response method_not_allowed(const Request& req, std::string_view allow) {
+  Response res = error(req, http::status::method_not_allowed,
+                       std::string(req.method_string()) + " is not allowed here; allowed: " +
+                           std::string(allow));
+  res.set(http::field::allow, bsv(allow));
+  return res;
+}
+
+// The media type of Content-Type, lower case, without parameters.
+std::string media_type(const Request& req) {
+  const auto it = req.find(http::field::content_type);
+  if (it == req.end()) return {};
+  std::string_view v(it->value().data(), it->value().size());
+  v = v.substr(0, v.find(';'));
+  while (!v.empty() && (v.back() == ' ' || v.back() == '\t')) v.remove_suffix(1);
+  while (!v.empty() && (v.front() == ' ' || v.front() == '\t')) v.remove_prefix(1);
+  std::string out(v);
+  std::transform(out.begin(), out.end(), out.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return out;
+}
+
+Response params_response(const Request& req, const stream::ParamsState& s) {
+  Response res = base(http::status::ok, req, "application/json");
+  res.set(http::field::cache_control, "no-store");
+  res.set("X-Litstream-Version", std::to_string(s.version));
+  res.body() = s.json;
+  res.prepare_payload();
+  return res;
+}
+
+// The token of "Authorization: Bearer <token>"; nullopt when there is none.
+std::optional<std::string> bearer_token(const Request& req) {
+  const auto it = req.find(http::field::authorization);
+  if (it == req.end()) return std::nullopt;
+  std::string_view v(it->value().data(), it->value().size());
+  if (v.size() < 7 || !beast::iequals(bsv(v.substr(0, 7)), "Bearer ")) return std::nullopt;
+  v.remove_prefix(7);
+  while (!v.empty() && v.front() == ' ') v.remove_prefix(1);
+  while (!v.empty() && (v.back() == ' ' || v.back() == '\t')) v.remove_suffix(1);
+  if (v.empty()) return std::nullopt;
+  return std::string(v);
+}
+
+// 401 (no token) or 403 (a wrong one); the token itself is never part of the answer.
+Response auth_error(ServerState& state, const Request& req, bool no_token, const std::string& what) {
+  state.metrics.refuse(no_token ? stream::Refusal::Unauthorized : stream::Refusal::Forbidden);
+  Response res = error(req, no_token ? http::status::unauthorized : http::status::forbidden,
+                       no_token ? what + " needs Authorization: Bearer <token>"
+                                : "the token does not allow " + what);
+  if (no_token) res.set(http::field::www_authenticate, "Bearer realm=\"litstream\"");
+  return res;
+}
+
+// Room writes: nullopt when allowed, else the 401/403 answer.
+std::optional<Response> check_write(ServerState& state, const stream::Room& room,
+                                    const Request& req) {
+  const auto token = bearer_token(req);
+  switch (state.write_access(room, token)) {
+    case ServerState::Access::Ok: return std::nullopt;
+    case ServerState::Access::NoToken:
+      return auth_error(state, req, true, "changing room '" + room.name() + "' (it is protected)");
+    case ServerState::Access::WrongToken:
+      return auth_error(state, req, false, "changing room '" + room.name() + "'");
+  }
+  return std::nullopt;
+}
+
+// Creating or deleting rooms in admin mode: nullopt when allowed, else the 401/403 answer.
+std::optional<Response> check_admin(ServerState& state, const Request& req, const std::string& what) {
+  if (!state.admin_mode()) return std::nullopt;
+  const auto token = bearer_token(req);
+  if (!token) return auth_error(state, req, true, what);
+  if (!state.is_admin(*token)) return auth_error(state, req, false, what);
+  return std::nullopt;
+}
+
+Response handle_params(ServerState& state, stream::Room& room, const Request& req) {
+  const auto method = req.method();
+  if (method == http::verb::get) return params_response(req, *room.state());
+  if (method != http::verb::patch && method != http::verb::put)
+    return method_not_allowed(req, "GET, PATCH, PUT");
+  if (auto refused = check_write(state, room, req)) return std::move(*refused);
+  const std::string type = media_type(req);
+  const bool patch = method == http::verb::patch;
+  const bool type_ok = type == "application/json" || (patch && type == "application/merge-patch+json");
+  if (!type_ok) {
+    return error(req, http::status::unsupported_media_type,
+                 std::string(patch ? "PATCH needs Content-Type application/merge-patch+json or "
+                                     "application/json"
+                                   : "PUT needs Content-Type application/json") +
+                     (type.empty() ? ", got none" : ", got '" + type + "'"));
+  }
+  try {
+    const json doc = params::parse_json_text(req.body());
+    const auto next = room.update([&](const params::Params& current) {
+      return patch ? params::apply_merge_patch(state.table, current, doc)
+                   : params::from_json(state.table, doc, params::Params{});
+    });
+    log::debug("api", "room " + room.name() + ": params version " + std::to_string(next->version));
+    return params_response(req, *next);
+  } catch (const params::ParamError& e) {
+    return error(req, http::status::bad_request, e.what(), e.path());
+  } catch (const std::exception& e) {
+    return error(req, http::status::bad_request, e.what());
+  }
+}
+
+Response handle_healthz(ServerState& state, const Request& req) {
+  const auto& info = state.render.info();
+  const double uptime =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - state.started).count();
+  json body = {{"status", state.stopping ? "stopping" : "ok"},
+               {"gl_renderer", info.gl_renderer},
+               {"gl_version", info.gl_version},
+               {"egl_path", info.egl_path},
+               {"uptime_seconds", std::round(uptime * 1000.0) / 1000.0},
+               {"rooms", state.metrics.rooms.load()},
+               {"viewers", state.metrics.viewers_ws.load() + state.metrics.viewers_mjpeg.load()}};
+  Response res = base(state.stopping ? http::status::service_unavailable : http::status::ok, req,
+                      "application/json");
+  res.set(http::field::cache_control, "no-store");
+  res.body() = body.dump();
+  res.prepare_payload();
+  return res;
+}
+
+// What anyone may know of a room (never its token).
+json room_json(const stream::Room& r) {
+  const double cap = r.fps_cap();
+  return {{"name", r.name()},
+          {"viewers", r.viewers()},
+          {"fps", std::round(r.fps() * 10.0) / 10.0},
+          {"version", r.state()->version},
+          {"protected", r.is_protected()},
+          {"fps_cap", cap > 0.0 ? json(std::round(cap * 10.0) / 10.0) : json(nullptr)}};
+}
+
+Response json_ok(http::status status, const Request& req, const json& body) {
+  Response res = base(status, req, "application/json");
+  res.set(http::field::cache_control, "no-store");
+  res.body() = body.dump();
+  res.prepare_payload();
+  return res;
+}
+
+// POST /api/rooms {"name": ..., "token": ...?}
+Response create_room(ServerState& state, const Request& req) {
+  if (auto refused = check_admin(state, req, "creating a room")) return std::move(*refused);
+  if (media_type(req) != "application/json")
+    return error(req, http::status::unsupported_media_type,
+                 "POST /api/rooms needs Content-Type application/json");
+  json doc;
+  try {
+    doc = params::parse_json_text(req.body());
+  } catch (const std::exception& e) {
+    return error(req, http::status::bad_request, e.what());
+  }
+  if (!doc.is_object())
+    return error(req, http::status::bad_request, "the body is a JSON object {\"name\": ..., \"token\": ...}");
+  for (const auto& [key, value] : doc.items())
+    if (key != "name" && key != "token")
+      return error(req, http::status::bad_request,
+                   "unknown field '" + key + "'; a room has \"name\" and an optional \"token\"",
+                   "/" + key);
+  const auto name = doc.find("name");
+  if (name == doc.end() || !name->is_string() ||
+      !stream::valid_room_name(name->get_ref<const std::string&>()))
+    return error(req, http::status::bad_request,
+                 "\"name\" is 1 to 32 characters of a-z, 0-9 and '-'", "/name");
+  std::optional<stream::TokenHash> token;
+  if (const auto t = doc.find("token"); t != doc.end()) {
+    if (!t->is_string() || t->get_ref<const std::string&>().empty() ||
+        t->get_ref<const std::string&>().size() > 256)
+      return error(req, http::status::bad_request, "\"token\" is a string of 1 to 256 characters",
+                   "/token");
+    token = stream::hash_token(t->get_ref<const std::string&>());
+  }
+  const std::string room_name = name->get<std::string>();
+  const auto made = state.rooms.create(room_name, std::move(token));
+  using S = stream::RoomRegistry::Status;
+  if (made.status == S::Exists)
+    return error(req, http::status::conflict, "room '" + room_name + "' exists already", "/name");
+  if (made.status == S::Full)
+    return error(req, http::status::too_many_requests,
+                 "no space for room '" + room_name + "': the server holds at most " +
+                     std::to_string(state.rooms.max_rooms()) + " rooms");
+  if (!made.room) return error(req, http::status::bad_request, "bad room name", "/name");
+  log::info("api", "room " + room_name + " created" +
+                       (made.room->is_protected() ? " (protected by a token)" : ""));
+  Response res = json_ok(http::status::created, req, room_json(*made.room));
+  res.set(http::field::location, "/api/rooms/" + room_name);
+  return res;
+}
+
+Response handle_rooms(ServerState& state, const Request& req) {
+  if (req.method() == http::verb::post) return create_room(state, req);
+  if (req.method() != http::verb::get) return method_not_allowed(req, "GET, POST");
+  std::vector<std::shared_ptr<stream::Room>> rooms;
+  state.rooms.list(rooms);
+  json list = json::array();
+  for (const auto& r : rooms) list.push_back(room_json(*r));
+  return json_ok(http::status::ok, req,
+                 json{{"rooms", list},
+                      {"max_rooms", state.rooms.max_rooms()},
+                      {"admin_mode", state.admin_mode()},
+                      {"frame_budget", state.rooms.frame_budget()}});
+}
+
+// GET or DELETE /api/rooms/{room}
+Response handle_room_item(ServerState& state, const Route& route, const Request& req) {
+  if (req.method() != http::verb::get && req.method() != http::verb::delete_)
+    return method_not_allowed(req, "GET, DELETE");
+  const auto room = state.rooms.find(route.room);
+  if (req.method() == http::verb::get) {
+    if (!room) return error(req, http::status::not_found, "no room '" + route.room + "'");
+    return json_ok(http::status::ok, req, room_json(*room));
+  }
+  if (state.admin_mode()) {
+    if (auto refused = check_admin(state, req, "deleting a room")) return std::move(*refused);
+  } else if (room) {
+    if (auto refused = check_write(state, *room, req)) return std::move(*refused);
+  }
+  if (route.room == "default")
+    return error(req, http::status::conflict, "the room 'default' always exists and cannot be deleted");
+  switch (state.rooms.remove(route.room)) {
+    case stream::RoomRegistry::Status::Ok: break;
+    case stream::RoomRegistry::Status::NotFound:
+      return error(req, http::status::not_found, "no room '" + route.room + "'");
+    default: return error(req, http::status::bad_request, "bad room name");
+  }
+  log::info("api", "room " + route.room + " deleted");
+  Response res{http::status::no_content, req.version()};
+  res.set(http::field::server, kServerName);
+  res.keep_alive(req.keep_alive());
+  res.prepare_payload();
+  return res;
+}
+
+Response handle_static(ServerState& state, const Route& route, const Request& req) {
+  if (req.method() != http::verb::get && req.method() != http::verb::head)
+    return method_not_allowed(req, "GET, HEAD");
+  const StaticFile f = resolve_static(state.config.web_root, route.path);
+  if (f.status == StaticStatus::BadRequest)
+    return error(req, http::status::bad_request, "the path is not allowed: " + route.path);
+  if (f.status != StaticStatus::Ok)
+    return error(req, http::status::not_found, "no such file: " + route.path);
+  auto data = read_file(f.file);
+  if (!data) return error(req, http::status::not_found, "cannot read: " + route.path);
+  Response res = base(http::status::ok, req, mime_type(f.file));
+  res.set(http::field::cache_control, "no-cache");
+  if (req.method() == http::verb::head) {
+    res.content_length(data->size());
+  } else {
+    res.body() = std::move(*data);
+    res.prepare_payload();
+  }
+  return res;
+}
+
+// "t" as seconds: a finite number.
+bool parse_time(const std::string& text, double& t) {
+  const char* first = text.data();
+  const char* last = first + text.size();
+  const auto [ptr, ec] = std::from_chars(first, last, t);
+  return ec == std::errc() && ptr == last && std::isfinite(t) && std::abs(t) <= 1e9;
+}
+
+void handle_frame(ServerState& state, std::shared_ptr<stream::Room> room, const Route& route,
+                  const Request& req, Send send) {
+  if (req.method() != http::verb::get) return send(method_not_allowed(req, "GET"));
+  std::optional<double> t;
+  if (auto v = query_value(route.query, "t")) {
+    std::string decoded;
+    double value = 0.0;
+    if (!percent_decode(*v, decoded) || !parse_time(decoded, value))
+      return send(error(req, http::status::bad_request,
+                        "t must be a finite number of seconds, got '" + *v + "'"));
+    t = value;
+  }
+  const unsigned version = req.version();
+  const bool keep_alive = req.keep_alive();
+  auto done = [send, version, keep_alive](stream::FramePtr frame, const std::string& why) {
+    if (!frame) {
+      send(json_error(http::status::service_unavailable, version, keep_alive, why));
+      return;
+    }
+    Response res{http::status::ok, version};
+    res.set(http::field::server, kServerName);
+    res.set(http::field::content_type, "image/jpeg");
+    res.set(http::field::cache_control, "no-store");
+    res.set("X-Litstream-Version", std::to_string(frame->version));
+    char time[32];
+    std::snprintf(time, sizeof time, "%.6f", frame->time);
+    res.set("X-Litstream-Time", time);
+    res.keep_alive(keep_alive);
+    res.body().assign(reinterpret_cast<const char*>(frame->jpeg.data()), frame->jpeg.size());
+    res.prepare_payload();
+    send(std::move(res));
+  };
+  if (!state.render.snapshot(std::move(room), t, std::move(done))) {
+    state.metrics.refuse(stream::Refusal::Busy);
+    Response res = error(req, http::status::service_unavailable,
+                         "too many frames requested at once; retry shortly");
+    res.set(http::field::retry_after, "1");
+    send(std::move(res));
+  }
+}
+
+}  // namespace
+
+Response json_error(http::status status, unsigned version, bool keep_alive,
+                    std::string_view message, std::string_view path) {
+  Response res{status, version};
+  res.set(http::field::server, kServerName);
+  res.set(http::field::content_type, "application/json");
+  res.set(http::field::cache_control, "no-store");
+  res.keep_alive(keep_alive);
+  res.body() = json{{"error", message}, {"path", path}}.dump(
+      -1, ' ', false, json::error_handler_t::replace);
+  res.prepare_payload();
+  return res;
+}
+
+Response json_response(http::status status, unsigned version, bool keep_alive, std::string body) {
+  Response res{status, version};
+  res.set(http::field::server, kServerName);
+  res.set(http::field::content_type, "application/json");
+  res.keep_alive(keep_alive);
+  res.body() = std::move(body);
+  res.prepare_payload();
+  return res;
+}
+
+std::shared_ptr<stream::Room> room_for(ServerState& state, const Route& route, const Request& req,
+                                       std::optional<Response>& err) {
+  if (route.resource == Resource::BadRoom) {
+    err = error(req, http::status::bad_request,
+                "room names are 1 to 32 characters of a-z, 0-9 and '-'");
+    return nullptr;
+  }
+  const auto found = state.rooms.get_or_create(route.room);
+  if (found.status == stream::RoomRegistry::Status::NotFound) {
+    err = error(req, http::status::not_found,
+                "no room '" + route.room + "' (rooms are created with POST /api/rooms)");
+    return nullptr;
+  }
+  if (found.status == stream::RoomRegistry::Status::Full) {
+    err = error(req, http::status::too_many_requests,
+                "no room '" + route.room + "' and no space for another: the server holds at most " +
+                    std::to_string(state.rooms.max_rooms()) + " rooms");
+    return nullptr;
+  }
+  if (!found.room) {
+    err = error(req, http::status::bad_request, "bad room name");
+    return nullptr;
+  }
+  return found.room;
+}
+
+void handle_request(ServerState& state, const Route& route, Request&& req, Send send) {
+  switch (route.resource) {
+    case Resource::Healthz:
+      if (req.method() != http::verb::get) return send(method_not_allowed(req, "GET"));
+      return send(handle_healthz(state, req));
+    case Resource::Metrics: {
+      if (req.method() != http::verb::get) return send(method_not_allowed(req, "GET"));
+      Response res = base(http::status::ok, req, "text/plain; version=0.0.4; charset=utf-8");
+      res.set(http::field::cache_control, "no-store");
+      res.body() = state.metrics.prometheus();
+      res.prepare_payload();
+      return send(std::move(res));
+    }
+    case Resource::RoomList: return send(handle_rooms(state, req));
+    case Resource::RoomItem:
+      if (route.room.empty() || !stream::valid_room_name(route.room))
+        return send(error(req, http::status::bad_request,
+                          "room names are 1 to 32 characters of a-z, 0-9 and '-'"));
+      return send(handle_room_item(state, route, req));
+    case Resource::Static: return send(handle_static(state, route, req));
+    case Resource::NotFound:
+      return send(error(req, http::status::not_found, "no such resource: " + route.path));
+    case Resource::WebSocket:
+      if (req.method() != http::verb::get) return send(method_not_allowed(req, "GET"));
+      return send(error(req, http::status::upgrade_required,
+                        "this is a WebSocket endpoint: send an Upgrade: websocket request"));
+    case Resource::Mjpeg:  // served by MjpegSession; a wrong method ends up here
+      return send(method_not_allowed(req, "GET"));
+    case Resource::Schema:
+    case Resource::Params:
+    case Resource::Frame:
+    case Resource::BadRoom: break;
+  }
+  std::optional<Response> err;
+  auto room = room_for(state, route, req, err);
+  if (!room) return send(std::move(*err));
+  if (route.resource == Resource::Schema) {
+    if (req.method() != http::verb::get) return send(method_not_allowed(req, "GET"));
+    Response res = base(http::status::ok, req, "application/json");
+    res.body() = state.schema_text;
+    res.prepare_payload();
+    return send(std::move(res));
+  }
+  if (route.resource == Resource::Params) return send(handle_params(state, *room, req));
+  handle_frame(state, std::move(room), route, req, std::move(send));
+}
+
+}  // namespace litstream::net

@@ -1,0 +1,39 @@
+// What a WebSocket client's text message does, without a socket: parses
+// {"type":"params","patch":{...}} and applies it to the room, or says what is wrong.
+// WebsocketSession calls it for every text message; the fuzzer calls it directly.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "params/param_table.hpp"
+
+namespace litstream::stream {
+class Room;
+}
+
+namespace litstream::net {
+
+struct ClientMessageError {
+  std::string message;
+  std::string path;  // JSON pointer, "" for the whole message
+};
+
+// The connection's write permission for a protected room: {"type":"auth","token":...} asks
+// `check` and sets `may_write`; `reply` gets the {"type":"auth","ok":...} answer to send.
+struct ClientAuth {
+  std::function<bool(std::string_view token)> check;
+  bool may_write = false;
+  std::string reply;
+};
+
+// Applies the message; nullopt when it was understood and applied, else the error to send back.
+// Never throws; the room changes only when the whole message is valid. A protected room's
+// parameters change only after an accepted auth message (never without `auth`).
+std::optional<ClientMessageError> handle_client_text(const params::ParamTable& table,
+                                                     stream::Room& room, std::string_view text,
+                                                     ClientAuth* auth = nullptr);
+
+}  // namespace litstream::net

@@ -1,0 +1,151 @@
+#include "net/mjpeg_session.hpp"
+
+#include <array>
+
+#include "log.hpp"
+#include "stream/room.hpp"
+
+namespace litstream::net {
+
+namespace {
+constexpr std::string_view kBoundary = "litstreamframe";
+constexpr auto kWriteTimeout = std::chrono::seconds(60);
+}
+
+MjpegSession::MjpegSession(beast::tcp_stream&& stream, ServerState& state,
+                           std::shared_ptr<stream::Room> room)
+    : stream_(std::move(stream)), strand_(stream_.get_executor()), state_(state),
+      room_(std::move(room)) {
+  beast::error_code ec;
+  const auto ep = stream_.socket().remote_endpoint(ec);
+  if (!ec) peer_ = ep.address().to_string() + ":" + std::to_string(ep.port());
+}
+
+MjpegSession::~MjpegSession() {
+  if (counted_) state_.metrics.viewers_mjpeg.fetch_sub(1);
+  state_.remove_viewer(*room_);
+  state_.sessions.remove(this);
+}
+
+void MjpegSession::run(const Request& req) {
+  header_ = "HTTP/1.1 200 OK\r\nServer: " + std::string(kServerName) +
+            "\r\nContent-Type: multipart/x-mixed-replace; boundary=" + std::string(kBoundary) +
+            "\r\nCache-Control: no-cache, no-store, must-revalidate\r\nPragma: no-cache\r\n"
+            "Connection: close\r\n\r\n";
+  (void)req;
+  stream_.expires_after(kWriteTimeout);
+  asio::async_write(stream_, asio::buffer(header_),
+                    beast::bind_front_handler(&MjpegSession::on_header, shared_from_this()));
+}
+
+void MjpegSession::on_header(beast::error_code ec, std::size_t) {
+  if (ec) return finish();
+  counted_ = true;
+  state_.metrics.viewers_mjpeg.fetch_add(1);
+  bool closing = false;
+  {
+    std::lock_guard lock(mutex_);
+    closing = closing_;
+    open_ = !closing_;
+  }
+  if (closing) return finish();
+  log::info("mjpeg", "viewer " + peer_ + " joined room " + room_->name());
+  watch_peer();
+  room_->subscribe(shared_from_this());
+}
+
+void MjpegSession::watch_peer() {
+  // Straight on the socket, outside tcp_stream's timer: it waits as long as the viewer stays.
+  stream_.socket().async_read_some(
+      asio::buffer(discard_), [self = shared_from_this()](beast::error_code ec, std::size_t) {
+        if (ec) {
+          beast::error_code ignored;
+          self->stream_.socket().shutdown(tcp::socket::shutdown_both, ignored);
+          self->stream_.socket().close(ignored);
+          return self->finish();
+        }
+        self->watch_peer();
+      });
+}
+
+void MjpegSession::on_frame(stream::FramePtr frame) {
+  std::lock_guard lock(mutex_);
+  if (closing_) return;
+  if (pending_) state_.metrics.drop(stream::DropReason::Superseded);
+  pending_ = std::move(frame);
+  kick();
+}
+
+void MjpegSession::kick() {
+  if (!open_ || writing_ || closing_) return;
+  writing_ = true;
+  asio::post(strand_, [self = shared_from_this()] { self->pump(); });
+}
+
+void MjpegSession::pump() {
+  {
+    std::lock_guard lock(mutex_);
+    if (closing_ || !pending_) {
+      writing_ = false;
+      return;
+    }
+    sending_ = std::move(pending_);
+    pending_.reset();
+  }
+  part_header_ = "--" + std::string(kBoundary) +
+                 "\r\nContent-Type: image/jpeg\r\nContent-Length: " +
+                 std::to_string(sending_->jpeg.size()) +
+                 "\r\nX-Litstream-Seq: " + std::to_string(sending_->seq) +
+                 "\r\nX-Litstream-Version: " + std::to_string(sending_->version) + "\r\n\r\n";
+  static constexpr std::string_view crlf = "\r\n";
+  const std::array<asio::const_buffer, 3> buffers{asio::buffer(part_header_),
+                                                  asio::buffer(sending_->jpeg),
+                                                  asio::buffer(crlf.data(), crlf.size())};
+  stream_.expires_after(kWriteTimeout);
+  asio::async_write(stream_, buffers,
+                    beast::bind_front_handler(&MjpegSession::on_write, shared_from_this()));
+}
+
+void MjpegSession::on_write(beast::error_code ec, std::size_t) {
+  if (ec) {
+    sending_.reset();
+    return finish();
+  }
+  state_.metrics.frames_sent_mjpeg.fetch_add(1, std::memory_order_relaxed);
+  state_.metrics.bytes_sent.fetch_add(sending_->jpeg.size(), std::memory_order_relaxed);
+  sending_.reset();
+  pump();
+}
+
+void MjpegSession::shutdown() {
+  asio::post(strand_, [self = shared_from_this()] {
+    {
+      std::lock_guard lock(self->mutex_);
+      self->closing_ = true;
+    }
+    beast::error_code ignored;
+    self->stream_.socket().shutdown(tcp::socket::shutdown_both, ignored);
+    self->stream_.socket().close(ignored);
+    self->finish();
+  });
+}
+
+void MjpegSession::on_room_closed() {
+  log::info("mjpeg", "room " + room_->name() + " deleted: ending the stream of " + peer_);
+  shutdown();
+}
+
+void MjpegSession::finish() {
+  if (finished_) return;
+  finished_ = true;
+  {
+    std::lock_guard lock(mutex_);
+    closing_ = true;
+    open_ = false;
+    pending_.reset();
+  }
+  room_->unsubscribe(this);
+  if (counted_) log::info("mjpeg", "viewer " + peer_ + " left room " + room_->name());
+}
+
+}  // namespace litstream::net

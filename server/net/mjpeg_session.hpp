@@ -1,0 +1,57 @@
+// One MJPEG viewer (GET /stream.mjpg): a multipart/x-mixed-replace response whose parts are
+// the room's JPEG frames; works in a plain <img>. One pending frame, latest wins.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "net/http_types.hpp"
+#include "net/server_state.hpp"
+#include "stream/subscriber.hpp"
+
+namespace litstream::net {
+
+class MjpegSession : public std::enable_shared_from_this<MjpegSession>,
+                     public stream::Subscriber,
+                     public Closable {
+ public:
+  MjpegSession(beast::tcp_stream&& stream, ServerState& state, std::shared_ptr<stream::Room> room);
+  ~MjpegSession() override;
+  void run(const Request& req);  // on the connection's strand
+
+  void on_frame(stream::FramePtr frame) override;
+  void on_params(stream::ParamsStatePtr) override {}
+  void on_room_closed() override;  // the room was deleted: end the stream
+  void shutdown() override;
+
+ private:
+  void on_header(beast::error_code ec, std::size_t);
+  void watch_peer();  // a read that ends when the client goes away
+  void kick();        // mutex_ held
+  void pump();
+  void on_write(beast::error_code ec, std::size_t bytes);
+  void finish();
+
+  beast::tcp_stream stream_;
+  asio::any_io_executor strand_;
+  ServerState& state_;
+  std::shared_ptr<stream::Room> room_;
+  std::string header_;
+  std::string part_header_;
+  std::array<char, 512> discard_{};
+  std::string peer_;
+
+  std::mutex mutex_;
+  stream::FramePtr pending_;
+  bool writing_ = false;
+  bool open_ = false;
+  bool closing_ = false;
+
+  stream::FramePtr sending_;  // strand only
+  bool finished_ = false;
+  bool counted_ = false;
+};
+
+}  // namespace litstream::net

@@ -1,0 +1,31 @@
+// Which resource a request target names: the API paths of DESIGN.md, their room variants,
+// or a static file. Pure string work, no Beast.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace litstream::net {
+
+enum class Resource {
+  Healthz, Metrics, Schema, Params, Frame, Mjpeg, WebSocket, RoomList, Static, NotFound, BadRoom,
+  RoomItem  // /api/rooms/{room}: GET, DELETE
+};
+
+struct Route {
+  Resource resource = Resource::NotFound;
+  std::string room = "default";  // for room resources (Schema, Params, Frame, Mjpeg, WebSocket)
+  std::string path;              // the path part of the target (before '?')
+  std::string query;             // after '?', undecoded
+};
+
+Route route(std::string_view target);
+
+// "t" of "a=1&t=2.5" (undecoded; nullopt when absent).
+std::optional<std::string> query_value(std::string_view query, std::string_view key);
+
+// Percent-decoding; false on a malformed escape or a decoded NUL byte.
+bool percent_decode(std::string_view in, std::string& out);
+
+}  // namespace litstream::net

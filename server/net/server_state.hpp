@@ -1,0 +1,94 @@
+// Everything the sessions of one server share: configuration, the parameter table, rooms,
+// the render service, metrics, the viewer limit and the live sessions (to close on shutdown).
+// No Beast here: serve_command.cpp and tests may include it.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "params/param_table.hpp"
+#include "stream/metrics.hpp"
+#include "stream/render_service.hpp"
+#include "stream/room_registry.hpp"
+#include "stream/room_store.hpp"
+#include "stream/token.hpp"
+
+namespace litstream::net {
+
+struct ServeConfig {
+  std::string host = "127.0.0.1";
+  std::uint16_t port = 8080;
+  int io_threads = 2;
+  int encoder_threads = 2;
+  std::filesystem::path web_root;
+  std::filesystem::path shader_dir;
+  std::filesystem::path texture_dir;
+  std::size_t max_rooms = 16;
+  std::size_t max_viewers = 200;  // WebSocket + MJPEG viewers, all rooms together
+  int max_fps = 60;               // top of the stream.fps range (bench raises it)
+  std::size_t max_viewers_per_room = 0;  // 0: only the total applies
+  double frame_budget = 0.0;             // rendered fps, all rooms together; 0: none
+  std::optional<stream::TokenHash> admin_token;  // set: admin mode (hash only, never the token)
+  std::filesystem::path state_dir;       // empty: no persistence
+  int http_idle_timeout_s = 30;
+  std::size_t body_limit = 64 * 1024;
+  std::size_t header_limit = 8 * 1024;
+  std::size_t ws_message_limit = 64 * 1024;
+};
+
+// A session that can be told to end (server shutdown).
+class Closable {
+ public:
+  virtual ~Closable() = default;
+  virtual void shutdown() = 0;  // thread safe; posts to the session's strand
+};
+
+class SessionSet {
+ public:
+  void add(const std::shared_ptr<Closable>& s);
+  void remove(const Closable* s);
+  void shutdown_all();
+  std::size_t size() const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<std::weak_ptr<Closable>> sessions_;
+};
+
+struct ServerState {
+  explicit ServerState(ServeConfig cfg);
+  ~ServerState();  // flushes the room store
+
+  enum class Admit { Ok, ServerFull, RoomFull };
+  // A viewer slot in `room` and in the server; every Ok is undone by one remove_viewer(room).
+  Admit try_add_viewer(stream::Room& room);
+  void remove_viewer(stream::Room& room);
+
+  // May this token (nullopt: none given) change `room`'s parameters? Open rooms: always.
+  enum class Access { Ok, NoToken, WrongToken };
+  Access write_access(const stream::Room& room, const std::optional<std::string>& token) const;
+  bool is_admin(std::string_view token) const;
+  bool admin_mode() const { return config.admin_token.has_value(); }
+
+  const ServeConfig config;
+  const params::ParamTable table;
+  const std::string schema_text;
+  const std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
+  stream::Metrics metrics;
+  stream::RenderService render;
+  stream::RoomStore store;  // before rooms: the registry's change callback schedules saves
+  stream::RoomRegistry rooms;
+  SessionSet sessions;
+  std::atomic<bool> stopping{false};
+
+ private:
+  std::atomic<std::size_t> viewers_{0};
+};
+
+}  // namespace litstream::net

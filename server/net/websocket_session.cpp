@@ -1,0 +1,291 @@
+#include "net/websocket_session.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "log.hpp"
+#include "net/client_message.hpp"
+#include "params/param_json.hpp"
+#include "stream/room.hpp"
+
+namespace litstream::net {
+
+namespace {
+constexpr std::size_t kMaxPendingText = 16;  // error replies waiting for a busy socket
+}
+
+WebsocketSession::WebsocketSession(tcp::socket&& socket, ServerState& state,
+                                   std::shared_ptr<stream::Room> room)
+    : ws_(std::move(socket)), strand_(ws_.get_executor()), state_(state), room_(std::move(room)),
+      stats_timer_(strand_) {
+  beast::error_code ec;
+  const auto ep = ws_.next_layer().socket().remote_endpoint(ec);
+  if (!ec) peer_ = ep.address().to_string() + ":" + std::to_string(ep.port());
+}
+
+WebsocketSession::~WebsocketSession() {
+  if (counted_) state_.metrics.viewers_ws.fetch_sub(1);
+  state_.remove_viewer(*room_);
+  state_.sessions.remove(this);
+}
+
+void WebsocketSession::run(Request req) {
+  // The HTTP session already ran on this strand; the handshake continues here.
+  ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+  ws_.set_option(websocket::stream_base::decorator(
+      [](websocket::response_type& res) { res.set(http::field::server, kServerName); }));
+  ws_.read_message_max(state_.config.ws_message_limit);
+  ws_.async_accept(req, beast::bind_front_handler(&WebsocketSession::on_accept, shared_from_this()));
+}
+
+void WebsocketSession::on_accept(beast::error_code ec) {
+  if (ec) {
+    log::debug("ws", "handshake with " + peer_ + " failed: " + ec.message());
+    return finish();
+  }
+  counted_ = true;
+  state_.metrics.viewers_ws.fetch_add(1);
+  {
+    std::unique_lock lock(mutex_);
+    if (closing_) {  // the server stopped during the handshake
+      writing_ = true;
+      lock.unlock();
+      do_close();
+      return do_read();
+    }
+    open_ = true;
+  }
+  window_start_ = std::chrono::steady_clock::now();
+  room_->subscribe(shared_from_this());
+  log::info("ws", "viewer " + peer_ + " joined room " + room_->name() + " (" +
+                      std::to_string(room_->viewers()) + " viewers)");
+  start_stats();
+  do_read();
+}
+
+void WebsocketSession::do_read() {
+  ws_.async_read(read_buffer_,
+                 beast::bind_front_handler(&WebsocketSession::on_read, shared_from_this()));
+}
+
+void WebsocketSession::on_read(beast::error_code ec, std::size_t) {
+  if (ec) {
+    if (ec == websocket::error::message_too_big)
+      log::info("ws", "viewer " + peer_ + " sent a message over " +
+                          std::to_string(state_.config.ws_message_limit) + " bytes: closed (1009)");
+    else if (ec != websocket::error::closed && ec != asio::error::operation_aborted)
+      log::debug("ws", "viewer " + peer_ + ": " + ec.message());
+    return finish();
+  }
+  if (!ws_.got_text()) {
+    read_buffer_.consume(read_buffer_.size());
+    send_error("binary messages are not understood; send JSON text", "");
+    return do_read();
+  }
+  const std::string text = beast::buffers_to_string(read_buffer_.data());
+  read_buffer_.consume(read_buffer_.size());
+  handle_text(text);
+  do_read();
+}
+
+void WebsocketSession::handle_text(const std::string& text) {
+  if (!auth_.check)
+    auth_.check = [this](std::string_view token) {
+      return state_.write_access(*room_, std::string(token)) == ServerState::Access::Ok;
+    };
+  const bool could_write = auth_.may_write;
+  auto err = handle_client_text(state_.table, *room_, text, &auth_);
+  if (!auth_.reply.empty()) {
+    if (!auth_.may_write) state_.metrics.refuse(stream::Refusal::Forbidden);
+    if (auth_.may_write != could_write || !auth_.may_write)
+      log::info("ws", "viewer " + peer_ + " in room " + room_->name() +
+                          (auth_.may_write ? ": auth accepted" : ": auth refused"));
+    std::lock_guard lock(mutex_);
+    if (pending_text_.size() >= kMaxPendingText) pending_text_.pop_front();
+    pending_text_.push_back(std::move(auth_.reply));
+    auth_.reply.clear();
+    kick();
+  }
+  if (err) send_error(err->message, err->path);
+}
+
+void WebsocketSession::send_error(const std::string& message, const std::string& path) {
+  std::string text = nlohmann::json{{"type", "error"}, {"error", message}, {"path", path}}.dump(
+      -1, ' ', false, nlohmann::json::error_handler_t::replace);
+  std::lock_guard lock(mutex_);
+  if (pending_text_.size() >= kMaxPendingText) pending_text_.pop_front();
+  pending_text_.push_back(std::move(text));
+  kick();
+}
+
+void WebsocketSession::on_frame(stream::FramePtr frame) {
+  std::lock_guard lock(mutex_);
+  if (closing_) return;
+  if (pending_frame_) {
+    state_.metrics.drop(stream::DropReason::Superseded);
+    ++frames_dropped_;
+  }
+  pending_frame_ = std::move(frame);
+  kick();
+}
+
+void WebsocketSession::on_params(stream::ParamsStatePtr s) {
+  std::lock_guard lock(mutex_);
+  if (closing_ || s->version <= params_version_sent_) return;
+  if (!pending_params_ || s->version > pending_params_->version) pending_params_ = std::move(s);
+  kick();
+}
+
+void WebsocketSession::kick() {
+  if (!open_ || writing_ || closing_) return;
+  writing_ = true;
+  asio::post(strand_, [self = shared_from_this()] { self->pump(); });
+}
+
+void WebsocketSession::pump() {
+  std::unique_lock lock(mutex_);
+  if (closing_) {
+    writing_ = false;
+    lock.unlock();
+    if (!finished_ && !close_sent_) do_close();
+    return;
+  }
+  if (!pending_text_.empty()) {
+    sending_text_ = std::move(pending_text_.front());
+    pending_text_.pop_front();
+    lock.unlock();
+    return write_text();
+  }
+  if (pending_params_) {
+    const auto p = std::move(pending_params_);
+    pending_params_.reset();
+    params_version_sent_ = p->version;
+    lock.unlock();
+    sending_text_ = "{\"type\":\"params\",\"version\":" + std::to_string(p->version) +
+                    ",\"params\":" + p->json + "}";
+    return write_text();
+  }
+  if (pending_frame_) {
+    sending_frame_ = std::move(pending_frame_);
+    pending_frame_.reset();
+    lock.unlock();
+    sending_ = Sending::Meta;
+    ws_.text(true);
+    ws_.async_write(asio::buffer(sending_frame_->meta_json),
+                    beast::bind_front_handler(&WebsocketSession::on_write, shared_from_this()));
+    return;
+  }
+  if (!pending_stats_.empty()) {
+    sending_text_ = std::move(pending_stats_);
+    pending_stats_.clear();
+    lock.unlock();
+    return write_text();
+  }
+  writing_ = false;
+}
+
+void WebsocketSession::write_text() {
+  sending_ = Sending::Text;
+  ws_.text(true);
+  ws_.async_write(asio::buffer(sending_text_),
+                  beast::bind_front_handler(&WebsocketSession::on_write, shared_from_this()));
+}
+
+void WebsocketSession::on_write(beast::error_code ec, std::size_t) {
+  if (ec) {
+    if (ec != asio::error::operation_aborted && ec != websocket::error::closed)
+      log::debug("ws", "write to " + peer_ + ": " + ec.message());
+    sending_frame_.reset();
+    return finish();
+  }
+  if (sending_ == Sending::Meta) {
+    sending_ = Sending::Jpeg;
+    ws_.binary(true);
+    ws_.async_write(asio::buffer(sending_frame_->jpeg),
+                    beast::bind_front_handler(&WebsocketSession::on_write, shared_from_this()));
+    return;
+  }
+  if (sending_ == Sending::Jpeg) {
+    const std::size_t n = sending_frame_->jpeg.size();
+    state_.metrics.frames_sent_ws.fetch_add(1, std::memory_order_relaxed);
+    state_.metrics.bytes_sent.fetch_add(n, std::memory_order_relaxed);
+    ++frames_window_;
+    ++frames_sent_;
+    bytes_window_ += n;
+    sending_frame_.reset();
+  }
+  pump();
+}
+
+void WebsocketSession::start_stats() {
+  stats_timer_.expires_after(std::chrono::seconds(1));
+  stats_timer_.async_wait([self = shared_from_this()](beast::error_code ec) {
+    if (ec || self->finished_) return;
+    const auto now = std::chrono::steady_clock::now();
+    const double dt = std::max(1e-3, std::chrono::duration<double>(now - self->window_start_).count());
+    const double fps = static_cast<double>(self->frames_window_) / dt;
+    const double bps = static_cast<double>(self->bytes_window_) / dt;
+    self->frames_window_ = 0;
+    self->bytes_window_ = 0;
+    self->window_start_ = now;
+    std::lock_guard lock(self->mutex_);
+    self->pending_stats_ =
+        nlohmann::json{{"type", "stats"},
+                       {"fps", std::round(fps * 10.0) / 10.0},
+                       {"bytes_per_second", std::llround(bps)},
+                       {"viewers", self->room_->viewers()},
+                       {"room", self->room_->name()},
+                       {"room_fps", std::round(self->room_->fps() * 10.0) / 10.0},
+                       {"frames_sent", self->frames_sent_},
+                       {"frames_dropped", self->frames_dropped_}}
+            .dump();
+    self->kick();
+    self->start_stats();
+  });
+}
+
+void WebsocketSession::shutdown() {
+  asio::post(strand_, [self = shared_from_this()] {
+    std::unique_lock lock(self->mutex_);
+    if (self->closing_) return;
+    self->closing_ = true;
+    const bool idle = !self->writing_ && self->open_;
+    if (idle) self->writing_ = true;
+    lock.unlock();
+    self->stats_timer_.cancel();
+    if (idle && !self->finished_) self->do_close();
+  });
+}
+
+void WebsocketSession::on_room_closed() {
+  asio::post(strand_, [self = shared_from_this()] {
+    self->close_reason_ = "room deleted";
+    self->shutdown();
+  });
+}
+
+void WebsocketSession::do_close() {
+  close_sent_ = true;
+  ws_.async_close(websocket::close_reason(websocket::close_code::going_away, close_reason_),
+                  [self = shared_from_this()](beast::error_code) {});
+}
+
+void WebsocketSession::finish() {
+  if (finished_) return;
+  finished_ = true;
+  {
+    std::lock_guard lock(mutex_);
+    closing_ = true;
+    open_ = false;
+    pending_frame_.reset();
+    pending_params_.reset();
+    pending_text_.clear();
+  }
+  stats_timer_.cancel();
+  room_->unsubscribe(this);
+  if (counted_)
+    log::info("ws", "viewer " + peer_ + " left room " + room_->name() + " (sent " +
+                        std::to_string(frames_sent_) + " frames)");
+}
+
+}  // namespace litstream::net

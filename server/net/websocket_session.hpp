@@ -1,0 +1,84 @@
+// One WebSocket viewer: frames (a "frame" text message, then the JPEG as a binary message),
+// params broadcasts, stats once a second, errors; reads {"type":"params","patch":...}.
+// The outbox is bounded: one pending frame (latest wins), the latest params and stats, and at
+// most a few error messages, so a slow or stalled client costs no more than that.
+#pragma once
+
+#include <boost/asio/steady_timer.hpp>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "net/client_message.hpp"
+#include "net/http_types.hpp"
+#include "net/server_state.hpp"
+#include "stream/subscriber.hpp"
+
+namespace litstream::net {
+
+class WebsocketSession : public std::enable_shared_from_this<WebsocketSession>,
+                         public stream::Subscriber,
+                         public Closable {
+ public:
+  WebsocketSession(tcp::socket&& socket, ServerState& state, std::shared_ptr<stream::Room> room);
+  ~WebsocketSession() override;
+  void run(Request req);
+
+  void on_frame(stream::FramePtr frame) override;
+  void on_params(stream::ParamsStatePtr state) override;
+  void shutdown() override;
+  void on_room_closed() override;  // the room was deleted: close (1001, "room deleted")
+
+ private:
+  void on_accept(beast::error_code ec);
+  void do_read();
+  void on_read(beast::error_code ec, std::size_t bytes);
+  void handle_text(const std::string& text);
+  void send_error(const std::string& message, const std::string& path);
+  void kick();                // any thread, mutex_ held
+  void pump();                // strand: start the next write
+  void on_write(beast::error_code ec, std::size_t bytes);
+  void start_stats();
+  void finish();              // strand: leave the room, once
+  void do_close();            // strand: send the close frame
+  void write_text();
+
+  websocket::stream<beast::tcp_stream> ws_;
+  asio::any_io_executor strand_;
+  ServerState& state_;
+  std::shared_ptr<stream::Room> room_;
+  beast::flat_buffer read_buffer_;
+  asio::steady_timer stats_timer_;
+  std::string peer_;
+
+  std::mutex mutex_;  // the outbox
+  stream::FramePtr pending_frame_;
+  stream::ParamsStatePtr pending_params_;
+  std::deque<std::string> pending_text_;
+  std::string pending_stats_;
+  bool writing_ = false;
+  bool open_ = false;
+  bool closing_ = false;
+  std::uint64_t params_version_sent_ = 0;
+
+  // the write in progress (strand only)
+  enum class Sending { Text, Meta, Jpeg };
+  Sending sending_ = Sending::Text;
+  stream::FramePtr sending_frame_;
+  std::string sending_text_;
+  bool finished_ = false;
+  bool close_sent_ = false;
+  std::string close_reason_ = "server shutting down";  // strand only
+  ClientAuth auth_;  // write permission from an auth message (strand only)
+
+  // per-second stats (strand only)
+  std::uint64_t frames_window_ = 0;
+  std::uint64_t bytes_window_ = 0;
+  std::chrono::steady_clock::time_point window_start_;
+  std::uint64_t frames_sent_ = 0;
+  std::uint64_t frames_dropped_ = 0;  // guarded by mutex_
+  bool counted_ = false;
+};
+
+}  // namespace litstream::net

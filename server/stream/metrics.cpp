@@ -1,0 +1,93 @@
+#include "stream/metrics.hpp"
+
+#include <cstdio>
+
+namespace litstream::stream {
+
+void Histogram::observe(double seconds) {
+  std::size_t i = 0;
+  while (i < kBounds.size() && seconds > kBounds[i]) ++i;
+  counts_[i].fetch_add(1, std::memory_order_relaxed);
+  sum_ns_.fetch_add(static_cast<std::uint64_t>(seconds * 1e9), std::memory_order_relaxed);
+}
+
+namespace {
+
+void line(std::string& out, const char* fmt, auto... args) {
+  char buf[1024];
+  const int n = std::snprintf(buf, sizeof buf, fmt, args...);
+  if (n > 0) out.append(buf, static_cast<std::size_t>(n < int(sizeof buf) ? n : sizeof buf - 1));
+}
+
+unsigned long long u(std::uint64_t v) { return static_cast<unsigned long long>(v); }
+
+void counter(std::string& out, const char* name, const char* help, std::uint64_t v) {
+  line(out, "# HELP %s %s\n# TYPE %s counter\n%s %llu\n", name, help, name, name, u(v));
+}
+
+void gauge(std::string& out, const char* name, const char* help, std::int64_t v) {
+  line(out, "# HELP %s %s\n# TYPE %s gauge\n%s %lld\n", name, help, name, name,
+       static_cast<long long>(v));
+}
+
+}  // namespace
+
+void Histogram::write(std::string& out, const std::string& name, const std::string& help) const {
+  line(out, "# HELP %s %s\n# TYPE %s histogram\n", name.c_str(), help.c_str(), name.c_str());
+  std::uint64_t cumulative = 0;
+  for (std::size_t i = 0; i < kBounds.size(); ++i) {
+    cumulative += counts_[i].load(std::memory_order_relaxed);
+    line(out, "%s_bucket{le=\"%g\"} %llu\n", name.c_str(), kBounds[i], u(cumulative));
+  }
+  cumulative += counts_[kBounds.size()].load(std::memory_order_relaxed);
+  line(out, "%s_bucket{le=\"+Inf\"} %llu\n", name.c_str(), u(cumulative));
+  line(out, "%s_sum %.9f\n%s_count %llu\n", name.c_str(),
+       static_cast<double>(sum_ns_.load(std::memory_order_relaxed)) / 1e9, name.c_str(),
+       u(cumulative));
+}
+
+std::string Metrics::prometheus() const {
+  std::string out;
+  out.reserve(4096);
+  const auto get = [](const auto& a) { return a.load(std::memory_order_relaxed); };
+  counter(out, "litstream_frames_rendered_total", "Frames drawn by the render thread (live and snapshots).",
+          get(frames_rendered));
+  counter(out, "litstream_frames_encoded_total", "Frames encoded to JPEG.", get(frames_encoded));
+  line(out, "# HELP litstream_frames_sent_total Frames written to viewers.\n"
+            "# TYPE litstream_frames_sent_total counter\n"
+            "litstream_frames_sent_total{transport=\"ws\"} %llu\n"
+            "litstream_frames_sent_total{transport=\"mjpeg\"} %llu\n",
+       u(get(frames_sent_ws)), u(get(frames_sent_mjpeg)));
+  line(out, "# HELP litstream_frames_dropped_total Frames not sent, by reason.\n"
+            "# TYPE litstream_frames_dropped_total counter\n"
+            "litstream_frames_dropped_total{reason=\"superseded\"} %llu\n"
+            "litstream_frames_dropped_total{reason=\"stale\"} %llu\n"
+            "litstream_frames_dropped_total{reason=\"error\"} %llu\n",
+       u(get(dropped[0])), u(get(dropped[1])), u(get(dropped[2])));
+  line(out, "# HELP litstream_refused_total Requests refused by a limit.\n"
+            "# TYPE litstream_refused_total counter\n"
+            "litstream_refused_total{limit=\"max_rooms\"} %llu\n"
+            "litstream_refused_total{limit=\"max_viewers\"} %llu\n"
+            "litstream_refused_total{limit=\"busy\"} %llu\n"
+            "litstream_refused_total{limit=\"max_viewers_per_room\"} %llu\n"
+            "litstream_refused_total{limit=\"unauthorized\"} %llu\n"
+            "litstream_refused_total{limit=\"forbidden\"} %llu\n",
+       u(get(refused[0])), u(get(refused[1])), u(get(refused[2])), u(get(refused[3])),
+       u(get(refused[4])), u(get(refused[5])));
+  counter(out, "litstream_snapshots_total", "Single frames served (frame.jpg).", get(snapshots));
+  counter(out, "litstream_bytes_sent_total", "JPEG bytes written to viewers.", get(bytes_sent));
+  counter(out, "litstream_params_changes_total", "Accepted parameter changes.", get(params_changes));
+  counter(out, "litstream_http_requests_total", "HTTP requests read.", get(http_requests));
+  line(out, "# HELP litstream_viewers Connected viewers.\n# TYPE litstream_viewers gauge\n"
+            "litstream_viewers{transport=\"ws\"} %lld\nlitstream_viewers{transport=\"mjpeg\"} %lld\n",
+       static_cast<long long>(get(viewers_ws)), static_cast<long long>(get(viewers_mjpeg)));
+  gauge(out, "litstream_rooms", "Rooms that exist.", get(rooms));
+  gauge(out, "litstream_frame_budget_fps", "Total frame budget, all rooms (0: none).", get(frame_budget));
+  gauge(out, "litstream_rooms_throttled", "Rooms held below their fps by the frame budget.",
+        get(rooms_throttled));
+  render_seconds.write(out, "litstream_render_seconds", "Render and readback time per frame.");
+  encode_seconds.write(out, "litstream_encode_seconds", "JPEG encode time per frame.");
+  return out;
+}
+
+}  // namespace litstream::stream

@@ -1,0 +1,52 @@
+// Server-wide counters and histograms, lock-free to update, rendered as Prometheus text
+// (GET /metrics). One instance, owned by the server and passed by reference.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <string>
+
+namespace litstream::stream {
+
+// Fixed buckets (seconds); observe() is lock-free.
+class Histogram {
+ public:
+  static constexpr std::array<double, 12> kBounds{0.0005, 0.001, 0.002, 0.004, 0.008, 0.016,
+                                                  0.032, 0.064, 0.128, 0.256, 0.512, 1.024};
+  void observe(double seconds);
+  void write(std::string& out, const std::string& name, const std::string& help) const;
+
+ private:
+  std::array<std::atomic<std::uint64_t>, kBounds.size() + 1> counts_{};
+  std::atomic<std::uint64_t> sum_ns_{0};
+};
+
+enum class DropReason { Superseded, Stale, Error, kCount };
+enum class Refusal { MaxRooms, MaxViewers, Busy, MaxViewersPerRoom, Unauthorized, Forbidden, kCount };
+
+struct Metrics {
+  std::atomic<std::uint64_t> frames_rendered{0};
+  std::atomic<std::uint64_t> frames_encoded{0};
+  std::atomic<std::uint64_t> frames_sent_ws{0};
+  std::atomic<std::uint64_t> frames_sent_mjpeg{0};
+  std::array<std::atomic<std::uint64_t>, static_cast<int>(DropReason::kCount)> dropped{};
+  std::array<std::atomic<std::uint64_t>, static_cast<int>(Refusal::kCount)> refused{};
+  std::atomic<std::uint64_t> snapshots{0};
+  std::atomic<std::uint64_t> bytes_sent{0};
+  std::atomic<std::uint64_t> params_changes{0};
+  std::atomic<std::uint64_t> http_requests{0};
+  std::atomic<std::int64_t> viewers_ws{0};
+  std::atomic<std::int64_t> viewers_mjpeg{0};
+  std::atomic<std::int64_t> rooms{0};
+  std::atomic<std::int64_t> frame_budget{0};     // configured total fps, 0: none
+  std::atomic<std::int64_t> rooms_throttled{0};  // rooms held below their fps by the budget
+  Histogram render_seconds;
+  Histogram encode_seconds;
+
+  void drop(DropReason r) { dropped[static_cast<int>(r)].fetch_add(1, std::memory_order_relaxed); }
+  void refuse(Refusal r) { refused[static_cast<int>(r)].fetch_add(1, std::memory_order_relaxed); }
+  std::string prometheus() const;
+};
+
+}  // namespace litstream::stream

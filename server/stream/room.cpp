@@ -1,0 +1,233 @@
+#include "stream/room.hpp"
+
+#include <algorithm>
+
+#include "params/param_json.hpp"
+#include "stream/metrics.hpp"
+
+namespace litstream::stream {
+
+namespace {
+constexpr double kBurst = 2.0;
+}
+
+Room::Room(std::string name, const params::ParamTable& table, Metrics& metrics, Wake wake,
+           const params::Params& initial, RoomInit init)
+    : name_(std::move(name)), table_(table), metrics_(metrics), wake_(std::move(wake)),
+      token_(std::move(init.token)), on_change_(std::move(init.on_change)) {
+  const auto now = Clock::now();
+  state_ = make_state(std::max<std::uint64_t>(1, init.version), initial);
+  clock_ = AnimationClock(now);
+  clock_.set(initial.animation.playing, initial.animation.speed, now);
+  dirty_since_ = now;
+  tokens_at_ = now;
+  fps_window_start_ = now;
+}
+
+ParamsStatePtr Room::make_state(std::uint64_t version, const params::Params& p) const {
+  auto s = std::make_shared<ParamsState>();
+  s->version = version;
+  s->params = p;
+  s->json = params::to_json(table_, p).dump();
+  return s;
+}
+
+ParamsStatePtr Room::state() const {
+  std::lock_guard lock(mutex_);
+  return state_;
+}
+
+ParamsStatePtr Room::update(const std::function<params::Params(const params::Params&)>& change) {
+  ParamsStatePtr next;
+  std::vector<std::shared_ptr<Subscriber>> targets;
+  {
+    std::lock_guard lock(mutex_);
+    params::Params p = change(state_->params);  // may throw: nothing has changed yet
+    next = make_state(state_->version + 1, p);
+    const auto now = Clock::now();
+    if (p.animation.playing != clock_.playing() || p.animation.speed != clock_.speed())
+      clock_.set(p.animation.playing, p.animation.speed, now);
+    state_ = next;
+    if (!dirty_) dirty_since_ = now;
+    dirty_ = true;
+    for (const auto& w : viewers_)
+      if (auto s = w.lock()) targets.push_back(std::move(s));
+  }
+  metrics_.params_changes.fetch_add(1, std::memory_order_relaxed);
+  for (const auto& s : targets) s->on_params(next);
+  if (wake_) wake_();
+  if (on_change_) on_change_();
+  return next;
+}
+
+bool Room::token_matches(std::string_view candidate) const {
+  return token_ && stream::token_matches(*token_, candidate);
+}
+
+bool Room::try_take_slot(std::size_t limit) {
+  std::size_t n = slots_.load();
+  do {
+    if (limit != 0 && n >= limit) return false;
+  } while (!slots_.compare_exchange_weak(n, n + 1));
+  return true;
+}
+
+void Room::release_slot() { slots_.fetch_sub(1); }
+
+void Room::close() {
+  std::vector<std::shared_ptr<Subscriber>> targets;
+  {
+    std::lock_guard lock(mutex_);
+    closed_ = true;
+    for (const auto& w : viewers_)
+      if (auto s = w.lock()) targets.push_back(std::move(s));
+  }
+  for (const auto& s : targets) s->on_room_closed();
+  if (wake_) wake_();
+}
+
+bool Room::closed() const {
+  std::lock_guard lock(mutex_);
+  return closed_;
+}
+
+double Room::demand_fps() const {
+  std::lock_guard lock(mutex_);
+  const bool watched = std::any_of(viewers_.begin(), viewers_.end(),
+                                   [](const auto& w) { return !w.expired(); });
+  if (!watched) return 0.0;
+  return clock_.playing() ? std::max(1, state_->params.stream.fps) : 1.0;
+}
+
+double Room::rate_locked() const {
+  const double fps = std::max(1, state_->params.stream.fps);
+  const double cap = fps_cap_.load(std::memory_order_relaxed);
+  return cap > 0.0 ? std::max(0.1, std::min(fps, cap)) : fps;
+}
+
+void Room::subscribe(const std::shared_ptr<Subscriber>& viewer) {
+  bool closed = false;
+  FramePtr current;
+  ParamsStatePtr state;
+  {
+    std::lock_guard lock(mutex_);
+    std::erase_if(viewers_, [](const std::weak_ptr<Subscriber>& w) { return w.expired(); });
+    if (closed_) {
+      closed = true;
+    } else {
+      viewers_.push_back(viewer);
+    state = state_;
+    if (last_frame_ && last_frame_->version == state_->version) {
+      current = last_frame_;
+    } else {
+      if (!dirty_) dirty_since_ = Clock::now();
+      dirty_ = true;
+    }
+    }
+  }
+  if (closed) return viewer->on_room_closed();
+  viewer->on_params(state);
+  if (current) viewer->on_frame(current);
+  if (wake_) wake_();
+}
+
+void Room::unsubscribe(const Subscriber* viewer) {
+  {
+    std::lock_guard lock(mutex_);
+    std::erase_if(viewers_, [viewer](const std::weak_ptr<Subscriber>& w) {
+      const auto s = w.lock();
+      return !s || s.get() == viewer;
+    });
+  }
+  if (wake_) wake_();  // the frame budget may be shared among fewer rooms now
+}
+
+std::size_t Room::viewers() const {
+  std::lock_guard lock(mutex_);
+  return static_cast<std::size_t>(std::count_if(
+      viewers_.begin(), viewers_.end(), [](const auto& w) { return !w.expired(); }));
+}
+
+double Room::animation_time(Clock::time_point now) const {
+  std::lock_guard lock(mutex_);
+  return clock_.time(now);
+}
+
+double Room::fps() const {
+  std::lock_guard lock(mutex_);
+  // A room that stopped publishing shows 0 after a second, not its last rate.
+  if (Clock::now() - fps_window_start_ > std::chrono::seconds(2)) return 0.0;
+  return fps_;
+}
+
+FramePtr Room::last_frame() const {
+  std::lock_guard lock(mutex_);
+  return last_frame_;
+}
+
+std::optional<Room::Clock::time_point> Room::due_locked(Clock::time_point now) const {
+  const bool watched = std::any_of(viewers_.begin(), viewers_.end(),
+                                   [](const auto& w) { return !w.expired(); });
+  if (!watched) return std::nullopt;
+  const double fps = rate_locked();
+  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / fps));
+  // When the bucket holds a whole token again.
+  const double tokens = std::min(kBurst, tokens_ + std::chrono::duration<double>(now - tokens_at_).count() * fps);
+  const auto token_ready =
+      tokens >= 1.0 ? now
+                    : now + std::chrono::duration_cast<Clock::duration>(
+                                std::chrono::duration<double>((1.0 - tokens) / fps));
+  if (dirty_) return std::max(dirty_since_, token_ready);
+  if (!clock_.playing()) return std::nullopt;
+  return std::max(last_render_ + period, token_ready);
+}
+
+std::optional<Room::Clock::time_point> Room::next_due(Clock::time_point now) const {
+  std::lock_guard lock(mutex_);
+  return due_locked(now);
+}
+
+std::optional<RenderJob> Room::begin_render(Clock::time_point now) {
+  std::lock_guard lock(mutex_);
+  const auto due = due_locked(now);
+  if (!due || *due > now) return std::nullopt;
+  const double fps = rate_locked();
+  tokens_ = std::min(kBurst, tokens_ + std::chrono::duration<double>(now - tokens_at_).count() * fps);
+  tokens_ = std::max(0.0, tokens_ - 1.0);
+  tokens_at_ = now;
+  dirty_ = false;
+  last_render_ = now;
+  return RenderJob{state_, clock_.time(now), next_seq_++};
+}
+
+RenderJob Room::snapshot_job(std::optional<double> t) const {
+  std::lock_guard lock(mutex_);
+  return RenderJob{state_, t ? *t : clock_.time(Clock::now()), 0};
+}
+
+void Room::publish(FramePtr frame) {
+  thread_local std::vector<std::shared_ptr<Subscriber>> targets;
+  targets.clear();
+  {
+    std::lock_guard lock(mutex_);
+    if (last_frame_ && frame->seq < last_frame_->seq) {
+      metrics_.drop(DropReason::Stale);
+      return;
+    }
+    last_frame_ = frame;
+    const auto now = Clock::now();
+    ++fps_window_count_;
+    const double window = std::chrono::duration<double>(now - fps_window_start_).count();
+    if (window >= 1.0) {
+      fps_ = fps_window_count_ / window;
+      fps_window_count_ = 0;
+      fps_window_start_ = now;
+    }
+    for (const auto& w : viewers_)
+      if (auto s = w.lock()) targets.push_back(std::move(s));
+  }
+  for (const auto& s : targets) s->on_frame(frame);
+  targets.clear();
+}
+
+}  // namespace litstream::stream

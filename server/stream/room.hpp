@@ -1,0 +1,130 @@
+// A room: one scene with versioned parameters, an animation clock, its viewers and its latest
+// frame. Thread safe. Also holds the render schedule the RenderService reads (at most
+// stream.fps per room, at once on a change, nothing while paused and unchanged).
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "params/param_table.hpp"
+#include "stream/animation_clock.hpp"
+#include "stream/subscriber.hpp"
+#include "stream/token.hpp"
+
+namespace litstream::stream {
+
+struct Metrics;
+
+// What the render thread needs to draw one frame of a room.
+struct RenderJob {
+  ParamsStatePtr state;
+  double time = 0.0;
+  std::uint64_t seq = 0;
+};
+
+// What a room starts with besides its parameters (restored or created rooms).
+struct RoomInit {
+  std::uint64_t version = 1;            // params version of the initial parameters
+  std::optional<TokenHash> token;       // set: only this token (or the admin's) may write
+  std::function<void()> on_change;      // after every accepted parameter change (persistence)
+};
+
+class Room {
+ public:
+  using Clock = std::chrono::steady_clock;
+  using Wake = std::function<void()>;  // tells the render thread the schedule changed
+
+  Room(std::string name, const params::ParamTable& table, Metrics& metrics, Wake wake,
+       const params::Params& initial = {}, RoomInit init = {});
+  Room(const Room&) = delete;
+  Room& operator=(const Room&) = delete;
+
+  const std::string& name() const { return name_; }
+  bool is_protected() const { return token_.has_value(); }
+  const std::optional<TokenHash>& token_hash() const { return token_; }
+  bool token_matches(std::string_view candidate) const;  // constant time; false if unprotected
+
+  // Viewer slots (admission control, before the viewer subscribes): false when `limit`
+  // (0: none) are taken. Every admitted viewer calls release_slot() once.
+  bool try_take_slot(std::size_t limit);
+  void release_slot();
+  // The room was deleted: every viewer is told (Subscriber::on_room_closed), no new ones join.
+  void close();
+  bool closed() const;
+
+  // The frame budget's share for this room (frames per second; <= 0: no cap).
+  void set_fps_cap(double fps) { fps_cap_.store(fps, std::memory_order_relaxed); }
+  double fps_cap() const { return fps_cap_.load(std::memory_order_relaxed); }
+  // What the room would render without a budget: stream.fps while watched and playing,
+  // 1 while watched and still, 0 unwatched.
+  double demand_fps() const;
+  ParamsStatePtr state() const;
+
+  // Computes the new parameters from the current ones under the room's lock; if `change`
+  // throws (params::ParamError), nothing changes. Otherwise bumps the version, re-renders at
+  // once and sends the new state to every viewer. Returns the new state.
+  ParamsStatePtr update(const std::function<params::Params(const params::Params&)>& change);
+
+  // A viewer joins: it gets the current frame at once when one matching the current version
+  // exists; otherwise a render is scheduled now.
+  void subscribe(const std::shared_ptr<Subscriber>& viewer);
+  void unsubscribe(const Subscriber* viewer);
+  std::size_t viewers() const;
+
+  double animation_time(Clock::time_point now = Clock::now()) const;
+  double fps() const;  // frames published in the last full second
+  FramePtr last_frame() const;
+
+  // --- render service side ---
+  // When the next live frame is due (nullopt: nothing to do: no viewers, or paused and unchanged).
+  std::optional<Clock::time_point> next_due(Clock::time_point now) const;
+  // Claims the next live frame if it is due at `now`.
+  std::optional<RenderJob> begin_render(Clock::time_point now);
+  // Parameters and time for a one-off frame (snapshot); t = nullopt means "now".
+  RenderJob snapshot_job(std::optional<double> t) const;
+  // An encoded live frame: becomes the room's latest and goes to every viewer. Frames older
+  // than the latest are dropped (reason "stale").
+  void publish(FramePtr frame);
+
+ private:
+  std::optional<Clock::time_point> due_locked(Clock::time_point now) const;
+  ParamsStatePtr make_state(std::uint64_t version, const params::Params& p) const;
+  double rate_locked() const;  // stream.fps, capped by the frame budget
+
+  const std::string name_;
+  const params::ParamTable& table_;
+  Metrics& metrics_;
+  const Wake wake_;
+  const std::optional<TokenHash> token_;
+  const std::function<void()> on_change_;
+  std::atomic<double> fps_cap_{0.0};
+  std::atomic<std::size_t> slots_{0};
+
+  mutable std::mutex mutex_;
+  ParamsStatePtr state_;
+  AnimationClock clock_;
+  std::vector<std::weak_ptr<Subscriber>> viewers_;
+  FramePtr last_frame_;
+  bool closed_ = false;
+  std::uint64_t next_seq_ = 1;
+  // Render schedule: a token bucket (rate stream.fps, burst 2) so a change renders at once yet
+  // the room never exceeds its fps for long; `dirty`: the picture must be redrawn.
+  bool dirty_ = true;
+  Clock::time_point dirty_since_;
+  Clock::time_point last_render_{};
+  double tokens_ = 2.0;
+  Clock::time_point tokens_at_{};
+  // fps over the last full second
+  Clock::time_point fps_window_start_{};
+  int fps_window_count_ = 0;
+  double fps_ = 0.0;
+};
+
+}  // namespace litstream::stream

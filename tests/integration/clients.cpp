@@ -1,0 +1,330 @@
+#include "clients.hpp"
+
+#include <turbojpeg.h>
+
+#include <boost/asio/connect.hpp>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+#include <boost/beast/websocket.hpp>
+#include <array>
+#include <sstream>
+#include <stdexcept>
+
+namespace litstream::itest {
+
+namespace beast = boost::beast;
+namespace bhttp = beast::http;
+namespace websocket = beast::websocket;
+namespace asio = boost::asio;
+using tcp = asio::ip::tcp;
+
+namespace {
+
+// Runs the context until `done` or the deadline.
+bool run_until(asio::io_context& ioc, const bool& done, std::chrono::steady_clock::time_point deadline) {
+  ioc.restart();
+  while (!done && std::chrono::steady_clock::now() < deadline) {
+    if (ioc.run_one_until(deadline) == 0 && ioc.stopped()) ioc.restart();
+  }
+  return done;
+}
+
+HttpResult exchange(std::uint16_t port, const std::function<void(beast::tcp_stream&, std::function<void()>)>& send,
+                    std::chrono::milliseconds timeout, bool head = false) {
+  asio::io_context ioc;
+  beast::tcp_stream stream(ioc);
+  HttpResult result;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  bool connected = false;
+  beast::error_code ec;
+  stream.async_connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port),
+                       [&](beast::error_code e) { ec = e; connected = true; });
+  if (!run_until(ioc, connected, deadline) || ec) return result;
+  bool written = false;
+  send(stream, [&] { written = true; });
+  run_until(ioc, written, deadline);  // a write refused midway (413, 431) still gets read
+  beast::flat_buffer buffer;
+  bhttp::response_parser<bhttp::string_body> parser;
+  parser.body_limit(64u << 20);
+  parser.skip(head);  // a reply to HEAD has no body whatever its Content-Length says
+  bool read_done = false;
+  bhttp::async_read(stream, buffer, parser, [&](beast::error_code e, std::size_t) {
+    ec = e;
+    read_done = true;
+  });
+  if (!run_until(ioc, read_done, deadline) || (ec && !parser.is_header_done())) {
+    beast::error_code ignored;
+    stream.socket().close(ignored);
+    return result;
+  }
+  const auto& res = parser.get();
+  result.status = static_cast<int>(res.result_int());
+  for (const auto& f : res) {
+    std::string name(f.name_string());
+    for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    result.headers[name] = std::string(f.value());
+  }
+  result.body = res.body();
+  return result;
+}
+
+}  // namespace
+
+HttpResult http(std::uint16_t port, const std::string& method, const std::string& target,
+                const std::string& body,
+                const std::vector<std::pair<std::string, std::string>>& headers,
+                std::chrono::milliseconds timeout) {
+  auto req = std::make_shared<bhttp::request<bhttp::string_body>>();
+  req->method_string(method);
+  req->target(target);
+  req->version(11);
+  req->set(bhttp::field::host, "127.0.0.1");
+  for (const auto& [k, v] : headers) req->set(k, v);
+  req->body() = body;
+  if (!body.empty() || method == "PATCH" || method == "PUT" || method == "POST") req->prepare_payload();
+  return exchange(port, [req](beast::tcp_stream& s, std::function<void()> done) {
+    bhttp::async_write(s, *req, [req, done](beast::error_code, std::size_t) { done(); });
+  }, timeout, method == "HEAD");
+}
+
+HttpResult http_raw(std::uint16_t port, const std::string& request, std::chrono::milliseconds timeout) {
+  auto data = std::make_shared<std::string>(request);
+  return exchange(port, [data](beast::tcp_stream& s, std::function<void()> done) {
+    asio::async_write(s, asio::buffer(*data), [data, done](beast::error_code, std::size_t) { done(); });
+  }, timeout);
+}
+
+struct WsClient::Impl {
+  asio::io_context ioc;
+  websocket::stream<beast::tcp_stream> ws{ioc};
+  beast::flat_buffer buffer;
+  bool read_pending = false;
+  bool read_done = false;
+  beast::error_code read_ec;
+  bool is_closed = false;
+};
+
+WsClient::WsClient(std::uint16_t port, const std::string& target, int receive_buffer)
+    : impl_(std::make_unique<Impl>()) {
+  auto& sock = beast::get_lowest_layer(impl_->ws).socket();
+  sock.open(tcp::v4());
+  if (receive_buffer > 0) sock.set_option(asio::socket_base::receive_buffer_size(receive_buffer));
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  bool done = false;
+  beast::error_code ec;
+  sock.async_connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port),
+                     [&](beast::error_code e) { ec = e; done = true; });
+  if (!run_until(impl_->ioc, done, deadline) || ec)
+    throw std::runtime_error("ws connect failed: " + ec.message());
+  done = false;
+  impl_->ws.read_message_max(64u << 20);
+  impl_->ws.async_handshake("127.0.0.1", target, [&](beast::error_code e) { ec = e; done = true; });
+  if (!run_until(impl_->ioc, done, deadline) || ec)
+    throw std::runtime_error("ws handshake failed: " + (ec ? ec.message() : std::string("timeout")));
+}
+
+WsClient::~WsClient() {
+  beast::error_code ignored;
+  beast::get_lowest_layer(impl_->ws).socket().close(ignored);
+  impl_->ioc.restart();
+  impl_->ioc.poll();
+}
+
+bool WsClient::send_text(const std::string& text, std::chrono::milliseconds timeout) {
+  bool done = false;
+  beast::error_code ec;
+  impl_->ws.text(true);
+  impl_->ws.async_write(asio::buffer(text), [&](beast::error_code e, std::size_t) { ec = e; done = true; });
+  const bool ok = run_until(impl_->ioc, done, std::chrono::steady_clock::now() + timeout);
+  if (!ok) {  // the write must not outlive `text`
+    beast::error_code ignored;
+    beast::get_lowest_layer(impl_->ws).socket().close(ignored);
+    impl_->is_closed = true;
+    run_until(impl_->ioc, done, std::chrono::steady_clock::now() + 1s);
+  }
+  return ok && !ec;
+}
+
+bool WsClient::send_binary(const std::string& text, std::chrono::milliseconds timeout) {
+  bool done = false;
+  beast::error_code ec;
+  impl_->ws.binary(true);
+  impl_->ws.async_write(asio::buffer(text), [&](beast::error_code e, std::size_t) { ec = e; done = true; });
+  const bool ok = run_until(impl_->ioc, done, std::chrono::steady_clock::now() + timeout);
+  if (!ok) {  // the write must not outlive `text`
+    beast::error_code ignored;
+    beast::get_lowest_layer(impl_->ws).socket().close(ignored);
+    impl_->is_closed = true;
+    run_until(impl_->ioc, done, std::chrono::steady_clock::now() + 1s);
+  }
+  return ok && !ec;
+}
+
+std::optional<WsMessage> WsClient::read(std::chrono::milliseconds timeout) {
+  if (impl_->is_closed) return std::nullopt;
+  if (!impl_->read_pending) {
+    impl_->read_pending = true;
+    impl_->read_done = false;
+    impl_->ws.async_read(impl_->buffer, [this](beast::error_code e, std::size_t) {
+      impl_->read_ec = e;
+      impl_->read_done = true;
+    });
+  }
+  if (!run_until(impl_->ioc, impl_->read_done, std::chrono::steady_clock::now() + timeout))
+    return std::nullopt;
+  impl_->read_pending = false;
+  if (impl_->read_ec) {
+    impl_->is_closed = true;
+    return std::nullopt;
+  }
+  WsMessage m{impl_->ws.got_binary(), beast::buffers_to_string(impl_->buffer.data())};
+  impl_->buffer.consume(impl_->buffer.size());
+  return m;
+}
+
+std::optional<nlohmann::json> WsClient::read_type(const std::string& type, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (int i = 0; i < 100000 && std::chrono::steady_clock::now() < deadline; ++i) {
+    auto m = read(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()));
+    if (!m) return std::nullopt;
+    if (m->binary) continue;
+    auto j = nlohmann::json::parse(m->data);
+    if (j.value("type", "") == type) return j;
+  }
+  return std::nullopt;
+}
+
+std::optional<WsClient::Frame> WsClient::read_frame(std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  auto left = [&] {
+    return std::max(std::chrono::milliseconds(1), std::chrono::duration_cast<std::chrono::milliseconds>(
+                                                      deadline - std::chrono::steady_clock::now()));
+  };
+  for (int i = 0; i < 100000 && std::chrono::steady_clock::now() < deadline; ++i) {
+    auto meta = read_type("frame", left());
+    if (!meta) return std::nullopt;
+    auto m = read(left());
+    if (!m) return std::nullopt;
+    if (m->binary) return Frame{*meta, std::move(m->data), std::chrono::steady_clock::now()};
+  }
+  return std::nullopt;
+}
+
+bool WsClient::closed() const { return impl_->is_closed; }
+
+int WsClient::close_code() const { return static_cast<int>(impl_->ws.reason().code); }
+
+struct MjpegClient::Impl {
+  asio::io_context ioc;
+  tcp::socket socket{ioc};
+  std::array<char, 65536> buf{};
+};
+
+MjpegClient::MjpegClient(std::uint16_t port, const std::string& target) : impl_(std::make_unique<Impl>()) {
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  bool done = false;
+  beast::error_code ec;
+  impl_->socket.async_connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port),
+                              [&](beast::error_code e) { ec = e; done = true; });
+  if (!run_until(impl_->ioc, done, deadline) || ec) throw std::runtime_error("mjpeg connect failed");
+  const std::string req = "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
+  done = false;
+  asio::async_write(impl_->socket, asio::buffer(req), [&](beast::error_code e, std::size_t) { ec = e; done = true; });
+  if (!run_until(impl_->ioc, done, deadline) || ec) throw std::runtime_error("mjpeg write failed");
+  std::size_t end;
+  while ((end = data_.find("\r\n\r\n")) == std::string::npos)
+    if (!fill(deadline)) throw std::runtime_error("mjpeg: no response header");
+  const std::string head = data_.substr(0, end);
+  data_.erase(0, end + 4);
+  status_ = std::stoi(head.substr(9, 3));
+  std::istringstream lines(head);
+  std::string line;
+  while (std::getline(lines, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::string lower = line;
+    for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (lower.rfind("content-type:", 0) == 0) {
+      content_type_ = line.substr(line.find(':') + 2);
+      const auto b = content_type_.find("boundary=");
+      if (b != std::string::npos) boundary_ = content_type_.substr(b + 9);
+    }
+  }
+}
+
+MjpegClient::~MjpegClient() {
+  beast::error_code ignored;
+  impl_->socket.close(ignored);
+}
+
+bool MjpegClient::fill(std::chrono::steady_clock::time_point deadline) {
+  bool done = false;
+  beast::error_code ec;
+  std::size_t n = 0;
+  impl_->socket.async_read_some(asio::buffer(impl_->buf), [&](beast::error_code e, std::size_t k) {
+    ec = e;
+    n = k;
+    done = true;
+  });
+  if (!run_until(impl_->ioc, done, deadline)) {
+    beast::error_code ignored;
+    impl_->socket.cancel(ignored);
+    run_until(impl_->ioc, done, std::chrono::steady_clock::now() + 1s);
+    return false;
+  }
+  if (ec) return false;
+  data_.append(impl_->buf.data(), n);
+  return true;
+}
+
+std::optional<std::string> MjpegClient::next_part(std::chrono::milliseconds timeout) {
+  if (boundary_.empty()) return std::nullopt;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  const std::string delimiter = "--" + boundary_ + "\r\n";
+  std::size_t start, end;
+  while ((start = data_.find(delimiter)) == std::string::npos ||
+         (end = data_.find("\r\n\r\n", start)) == std::string::npos)
+    if (!fill(deadline)) return std::nullopt;
+  const std::string head = data_.substr(start, end - start);
+  std::string lower = head;
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const auto cl = lower.find("content-length:");
+  if (cl == std::string::npos) return std::nullopt;
+  const std::size_t length = std::stoul(head.substr(cl + 15));
+  const std::size_t body = end + 4;
+  while (data_.size() < body + length)
+    if (!fill(deadline)) return std::nullopt;
+  std::string part = data_.substr(body, length);
+  data_.erase(0, body + length);
+  return part;
+}
+
+std::optional<Jpeg> decode_jpeg(const std::string& bytes) {
+  tjhandle h = tjInitDecompress();
+  if (!h) return std::nullopt;
+  int w = 0, ht = 0, sub = 0, cs = 0;
+  const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
+  std::optional<Jpeg> out;
+  if (bytes.size() > 4 && tjDecompressHeader3(h, data, bytes.size(), &w, &ht, &sub, &cs) == 0) {
+    std::vector<unsigned char> rgb(static_cast<std::size_t>(w) * ht * 3);
+    if (tjDecompress2(h, data, bytes.size(), rgb.data(), w, 0, ht, TJPF_RGB, 0) == 0) {
+      double sum = 0;
+      for (unsigned char c : rgb) sum += c;
+      out = Jpeg{w, ht, rgb.empty() ? 0.0 : sum / static_cast<double>(rgb.size())};
+    }
+  }
+  tjDestroy(h);
+  return out;
+}
+
+double metric(const std::string& text, const std::string& name_and_labels) {
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind(name_and_labels + " ", 0) == 0) return std::stod(line.substr(name_and_labels.size() + 1));
+  }
+  return -1.0;
+}
+
+}  // namespace litstream::itest

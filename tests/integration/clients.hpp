@@ -1,0 +1,107 @@
+// Test support: HTTP and WebSocket clients written with Beast, every call bounded in time,
+// and JPEG checks with TurboJPEG. No Beast in this header.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace litstream::itest {
+
+using namespace std::chrono_literals;
+
+struct HttpResult {
+  int status = 0;  // 0: no response (connection failed or timed out)
+  std::map<std::string, std::string> headers;  // lower-case names
+  std::string body;
+  std::string header(const std::string& name) const {
+    const auto it = headers.find(name);
+    return it == headers.end() ? std::string() : it->second;
+  }
+  nlohmann::json json() const { return nlohmann::json::parse(body); }
+};
+
+HttpResult http(std::uint16_t port, const std::string& method, const std::string& target,
+                const std::string& body = "",
+                const std::vector<std::pair<std::string, std::string>>& headers = {},
+                std::chrono::milliseconds timeout = 10s);
+
+// A raw request (bytes as given) and the response read back.
+HttpResult http_raw(std::uint16_t port, const std::string& request,
+                    std::chrono::milliseconds timeout = 10s);
+
+struct WsMessage {
+  bool binary = false;
+  std::string data;
+};
+
+class WsClient {
+ public:
+  // Connects and completes the handshake (throws on failure). `receive_buffer`: SO_RCVBUF
+  // bytes for the socket (0: the system default), set before connecting.
+  WsClient(std::uint16_t port, const std::string& target, int receive_buffer = 0);
+  ~WsClient();
+  WsClient(const WsClient&) = delete;
+  WsClient& operator=(const WsClient&) = delete;
+
+  bool send_text(const std::string& text, std::chrono::milliseconds timeout = 5s);
+  bool send_binary(const std::string& data, std::chrono::milliseconds timeout = 5s);
+  // The next message, or nullopt on timeout or once the connection closed. A read that
+  // times out stays pending and delivers its message on the next call.
+  std::optional<WsMessage> read(std::chrono::milliseconds timeout);
+  // Skips messages until a text message with this "type".
+  std::optional<nlohmann::json> read_type(const std::string& type, std::chrono::milliseconds timeout);
+  struct Frame {
+    nlohmann::json meta;
+    std::string jpeg;
+    std::chrono::steady_clock::time_point arrived;
+  };
+  // Skips other messages until a frame (metadata, then its binary JPEG).
+  std::optional<Frame> read_frame(std::chrono::milliseconds timeout);
+
+  bool closed() const;
+  int close_code() const;  // from the peer's close frame, 0 if none
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// GET of a multipart/x-mixed-replace stream; parts are read one at a time.
+class MjpegClient {
+ public:
+  MjpegClient(std::uint16_t port, const std::string& target);
+  ~MjpegClient();
+  int status() const { return status_; }
+  const std::string& content_type() const { return content_type_; }
+  // The body of the next part (its Content-Length bytes), nullopt on timeout or close.
+  std::optional<std::string> next_part(std::chrono::milliseconds timeout);
+
+ private:
+  bool fill(std::chrono::steady_clock::time_point deadline);  // reads more bytes into data_
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  int status_ = 0;
+  std::string content_type_;
+  std::string boundary_;
+  std::string data_;
+};
+
+struct Jpeg {
+  int width = 0;
+  int height = 0;
+  double mean = 0.0;  // mean of all RGB samples, 0..255
+};
+// Decodes with TurboJPEG; nullopt when the bytes are not a valid JPEG.
+std::optional<Jpeg> decode_jpeg(const std::string& bytes);
+
+// The value of a metric line "name{labels} value" (labels as written, "" for none).
+double metric(const std::string& text, const std::string& name_and_labels);
+
+}  // namespace litstream::itest

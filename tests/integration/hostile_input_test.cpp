@@ -1,0 +1,220 @@
+// The hostile-input table: one row per input a client may send, each a test on a real server.
+// Every row asserts the status (HTTP) or the reply / close code (WebSocket), that the
+// parameters are unchanged (GET /api/params: same version) and that the server still serves
+// (GET /healthz is 200 afterwards). The README's reliability table is this table.
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "clients.hpp"
+#include "server_process.hpp"
+
+namespace litstream::itest {
+namespace {
+
+enum class Kind { Http, WsText, WsBinary };
+
+struct Row {
+  const char* name;
+  Kind kind;
+  std::string data;  // raw HTTP request bytes, or the WebSocket message
+  int expect;        // HTTP status; WebSocket: 0 = an "error" reply and the socket stays open,
+                     // otherwise the close code
+};
+
+std::string patch_request(const std::string& body, const std::string& type = "application/json") {
+  return "PATCH /api/params HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: " + type +
+         "\r\nContent-Length: " + std::to_string(body.size()) + "\r\nConnection: close\r\n\r\n" +
+         body;
+}
+
+std::string get_request(const std::string& target) {
+  return "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n";
+}
+
+std::string nested(int depth) {
+  return "{\"light\":" + std::string(static_cast<std::size_t>(depth), '[') + "1" +
+         std::string(static_cast<std::size_t>(depth), ']') + "}";
+}
+
+std::string ws_patch(const std::string& patch) { return R"({"type":"params","patch":)" + patch + "}"; }
+
+const std::vector<Row>& rows() {
+  static const std::vector<Row> table = {
+      // malformed HTTP
+      {"GarbageRequestLine", Kind::Http, "HELLO THERE\r\n\r\n", 400},
+      {"BinaryGarbage", Kind::Http, std::string("\x16\x03\x01\x02\x00\x01\x00\x01\xfc\x03\x03\r\n\r\n", 16), 400},
+      {"BadVersion", Kind::Http, "GET /healthz HTTP/1.x\r\nHost: a\r\n\r\n", 400},
+      {"NoVersion", Kind::Http, "GET /healthz\r\n\r\n", 400},
+      {"SpaceInTarget", Kind::Http, "GET /he lthz HTTP/1.1\r\nHost: a\r\n\r\n", 400},
+      {"BadHeaderLine", Kind::Http, "GET /healthz HTTP/1.1\r\nNo colon here\r\n\r\n", 400},
+      // sizes
+      {"OversizedHeaders", Kind::Http,
+       "GET /healthz HTTP/1.1\r\nHost: a\r\nX-Big: " + std::string(9000, 'a') + "\r\n\r\n", 431},
+      {"ManyHeaders", Kind::Http, [] {
+         std::string r = "GET /healthz HTTP/1.1\r\nHost: a\r\n";
+         for (int i = 0; i < 1000; ++i) r += "X-H" + std::to_string(i) + ": v\r\n";
+         return r + "\r\n";
+       }(), 431},
+      {"OversizedBodyDeclared", Kind::Http,
+       "PATCH /api/params HTTP/1.1\r\nHost: a\r\nContent-Type: application/json\r\n"
+       "Content-Length: 1000000\r\n\r\n{}", 413},
+      {"OversizedBodySent", Kind::Http, patch_request("{\"x\":\"" + std::string(70000, 'a') + "\"}"), 413},
+      {"OversizedChunkedBody", Kind::Http,
+       "PATCH /api/params HTTP/1.1\r\nHost: a\r\nContent-Type: application/json\r\n"
+       "Transfer-Encoding: chunked\r\n\r\n11170\r\n" + std::string(70000, ' ') + "\r\n0\r\n\r\n", 413},
+      // Content-Length
+      {"ContentLengthNotANumber", Kind::Http,
+       "PATCH /api/params HTTP/1.1\r\nHost: a\r\nContent-Type: application/json\r\nContent-Length: abc\r\n\r\n{}", 400},
+      {"ContentLengthNegative", Kind::Http,
+       "PATCH /api/params HTTP/1.1\r\nHost: a\r\nContent-Type: application/json\r\nContent-Length: -2\r\n\r\n{}", 400},
+      {"ContentLengthOverflow", Kind::Http,
+       "PATCH /api/params HTTP/1.1\r\nHost: a\r\nContent-Type: application/json\r\n"
+       "Content-Length: 99999999999999999999999\r\n\r\n{}", 400},
+      {"ContentLengthTwiceDifferent", Kind::Http,
+       "PATCH /api/params HTTP/1.1\r\nHost: a\r\nContent-Type: application/json\r\n"
+       "Content-Length: 2\r\nContent-Length: 3\r\n\r\n{} ", 400},
+      {"ContentLengthShorterThanBody", Kind::Http,
+       "PATCH /api/params HTTP/1.1\r\nHost: a\r\nContent-Type: application/json\r\nContent-Length: 5\r\n\r\n"
+       "{\"material\":{\"shininess\":64}}", 400},
+      // chunking
+      {"ChunkSizeNotHex", Kind::Http,
+       "PATCH /api/params HTTP/1.1\r\nHost: a\r\nContent-Type: application/json\r\n"
+       "Transfer-Encoding: chunked\r\n\r\nzz\r\n{}\r\n0\r\n\r\n", 400},
+      {"ChunkSizeOverflow", Kind::Http,
+       "PATCH /api/params HTTP/1.1\r\nHost: a\r\nContent-Type: application/json\r\n"
+       "Transfer-Encoding: chunked\r\n\r\nfffffffffffffffffffff\r\n{}\r\n0\r\n\r\n", 400},
+      {"ChunkMissingCrlf", Kind::Http,
+       "PATCH /api/params HTTP/1.1\r\nHost: a\r\nContent-Type: application/json\r\n"
+       "Transfer-Encoding: chunked\r\n\r\n2\r\n{}XX0\r\n\r\n", 400},
+      {"ChunkedAndContentLength", Kind::Http,
+       "PATCH /api/params HTTP/1.1\r\nHost: a\r\nContent-Type: application/json\r\nContent-Length: 7\r\n"
+       "Transfer-Encoding: chunked\r\n\r\n2\r\n{}\r\n0\r\n\r\n", 400},
+      // path traversal, every encoding
+      {"TraversalPlain", Kind::Http, get_request("/../README.md"), 400},
+      {"TraversalDeep", Kind::Http, get_request("/js/../../../../etc/passwd"), 400},
+      {"TraversalPercent", Kind::Http, get_request("/%2e%2e/README.md"), 400},
+      {"TraversalPercentUpper", Kind::Http, get_request("/%2E%2E/%2E%2E/etc/passwd"), 400},
+      {"TraversalEncodedSlash", Kind::Http, get_request("/..%2f..%2fetc%2fpasswd"), 400},
+      {"TraversalDoubleEncoded", Kind::Http, get_request("/%252e%252e/README.md"), 404},
+      {"TraversalNulByte", Kind::Http, get_request("/index.html%00.png"), 400},
+      {"TraversalBadEscape", Kind::Http, get_request("/%zz"), 400},
+      {"TraversalBackslash", Kind::Http, get_request("/..\\README.md"), 400},
+      {"TraversalEncodedBackslash", Kind::Http, get_request("/..%5c..%5cREADME.md"), 400},
+      {"TraversalAbsolutePath", Kind::Http, get_request("//etc/passwd"), 404},
+      {"TraversalAbsoluteUrl", Kind::Http, get_request("http://127.0.0.1/../../etc/passwd"), 400},
+      {"TraversalOverlongUtf8", Kind::Http, get_request("/%c0%ae%c0%ae/README.md"), 404},
+      // JSON bodies
+      {"JsonNotJson", Kind::Http, patch_request("this is not json"), 400},
+      {"JsonDeepNesting", Kind::Http, patch_request(nested(1000)), 400},
+      {"JsonNaN", Kind::Http, patch_request(R"({"material":{"shininess":NaN}})"), 400},
+      {"JsonInfinity", Kind::Http, patch_request(R"({"material":{"shininess":Infinity}})"), 400},
+      {"JsonHugeExponent", Kind::Http, patch_request(R"({"material":{"shininess":1e400}})"), 400},
+      {"JsonHugeInteger", Kind::Http, patch_request(R"({"stream":{"width":99999999999999999999999999}})"), 400},
+      {"JsonNegativeZeroFps", Kind::Http, patch_request(R"({"stream":{"fps":-0}})"), 400},
+      {"JsonWrongTypeString", Kind::Http, patch_request(R"({"material":{"shininess":"high"}})"), 400},
+      {"JsonWrongTypeVector", Kind::Http, patch_request(R"({"light":{"ambient":[0.1,0.2]}})"), 400},
+      {"JsonWrongTypeBool", Kind::Http, patch_request(R"({"animation":{"playing":"yes"}})"), 400},
+      {"JsonUnknownField", Kind::Http, patch_request(R"({"colour":[1,0,0]})"), 400},
+      {"JsonUnknownNestedField", Kind::Http, patch_request(R"({"light":{"ambient":[0,0,0],"laser":1}})"), 400},
+      {"JsonHalfValid", Kind::Http, patch_request(R"({"material":{"shininess":64},"stream":{"fps":0}})"), 400},
+      {"JsonWidthTooLarge", Kind::Http, patch_request(R"({"stream":{"width":100000}})"), 400},
+      {"JsonHeightZero", Kind::Http, patch_request(R"({"stream":{"height":0}})"), 400},
+      {"JsonFpsTooHigh", Kind::Http, patch_request(R"({"stream":{"fps":100000}})"), 400},
+      {"JsonFractionalWidth", Kind::Http, patch_request(R"({"stream":{"width":640.5}})"), 400},
+      {"JsonBadChoice", Kind::Http, patch_request(R"({"shading":"raytraced"})"), 400},
+      {"JsonInvalidUtf8", Kind::Http, patch_request("{\"shading\":\"\xff\xfe\"}"), 400},
+      {"JsonLoneSurrogate", Kind::Http, patch_request(R"({"shading":"\ud800"})"), 400},
+      {"JsonTopLevelArray", Kind::Http, patch_request("[1,2,3]"), 400},
+      {"JsonTrailingGarbage", Kind::Http, patch_request(R"({"shading":"fragment"} x)"), 400},
+      {"JsonWrongContentType", Kind::Http, patch_request(R"({"shading":"fragment"})", "text/plain"), 415},
+      {"PutPartialOutOfRange", Kind::Http,
+       "PUT /api/params HTTP/1.1\r\nHost: a\r\nContent-Type: application/json\r\nContent-Length: 23\r\n"
+       "Connection: close\r\n\r\n{\"stream\":{\"fps\":-1} }", 400},
+      {"MethodNotAllowed", Kind::Http,
+       "DELETE /api/params HTTP/1.1\r\nHost: a\r\nConnection: close\r\n\r\n", 405},
+      {"BadRoomName", Kind::Http, get_request("/api/rooms/..%2f/params"), 400},
+      {"FrameTimeNaN", Kind::Http, get_request("/api/frame.jpg?t=nan"), 400},
+      {"FrameTimeHuge", Kind::Http, get_request("/api/frame.jpg?t=1e400"), 400},
+      // WebSocket
+      {"WsJunkText", Kind::WsText, "this is not json", 0},
+      {"WsEmptyText", Kind::WsText, "", 0},
+      {"WsInvalidUtf8", Kind::WsText, ws_patch("{\"shading\":\"\xff\"}"), 1007},
+      {"WsNotAnObject", Kind::WsText, "[1,2,3]", 0},
+      {"WsUnknownType", Kind::WsText, R"({"type":"shutdown"})", 0},
+      {"WsTypeNotString", Kind::WsText, R"({"type":7})", 0},
+      {"WsMissingPatch", Kind::WsText, R"({"type":"params"})", 0},
+      {"WsDeepNesting", Kind::WsText, ws_patch(nested(500)), 0},
+      {"WsNaN", Kind::WsText, ws_patch(R"({"material":{"shininess":NaN}})"), 0},
+      {"WsHugeNumber", Kind::WsText, ws_patch(R"({"material":{"shininess":1e400}})"), 0},
+      {"WsWrongType", Kind::WsText, ws_patch(R"({"light":{"position":"up"}})"), 0},
+      {"WsUnknownField", Kind::WsText, ws_patch(R"({"gravity":9.81})"), 0},
+      {"WsFpsOutOfRange", Kind::WsText, ws_patch(R"({"stream":{"fps":0}})"), 0},
+      {"WsResolutionOutOfRange", Kind::WsText, ws_patch(R"({"stream":{"width":1,"height":1}})"), 0},
+      {"WsBinaryMessage", Kind::WsBinary, std::string("\xff\xd8\xff\xe0 binary junk", 16), 0},
+      {"WsOversizedText", Kind::WsText, ws_patch("\"" + std::string(70000, 'a') + "\""), 1009},
+      {"WsOversizedBinary", Kind::WsBinary, std::string(70000, '\x01'), 1009},
+  };
+  return table;
+}
+
+class HostileInput : public ::testing::TestWithParam<Row> {
+ protected:
+  static void SetUpTestSuite() { server_ = std::make_unique<ServerProcess>(); }
+  static void TearDownTestSuite() { server_.reset(); }
+  static std::unique_ptr<ServerProcess> server_;
+};
+std::unique_ptr<ServerProcess> HostileInput::server_;
+
+TEST_P(HostileInput, IsRefusedAndChangesNothing) {
+  const Row& row = GetParam();
+  const std::uint16_t port = server_->port();
+  const HttpResult before = http(port, "GET", "/api/params");
+  ASSERT_EQ(before.status, 200);
+  const std::string version = before.header("x-litstream-version");
+  ASSERT_FALSE(version.empty());
+
+  if (row.kind == Kind::Http) {
+    const HttpResult r = http_raw(port, row.data, 10s);
+    EXPECT_EQ(r.status, row.expect) << row.name << ": " << r.body;
+    if (r.status >= 400 && r.header("content-type") == "application/json") {
+      // a JSON error says what is wrong
+      EXPECT_FALSE(r.json().value("error", std::string()).empty()) << r.body;
+    }
+    EXPECT_EQ(r.body.find("\"name\":\"litstream\""), std::string::npos);  // no file outside the root
+    EXPECT_EQ(r.body.find("root:"), std::string::npos);
+  } else {
+    WsClient ws(port, "/ws");
+    ASSERT_TRUE(ws.read_type("params", 5s));
+    const bool sent = row.kind == Kind::WsText ? ws.send_text(row.data) : ws.send_binary(row.data);
+    ASSERT_TRUE(sent);
+    if (row.expect == 0) {
+      const auto e = ws.read_type("error", 5s);
+      ASSERT_TRUE(e) << row.name << ": no error reply";
+      EXPECT_FALSE((*e)["error"].get<std::string>().empty());
+      // the connection stays open and usable
+      ASSERT_TRUE(ws.send_text(R"({"type":"nonsense"})"));
+      EXPECT_TRUE(ws.read_type("error", 5s)) << "the connection did not stay open";
+      EXPECT_FALSE(ws.closed());
+    } else {
+      for (int i = 0; i < 200 && !ws.closed(); ++i) ws.read(100ms);
+      EXPECT_TRUE(ws.closed()) << row.name << ": still open";
+      EXPECT_EQ(ws.close_code(), row.expect);
+    }
+  }
+
+  const HttpResult after = http(port, "GET", "/api/params");
+  ASSERT_EQ(after.status, 200);
+  EXPECT_EQ(after.header("x-litstream-version"), version) << row.name << " changed the parameters";
+  EXPECT_EQ(after.body, before.body);
+  const HttpResult health = http(port, "GET", "/healthz");
+  EXPECT_EQ(health.status, 200) << "the server stopped serving after " << row.name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Table, HostileInput, ::testing::ValuesIn(rows()),
+                         [](const ::testing::TestParamInfo<Row>& info) { return info.param.name; });
+
+}  // namespace
+}  // namespace litstream::itest

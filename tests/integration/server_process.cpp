@@ -1,0 +1,137 @@
+#include "server_process.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <stdexcept>
+#include <thread>
+
+namespace litstream::itest {
+
+namespace {
+
+std::vector<char*> c_args(std::vector<std::string>& args) {
+  std::vector<char*> out;
+  for (auto& a : args) out.push_back(a.data());
+  out.push_back(nullptr);
+  return out;
+}
+
+}  // namespace
+
+ServerProcess::ServerProcess(std::vector<std::string> args,
+                             std::vector<std::pair<std::string, std::string>> env,
+                             std::string stderr_file) {
+  std::vector<std::string> argv{LITSTREAM_BINARY, "serve", "--host", "127.0.0.1", "--port", "0",
+                                "--shaders", std::string(LITSTREAM_SOURCE_DIR) + "/shaders",
+                                "--textures", std::string(LITSTREAM_SOURCE_DIR) + "/textures",
+                                "--threads", "2", "--encoders", "2"};
+  for (auto& a : args) argv.push_back(std::move(a));
+  int fds[2];
+  if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
+  pid_ = fork();
+  if (pid_ < 0) throw std::runtime_error("fork failed");
+  if (pid_ == 0) {
+    dup2(fds[1], STDOUT_FILENO);
+    close(fds[0]);
+    close(fds[1]);
+    if (!stderr_file.empty()) {
+      const int err = open(stderr_file.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0600);
+      if (err >= 0) {
+        dup2(err, STDERR_FILENO);
+        close(err);
+      }
+    }
+    for (const auto& [k, v] : env) setenv(k.c_str(), v.c_str(), 1);
+    auto cargs = c_args(argv);
+    execv(cargs[0], cargs.data());
+    _exit(127);
+  }
+  close(fds[1]);
+  stdout_fd_ = fds[0];
+  // Read stdout until the listening line, for at most 30 s.
+  std::string out;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (std::chrono::steady_clock::now() < deadline) {
+    pollfd p{stdout_fd_, POLLIN, 0};
+    if (poll(&p, 1, 100) > 0) {
+      char buf[256];
+      const ssize_t n = read(stdout_fd_, buf, sizeof buf);
+      if (n <= 0) break;
+      out.append(buf, static_cast<std::size_t>(n));
+      const auto at = out.find("listening on http://127.0.0.1:");
+      if (at != std::string::npos && out.find('\n', at) != std::string::npos) {
+        port_ = static_cast<std::uint16_t>(std::stoi(out.substr(at + 30)));
+        return;
+      }
+    }
+  }
+  terminate(std::chrono::milliseconds(2000));
+  throw std::runtime_error("the server did not print its listening line; stdout: " + out);
+}
+
+ServerProcess::~ServerProcess() {
+  if (pid_ > 0) terminate(std::chrono::milliseconds(5000));
+  if (stdout_fd_ >= 0) close(stdout_fd_);
+}
+
+int ServerProcess::terminate(std::chrono::milliseconds limit, std::chrono::milliseconds* took) {
+  if (pid_ <= 0) return -1;
+  const auto start = std::chrono::steady_clock::now();
+  kill(pid_, SIGTERM);
+  int status = 0;
+  while (std::chrono::steady_clock::now() - start < limit) {
+    const pid_t r = waitpid(pid_, &status, WNOHANG);
+    if (r == pid_) {
+      if (took)
+        *took = std::chrono::duration_cast<std::chrono::milliseconds>(
+            std::chrono::steady_clock::now() - start);
+      pid_ = -1;
+      return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(pid_, SIGKILL);
+  waitpid(pid_, &status, 0);
+  pid_ = -1;
+  if (took) *took = limit;
+  return -1;
+}
+
+std::size_t ServerProcess::rss_kib() const {
+  std::ifstream in("/proc/" + std::to_string(pid_) + "/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("VmRSS:", 0) == 0) return std::stoul(line.substr(6));
+  return 0;
+}
+
+std::pair<int, std::string> run_command(const std::vector<std::string>& argv_in) {
+  std::vector<std::string> argv = argv_in;
+  int fds[2];
+  if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    dup2(fds[1], STDOUT_FILENO);
+    close(fds[0]);
+    close(fds[1]);
+    auto cargs = c_args(argv);
+    execv(cargs[0], cargs.data());
+    _exit(127);
+  }
+  close(fds[1]);
+  std::string out;
+  char buf[4096];
+  ssize_t n;
+  while ((n = read(fds[0], buf, sizeof buf)) > 0) out.append(buf, static_cast<std::size_t>(n));
+  close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+}  // namespace litstream::itest

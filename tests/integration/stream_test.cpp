@@ -1,0 +1,207 @@
+// Frames through a real server: WebSocket and MJPEG viewers get valid JPEGs of the requested
+// size, changes show in the picture and reach every viewer, snapshots are deterministic, a
+// paused scene is not re-rendered, a stalled viewer does not slow a healthy one.
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "clients.hpp"
+#include "server_process.hpp"
+
+namespace litstream::itest {
+namespace {
+
+const std::vector<std::pair<std::string, std::string>> kMergePatch{
+    {"Content-Type", "application/merge-patch+json"}};
+
+int patch(std::uint16_t port, const std::string& room, const std::string& body) {
+  const auto r = http(port, "PATCH", "/api/rooms/" + room + "/params", body, kMergePatch);
+  EXPECT_EQ(r.status, 200) << r.body;
+  return r.status == 200 ? std::stoi(r.header("x-litstream-version")) : -1;
+}
+
+double rendered(std::uint16_t port) {
+  return metric(http(port, "GET", "/metrics").body, "litstream_frames_rendered_total");
+}
+
+TEST(ServerStream, WebSocketFramesAreJpegsOfTheRequestedSize) {
+  ServerProcess server;
+  const int version = patch(server.port(), "size", R"({"stream":{"width":320,"height":200}})");
+  WsClient ws(server.port(), "/api/rooms/size/ws");
+  const auto params = ws.read_type("params", 5s);
+  ASSERT_TRUE(params);
+  EXPECT_EQ((*params)["version"], version);
+  EXPECT_EQ((*params)["params"]["stream"]["width"], 320);
+  for (int i = 0; i < 5; ++i) {
+    const auto f = ws.read_frame(5s);
+    ASSERT_TRUE(f) << "frame " << i;
+    EXPECT_EQ(f->meta["width"], 320);
+    EXPECT_EQ(f->meta["height"], 200);
+    EXPECT_EQ(f->meta["version"], version);
+    EXPECT_TRUE(f->meta.contains("seq"));
+    EXPECT_TRUE(f->meta.contains("time"));
+    const auto jpeg = decode_jpeg(f->jpeg);
+    ASSERT_TRUE(jpeg) << "not a JPEG";
+    EXPECT_EQ(jpeg->width, 320);
+    EXPECT_EQ(jpeg->height, 200);
+  }
+  // the bare path is the room "default", 640x480 by default
+  WsClient bare(server.port(), "/ws");
+  const auto f = bare.read_frame(5s);
+  ASSERT_TRUE(f);
+  const auto jpeg = decode_jpeg(f->jpeg);
+  ASSERT_TRUE(jpeg);
+  EXPECT_EQ(jpeg->width, 640);
+  EXPECT_EQ(jpeg->height, 480);
+}
+
+TEST(ServerStream, PatchMakesThePictureBrighter) {
+  ServerProcess server;
+  patch(server.port(), "light", R"({"light":{"ambient":[0,0,0],"diffuse":[0.1,0.1,0.1]},"stream":{"width":320,"height":240}})");
+  WsClient ws(server.port(), "/api/rooms/light/ws");
+  const auto dark = ws.read_frame(5s);
+  ASSERT_TRUE(dark);
+  const double before = decode_jpeg(dark->jpeg).value().mean;
+  const int version = patch(server.port(), "light", R"({"light":{"ambient":[1,1,1]}})");
+  std::optional<WsClient::Frame> lit;
+  for (int i = 0; i < 200; ++i) {
+    lit = ws.read_frame(5s);
+    ASSERT_TRUE(lit);
+    if (lit->meta["version"].get<int>() >= version) break;
+  }
+  ASSERT_GE(lit->meta["version"].get<int>(), version);
+  const double after = decode_jpeg(lit->jpeg).value().mean;
+  EXPECT_GT(after, before + 10.0) << "mean brightness " << before << " -> " << after;
+}
+
+TEST(ServerStream, WebSocketPatchReachesEveryViewer) {
+  ServerProcess server;
+  patch(server.port(), "class", R"({"stream":{"width":320,"height":240}})");
+  WsClient a(server.port(), "/api/rooms/class/ws");
+  WsClient b(server.port(), "/api/rooms/class/ws");
+  const auto pa = a.read_type("params", 5s);
+  const auto pb = b.read_type("params", 5s);
+  ASSERT_TRUE(pa && pb);
+  ASSERT_TRUE(a.send_text(R"({"type":"params","patch":{"light":{"specular":[0.25,0.5,0.75]}}})"));
+  const int expected = (*pa)["version"].get<int>() + 1;
+  for (WsClient* viewer : {&b, &a}) {  // the sender gets the broadcast too
+    const auto p = viewer->read_type("params", 5s);
+    ASSERT_TRUE(p);
+    EXPECT_EQ((*p)["version"], expected);
+    EXPECT_DOUBLE_EQ((*p)["params"]["light"]["specular"][1].get<double>(), 0.5);
+  }
+  // and b sees frames rendered with that version
+  bool seen = false;
+  for (int i = 0; i < 100 && !seen; ++i) {
+    const auto f = b.read_frame(5s);
+    ASSERT_TRUE(f);
+    seen = f->meta["version"].get<int>() >= expected;
+  }
+  EXPECT_TRUE(seen);
+  EXPECT_DOUBLE_EQ(http(server.port(), "GET", "/api/rooms/class/params").json()["light"]["specular"][2].get<double>(), 0.75);
+}
+
+TEST(ServerStream, MjpegStreamHasJpegParts) {
+  ServerProcess server;
+  patch(server.port(), "mj", R"({"stream":{"width":256,"height":128}})");
+  MjpegClient mj(server.port(), "/api/rooms/mj/stream.mjpg");
+  ASSERT_EQ(mj.status(), 200);
+  EXPECT_EQ(mj.content_type().rfind("multipart/x-mixed-replace", 0), 0u);
+  for (int i = 0; i < 4; ++i) {
+    const auto part = mj.next_part(5s);
+    ASSERT_TRUE(part) << "part " << i;
+    const auto jpeg = decode_jpeg(*part);
+    ASSERT_TRUE(jpeg);
+    EXPECT_EQ(jpeg->width, 256);
+    EXPECT_EQ(jpeg->height, 128);
+  }
+  MjpegClient bare(server.port(), "/stream.mjpg");
+  const auto part = bare.next_part(5s);
+  ASSERT_TRUE(part);
+  EXPECT_TRUE(decode_jpeg(*part));
+}
+
+TEST(ServerStream, SnapshotsAreDeterministicAtAGivenTime) {
+  ServerProcess server;
+  const auto a = http(server.port(), "GET", "/api/frame.jpg?t=1.5");
+  const auto b = http(server.port(), "GET", "/api/frame.jpg?t=1.5");
+  const auto c = http(server.port(), "GET", "/api/frame.jpg?t=4");
+  ASSERT_EQ(a.status, 200);
+  ASSERT_EQ(b.status, 200);
+  ASSERT_EQ(c.status, 200);
+  EXPECT_EQ(a.header("content-type"), "image/jpeg");
+  const auto jpeg = decode_jpeg(a.body);
+  ASSERT_TRUE(jpeg);
+  EXPECT_EQ(jpeg->width, 640);
+  EXPECT_EQ(jpeg->height, 480);
+  EXPECT_EQ(a.body, b.body);
+  EXPECT_NE(a.body, c.body);
+  const auto now = http(server.port(), "GET", "/api/rooms/snap/frame.jpg");
+  ASSERT_EQ(now.status, 200);
+  EXPECT_TRUE(decode_jpeg(now.body));
+  const auto bad = http(server.port(), "GET", "/api/frame.jpg?t=soon");
+  ASSERT_EQ(bad.status, 400);
+  EXPECT_TRUE(bad.json().contains("error"));
+  EXPECT_EQ(http(server.port(), "GET", "/api/frame.jpg?t=nan").status, 400);
+}
+
+TEST(ServerStream, PausedAndUnchangedIsNotRerendered) {
+  ServerProcess server;
+  const int version = patch(server.port(), "still",
+                            R"({"animation":{"playing":false},"stream":{"width":320,"height":240}})");
+  WsClient ws(server.port(), "/api/rooms/still/ws");
+  const auto first = ws.read_frame(5s);
+  ASSERT_TRUE(first);
+  EXPECT_EQ(first->meta["version"], version);
+  std::this_thread::sleep_for(300ms);
+  const double r0 = rendered(server.port());
+  std::this_thread::sleep_for(1000ms);
+  const double r1 = rendered(server.port());
+  EXPECT_EQ(r0, r1) << "a paused, unchanged room was re-rendered";
+  EXPECT_FALSE(ws.read_frame(200ms)) << "a paused room kept sending frames";
+  // a new viewer still gets the current frame at once, without a render
+  WsClient late(server.port(), "/api/rooms/still/ws");
+  const auto current = late.read_frame(2s);
+  ASSERT_TRUE(current);
+  EXPECT_EQ(current->meta["seq"], first->meta["seq"]);
+  EXPECT_EQ(rendered(server.port()), r1);
+  // a change renders once, at once
+  const int v2 = patch(server.port(), "still", R"({"light":{"ambient":[0.5,0.5,0.5]}})");
+  const auto changed = ws.read_frame(2s);
+  ASSERT_TRUE(changed);
+  EXPECT_EQ(changed->meta["version"], v2);
+  std::this_thread::sleep_for(500ms);
+  EXPECT_EQ(rendered(server.port()), r1 + 1);
+  // the animation time did not move while paused
+  EXPECT_DOUBLE_EQ(changed->meta["time"].get<double>(), first->meta["time"].get<double>());
+}
+
+TEST(ServerStream, StalledViewerDoesNotSlowAHealthyOne) {
+  ServerProcess server;
+  const int fps = 20;
+  patch(server.port(), "mixed", R"({"stream":{"width":640,"height":480,"fps":20,"quality":95}})");
+  // The stalled viewer never reads, with a small receive buffer: its socket fills at once.
+  WsClient stalled(server.port(), "/api/rooms/mixed/ws", 4096);
+  WsClient healthy(server.port(), "/api/rooms/mixed/ws");
+  ASSERT_TRUE(healthy.read_frame(5s));
+  // Let the stalled socket fill up (the kernel buffers some MiB) while the healthy one reads.
+  const auto warm = std::chrono::steady_clock::now();
+  for (int i = 0; i < 1000 && std::chrono::steady_clock::now() - warm < 2500ms; ++i) healthy.read_frame(1s);
+  const std::size_t rss0 = server.rss_kib();
+  const auto start = std::chrono::steady_clock::now();
+  int frames = 0;
+  while (std::chrono::steady_clock::now() - start < 3s && frames < 10000)
+    if (healthy.read_frame(1s)) ++frames;
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double healthy_fps = frames / seconds;
+  EXPECT_GE(healthy_fps, 0.8 * fps) << "healthy viewer got " << healthy_fps << " fps";
+  EXPECT_LE(healthy_fps, 1.25 * fps);
+  const std::size_t rss1 = server.rss_kib();
+  EXPECT_LT(rss1, rss0 + 20 * 1024) << "server memory grew from " << rss0 << " to " << rss1 << " KiB";
+  const auto metrics = http(server.port(), "GET", "/metrics").body;
+  EXPECT_GT(metric(metrics, "litstream_frames_dropped_total{reason=\"superseded\"}"), 10.0)
+      << "the stalled viewer's frames were not replaced";
+}
+
+}  // namespace
+}  // namespace litstream::itest

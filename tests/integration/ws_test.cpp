@@ -1,0 +1,103 @@
+// WebSocket errors and shutdown on a real server: a bad message gets an error message and the
+// connection stays usable; an oversized one is closed with 1009; SIGTERM closes every viewer
+// with a close frame and exits 0 within 2 s.
+#include <gtest/gtest.h>
+
+#include "clients.hpp"
+#include "server_process.hpp"
+
+namespace litstream::itest {
+namespace {
+
+TEST(ServerWebSocket, BadMessagesGetAnErrorAndTheConnectionStaysOpen) {
+  ServerProcess server;
+  WsClient ws(server.port(), "/api/rooms/errs/ws");
+  const auto params = ws.read_type("params", 5s);
+  ASSERT_TRUE(params);
+  const int version = (*params)["version"];
+
+  ASSERT_TRUE(ws.send_text("this is not json"));
+  auto e = ws.read_type("error", 5s);
+  ASSERT_TRUE(e);
+  EXPECT_FALSE((*e)["error"].get<std::string>().empty());
+  EXPECT_TRUE(e->contains("path"));
+
+  ASSERT_TRUE(ws.send_text(R"({"type":"params","patch":{"light":{"ambient":[0.5,7,0.5]}}})"));
+  e = ws.read_type("error", 5s);
+  ASSERT_TRUE(e);
+  EXPECT_EQ((*e)["path"].get<std::string>().rfind("/light/ambient", 0), 0u) << e->dump();
+
+  ASSERT_TRUE(ws.send_text(R"({"type":"dance"})"));
+  e = ws.read_type("error", 5s);
+  ASSERT_TRUE(e);
+  EXPECT_EQ((*e)["path"], "/type");
+
+  ASSERT_TRUE(ws.send_text(R"({"type":"params"})"));
+  e = ws.read_type("error", 5s);
+  ASSERT_TRUE(e);
+  EXPECT_EQ((*e)["path"], "/patch");
+
+  // nothing was applied, and the connection still works
+  EXPECT_DOUBLE_EQ(http(server.port(), "GET", "/api/rooms/errs/params").json()["light"]["ambient"][0].get<double>(), 0.2);
+  ASSERT_TRUE(ws.send_text(R"({"type":"params","patch":{"light":{"ambient":[0.5,0.5,0.5]}}})"));
+  const auto p = ws.read_type("params", 5s);
+  ASSERT_TRUE(p);
+  EXPECT_EQ((*p)["version"], version + 1);
+  EXPECT_FALSE(ws.closed());
+}
+
+TEST(ServerWebSocket, StatsArriveOnceASecond) {
+  ServerProcess server;
+  WsClient ws(server.port(), "/api/rooms/stats/ws");
+  const auto s = ws.read_type("stats", 3s);
+  ASSERT_TRUE(s);
+  EXPECT_TRUE(s->contains("fps"));
+  EXPECT_TRUE(s->contains("bytes_per_second"));
+  EXPECT_EQ((*s)["viewers"], 1);
+}
+
+TEST(ServerWebSocket, OversizedMessageIsClosedWith1009) {
+  ServerProcess server;
+  WsClient ws(server.port(), "/ws");
+  ASSERT_TRUE(ws.read_type("params", 5s));
+  const std::string big = R"({"type":"params","patch":{"shading":")" + std::string(80 * 1024, 'x') + "\"}}";
+  ws.send_text(big);
+  for (int i = 0; i < 1000 && !ws.closed(); ++i) ws.read(5s);
+  ASSERT_TRUE(ws.closed());
+  EXPECT_EQ(ws.close_code(), 1009);
+  EXPECT_EQ(http(server.port(), "GET", "/healthz").status, 200);
+}
+
+TEST(ServerWebSocket, ViewersOverTheLimitAreRefusedWith503) {
+  ServerProcess server({"--max-viewers", "1"});
+  WsClient first(server.port(), "/ws");
+  ASSERT_TRUE(first.read_type("params", 5s));
+  EXPECT_THROW(WsClient(server.port(), "/ws"), std::runtime_error);
+  const auto mjpeg = http(server.port(), "GET", "/stream.mjpg", "", {}, 3s);
+  EXPECT_EQ(mjpeg.status, 503);
+  EXPECT_TRUE(mjpeg.json().contains("error"));
+  EXPECT_GE(metric(http(server.port(), "GET", "/metrics").body, "litstream_refused_total{limit=\"max_viewers\"}"), 2.0);
+  EXPECT_TRUE(first.read_frame(5s));  // the admitted viewer is unaffected
+}
+
+TEST(ServerWebSocket, SigtermClosesViewersAndExitsZeroWithin2s) {
+  ServerProcess server;
+  WsClient a(server.port(), "/ws");
+  WsClient b(server.port(), "/api/rooms/other/ws");
+  MjpegClient mj(server.port(), "/stream.mjpg");
+  ASSERT_TRUE(a.read_frame(5s));
+  ASSERT_TRUE(b.read_frame(5s));
+  ASSERT_TRUE(mj.next_part(5s));
+  std::chrono::milliseconds took{0};
+  const int status = server.terminate(3000ms, &took);
+  EXPECT_EQ(status, 0);
+  EXPECT_LT(took.count(), 2000);
+  for (WsClient* ws : {&a, &b}) {
+    for (int i = 0; i < 10000 && !ws->closed(); ++i) ws->read(2s);
+    EXPECT_TRUE(ws->closed());
+    EXPECT_EQ(ws->close_code(), 1001);  // going away, from the server's close frame
+  }
+}
+
+}  // namespace
+}  // namespace litstream::itest

@@ -1,0 +1,171 @@
+// Rooms without a renderer: animation clock, versioned atomic updates, the render schedule
+// (fps cap, render at once on change, nothing while paused or unwatched), fan-out, names.
+#include <gtest/gtest.h>
+
+#include "params/param_json.hpp"
+#include "stream/metrics.hpp"
+#include "stream/room.hpp"
+#include "stream/room_registry.hpp"
+
+namespace litstream::stream {
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+TEST(AnimationClock, AdvancesOnlyWhilePlayingScaledBySpeed) {
+  const auto t0 = Clock::now();
+  AnimationClock c(t0);
+  EXPECT_NEAR(c.time(t0 + 2s), 2.0, 1e-9);
+  c.set(false, 1.0, t0 + 2s);  // pause at 2 s
+  EXPECT_NEAR(c.time(t0 + 10s), 2.0, 1e-9);
+  c.set(true, 0.5, t0 + 10s);  // resume at half speed: continuous
+  EXPECT_NEAR(c.time(t0 + 10s), 2.0, 1e-9);
+  EXPECT_NEAR(c.time(t0 + 14s), 4.0, 1e-9);
+}
+
+struct Recorder : Subscriber {
+  std::vector<FramePtr> frames;
+  std::vector<ParamsStatePtr> params;
+  void on_frame(FramePtr f) override { frames.push_back(std::move(f)); }
+  void on_params(ParamsStatePtr s) override { params.push_back(std::move(s)); }
+};
+
+FramePtr frame(std::uint64_t seq, std::uint64_t version) {
+  auto f = std::make_shared<Frame>();
+  f->seq = seq;
+  f->version = version;
+  return f;
+}
+
+class RoomTest : public ::testing::Test {
+ protected:
+  params::ParamTable table;
+  Metrics metrics;
+  int wakes = 0;
+  Room room{"r", table, metrics, [this] { ++wakes; }};
+};
+
+TEST_F(RoomTest, UpdatesAreVersionedAtomicAndBroadcast) {
+  auto viewer = std::make_shared<Recorder>();
+  room.subscribe(viewer);
+  ASSERT_EQ(viewer->params.size(), 1u);
+  EXPECT_EQ(viewer->params[0]->version, 1u);
+  const auto next = room.update([&](const params::Params& p) {
+    return params::apply_merge_patch(table, p, nlohmann::json::parse(R"({"material":{"shininess":8}})"));
+  });
+  EXPECT_EQ(next->version, 2u);
+  ASSERT_EQ(viewer->params.size(), 2u);
+  EXPECT_EQ(viewer->params[1]->params.material.shininess, 8.0);
+  EXPECT_THROW(room.update([&](const params::Params& p) {
+    return params::apply_merge_patch(table, p, nlohmann::json::parse(R"({"material":{"shininess":8},"light":{"ambient":3}})"));
+  }), params::ParamError);
+  EXPECT_EQ(room.state()->version, 2u);
+  EXPECT_EQ(viewer->params.size(), 2u);
+  EXPECT_GE(wakes, 2);
+}
+
+TEST_F(RoomTest, NothingIsDueWithoutViewers) {
+  EXPECT_FALSE(room.next_due(Clock::now()));
+  EXPECT_FALSE(room.begin_render(Clock::now()));
+}
+
+TEST_F(RoomTest, ScheduleRespectsFpsAndRendersAtOnceOnChange) {
+  auto viewer = std::make_shared<Recorder>();
+  room.subscribe(viewer);
+  const auto t0 = Clock::now();
+  ASSERT_TRUE(room.begin_render(t0));  // a new viewer: due now
+  // playing at 30 fps: the next frame is due one period later
+  auto due = room.next_due(t0);
+  ASSERT_TRUE(due);
+  EXPECT_NEAR(std::chrono::duration<double>(*due - t0).count(), 1.0 / 30, 1e-3);
+  EXPECT_FALSE(room.begin_render(t0 + 10ms));
+  // a change is due at once
+  room.update([](const params::Params& p) { return p; });
+  const auto now = Clock::now();
+  due = room.next_due(now);
+  ASSERT_TRUE(due);
+  EXPECT_LE(*due, now);
+  const auto job = room.begin_render(now);
+  ASSERT_TRUE(job);
+  EXPECT_EQ(job->state->version, 2u);
+  // a burst of changes cannot exceed fps for long: at most ~fps + burst frames in a second
+  int frames = 0;
+  for (int ms = 0; ms < 1000; ++ms) {
+    room.update([](const params::Params& p) { return p; });
+    if (room.begin_render(now + std::chrono::milliseconds(ms))) ++frames;
+  }
+  EXPECT_LE(frames, 30 + 2);
+  EXPECT_GE(frames, 28);
+}
+
+TEST_F(RoomTest, PausedAndUnchangedIsNeverDue) {
+  room.update([&](const params::Params& p) {
+    auto q = p;
+    q.animation.playing = false;
+    return q;
+  });
+  auto viewer = std::make_shared<Recorder>();
+  room.subscribe(viewer);
+  const auto now = Clock::now();
+  const auto job = room.begin_render(now);
+  ASSERT_TRUE(job);
+  EXPECT_FALSE(room.next_due(now + 10s));
+  const double t = room.animation_time(now);
+  EXPECT_DOUBLE_EQ(room.animation_time(now + 10s), t);
+  room.publish(frame(job->seq, job->state->version));
+  ASSERT_EQ(viewer->frames.size(), 1u);
+  // a new viewer gets the current frame at once, and nothing is scheduled for it
+  auto late = std::make_shared<Recorder>();
+  room.subscribe(late);
+  ASSERT_EQ(late->frames.size(), 1u);
+  EXPECT_EQ(late->frames[0], viewer->frames[0]);
+  EXPECT_FALSE(room.next_due(Clock::now() + 10s));
+}
+
+TEST_F(RoomTest, OlderFramesThanTheLatestAreDropped) {
+  auto viewer = std::make_shared<Recorder>();
+  room.subscribe(viewer);
+  room.publish(frame(5, 1));
+  room.publish(frame(4, 1));  // finished encoding later, but older
+  room.publish(frame(6, 1));
+  ASSERT_EQ(viewer->frames.size(), 2u);
+  EXPECT_EQ(viewer->frames[1]->seq, 6u);
+  EXPECT_EQ(metrics.dropped[static_cast<int>(DropReason::Stale)].load(), 1u);
+  room.unsubscribe(viewer.get());
+  room.publish(frame(7, 1));
+  EXPECT_EQ(viewer->frames.size(), 2u);
+  EXPECT_EQ(room.viewers(), 0u);
+}
+
+TEST(RoomRegistry, NamesAndLimit) {
+  params::ParamTable table;
+  Metrics metrics;
+  RoomRegistry rooms(table, metrics, 2, {});
+  EXPECT_TRUE(valid_room_name("a-1"));
+  EXPECT_FALSE(valid_room_name(""));
+  EXPECT_FALSE(valid_room_name("A"));
+  EXPECT_FALSE(valid_room_name("a_b"));
+  EXPECT_FALSE(valid_room_name(std::string(33, 'a')));
+  EXPECT_TRUE(valid_room_name(std::string(32, 'a')));
+  EXPECT_EQ(rooms.get_or_create("default").room, rooms.default_room());
+  EXPECT_EQ(rooms.get_or_create("Bad").status, RoomRegistry::Status::BadName);
+  EXPECT_EQ(rooms.get_or_create("two").status, RoomRegistry::Status::Ok);
+  EXPECT_EQ(rooms.get_or_create("three").status, RoomRegistry::Status::Full);
+  EXPECT_EQ(metrics.refused[static_cast<int>(Refusal::MaxRooms)].load(), 1u);
+}
+
+TEST(Metrics, PrometheusTextHasEveryFamily) {
+  Metrics m;
+  m.render_seconds.observe(0.003);
+  m.drop(DropReason::Superseded);
+  const std::string text = m.prometheus();
+  for (const char* needle :
+       {"litstream_frames_rendered_total 0", "litstream_frames_dropped_total{reason=\"superseded\"} 1",
+        "litstream_render_seconds_bucket{le=\"0.004\"} 1", "litstream_render_seconds_count 1",
+        "# TYPE litstream_encode_seconds histogram", "litstream_viewers{transport=\"ws\"} 0"})
+    EXPECT_NE(text.find(needle), std::string::npos) << needle;
+}
+
+}  // namespace
+}  // namespace litstream::stream
