@@ -1,0 +1,28 @@
+# Browser tests of the web client: Node's test runner drives Debian's headless Chromium
+# (playwright-core from npm, pinned in package-lock.json; `npm ci` here installs it) against the
+# real litstream server, whose path reaches the tests in LITSTREAM_BINARY. Plus the client's
+# DOM-free modules, tested in Node alone.
+find_program(LITSTREAM_NODE node)
+if(NOT LITSTREAM_NODE)
+  message(WARNING "node not found: the web client tests are not registered")
+  return()
+endif()
+
+set(e2e_dir ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_test(NAME web_client.modules
+         COMMAND ${LITSTREAM_NODE} --test ${e2e_dir}/unit/web_modules.test.mjs
+         WORKING_DIRECTORY ${e2e_dir})
+set_tests_properties(web_client.modules PROPERTIES LABELS "unit;web" TIMEOUT 60)
+
+foreach(suite view controls recovery fallback)
+  add_test(NAME e2e.${suite}
+           COMMAND ${LITSTREAM_NODE} --test --test-concurrency=1 ${e2e_dir}/${suite}.test.mjs
+           WORKING_DIRECTORY ${e2e_dir})
+  set_tests_properties(e2e.${suite} PROPERTIES
+    LABELS "e2e"
+    ENVIRONMENT "LITSTREAM_BINARY=$<TARGET_FILE:litstream>"
+    TIMEOUT 420
+    # One browser suite at a time: each runs Chromium and a software-rendering server.
+    RESOURCE_LOCK litstream_browser)
+endforeach()

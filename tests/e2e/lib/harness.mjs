@@ -1,0 +1,268 @@
+// What every browser test needs: the real litstream server (LITSTREAM_BINARY, on 127.0.0.1
+// with a port of its choosing), Debian's headless Chromium with a fresh profile, the page
+// with its uncaught errors collected, and bounded waits. Nothing here stands in for a part.
+
+import { spawn } from 'node:child_process';
+import { mkdtemp, rm } from 'node:fs/promises';
+import { tmpdir } from 'node:os';
+import path from 'node:path';
+import { createInterface } from 'node:readline';
+import assert from 'node:assert/strict';
+
+let chromium;
+try {
+  ({ chromium } = await import('playwright-core'));
+} catch (err) {
+  throw new Error(`playwright-core is not installed: run "npm ci" in tests/e2e (scripts/test.sh does). ${err.message}`);
+}
+
+export const CHROMIUM = process.env.LITSTREAM_CHROMIUM || '/usr/bin/chromium';
+const CHROMIUM_ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+  '--disable-background-networking', '--disable-component-update', '--disable-sync'];
+
+export function binary() {
+  const bin = process.env.LITSTREAM_BINARY;
+  assert.ok(bin, 'LITSTREAM_BINARY must name the litstream binary (ctest sets it)');
+  return bin;
+}
+
+/**
+ * Starts `litstream serve --host 127.0.0.1 --port PORT` and waits (bounded) for its
+ * "listening on http://H:P" line. Returns {url, port, stop(), exited, log()}.
+ */
+export async function startServer({ port = 0, timeoutMs = 30000, args = [] } = {}) {
+  const proc = spawn(binary(), ['serve', '--host', '127.0.0.1', '--port', String(port), ...args], {
+    stdio: ['ignore', 'pipe', 'pipe'],
+    env: { ...process.env },
+  });
+  const stderr = [];
+  proc.stderr.setEncoding('utf8');
+  proc.stderr.on('data', (chunk) => {
+    stderr.push(chunk);
+    if (stderr.length > 400) stderr.splice(0, stderr.length - 400);
+  });
+  const exited = new Promise((resolve) => proc.once('exit', (code, signal) => resolve({ code, signal })));
+  const lines = createInterface({ input: proc.stdout });
+  const url = await new Promise((resolve, reject) => {
+    const timer = setTimeout(() => {
+      proc.kill('SIGKILL');
+      reject(new Error(`no "listening on" line within ${timeoutMs} ms; stderr:\n${stderr.join('')}`));
+    }, timeoutMs);
+    lines.on('line', (line) => {
+      const m = /listening on (http:\/\/\S+)/.exec(line);
+      if (m) {
+        clearTimeout(timer);
+        resolve(m[1].replace(/\/$/, ''));
+      }
+    });
+    exited.then(({ code, signal }) => {
+      clearTimeout(timer);
+      reject(new Error(`server exited (code ${code}, signal ${signal}) before listening; stderr:\n${stderr.join('')}`));
+    });
+  });
+  lines.on('line', () => {});  // keep draining stdout
+  const { port: actualPort } = new URL(url);
+  let stopped = null;
+  return {
+    url,
+    port: Number(actualPort),
+    exited,
+    log: () => stderr.join(''),
+    /** SIGTERM, then SIGKILL if it has not exited within graceMs. Resolves with the exit status. */
+    stop(graceMs = 5000) {
+      if (stopped) return stopped;
+      stopped = (async () => {
+        if (proc.exitCode !== null || proc.signalCode !== null) return exited;
+        proc.kill('SIGTERM');
+        const timer = setTimeout(() => proc.kill('SIGKILL'), graceMs);
+        const status = await exited;
+        clearTimeout(timer);
+        return status;
+      })();
+      return stopped;
+    },
+  };
+}
+
+/** Chromium with a fresh user-data dir. Returns {context, newPage(), close()}. */
+export async function launchBrowser({ viewport = { width: 1280, height: 800 } } = {}) {
+  const userDataDir = await mkdtemp(path.join(tmpdir(), 'litstream-e2e-'));
+  const context = await chromium.launchPersistentContext(userDataDir, {
+    executablePath: CHROMIUM,
+    headless: true,
+    args: CHROMIUM_ARGS,
+    viewport,
+    acceptDownloads: true,
+  });
+  context.setDefaultTimeout(20000);
+  return {
+    context,
+    /** A new tab; its uncaught exceptions collect in page.errors. */
+    async newPage() {
+      const page = await context.newPage();
+      page.errors = [];
+      page.on('pageerror', (err) => page.errors.push(String(err && err.stack || err)));
+      return page;
+    },
+    async close() {
+      await context.close().catch(() => {});
+      await rm(userDataDir, { recursive: true, force: true }).catch(() => {});
+    },
+  };
+}
+
+/**
+ * Runs body({server, browser, page}) with a fresh server, browser and page that has loaded the
+ * client; afterwards asserts that the page threw no uncaught error and cleans everything up.
+ */
+export async function withSession(body, { path: pagePath = '/', viewport, beforeLoad } = {}) {
+  const server = await startServer();
+  let browser;
+  try {
+    browser = await launchBrowser({ viewport });
+    const page = await browser.newPage();
+    if (beforeLoad) await beforeLoad(page);
+    await page.goto(server.url + pagePath);
+    const pages = [page];
+    await body({ server, browser, page, pages });
+    for (const p of pages) assert.deepEqual(p.errors, [], 'uncaught errors in the page');
+  } catch (err) {
+    err.message += `\n--- server stderr (tail) ---\n${server.log().slice(-4000)}`;
+    throw err;
+  } finally {
+    if (browser) await browser.close();
+    await server.stop();
+  }
+}
+
+/** Polls fn until it returns a truthy value (returned) or timeoutMs passes (throws with what). */
+export async function until(fn, what, timeoutMs = 20000, intervalMs = 100) {
+  const deadline = Date.now() + timeoutMs;
+  let last;
+  for (;;) {
+    try {
+      last = await fn();
+      if (last) return last;
+    } catch (err) {
+      last = err;
+    }
+    if (Date.now() > deadline) throw new Error(`timed out after ${timeoutMs} ms waiting for ${what}; last: ${String(last)}`);
+    await new Promise((r) => setTimeout(r, intervalMs));
+  }
+}
+
+export async function getJson(url) {
+  const res = await fetch(url, { signal: AbortSignal.timeout(10000) });
+  assert.equal(res.status, 200, `GET ${url}`);
+  return res.json();
+}
+
+export async function patchJson(url, patch) {
+  const res = await fetch(url, {
+    method: 'PATCH',
+    headers: { 'Content-Type': 'application/merge-patch+json' },
+    body: JSON.stringify(patch),
+    signal: AbortSignal.timeout(10000),
+  });
+  const body = await res.json();
+  assert.equal(res.status, 200, `PATCH ${url}: ${JSON.stringify(body)}`);
+  return body;
+}
+
+/** How many frames the page has drawn into #view. */
+export function framesDrawn(page) {
+  return page.evaluate(() => Number(document.querySelector('#view').dataset.frames || 0));
+}
+
+export async function waitForFrames(page, count, timeoutMs = 20000) {
+  const start = await framesDrawn(page);
+  await until(async () => (await framesDrawn(page)) >= start + count, `${count} more frames in #view`, timeoutMs);
+}
+
+/** The params version the page was last told about (NaN before the first). */
+export function knownVersion(page) {
+  return page.evaluate(() => Number(document.querySelector('#stat-version').textContent));
+}
+
+/**
+ * Waits until the page has been told of a params version above `after` (when given: the
+ * version before a change, so that the change's own broadcast has arrived) and #view shows a
+ * frame rendered with at least that version.
+ */
+export async function waitForCurrentFrame(page, { after = -Infinity, timeoutMs = 20000 } = {}) {
+  await until(() => page.evaluate((floor) => {
+    const known = Number(document.querySelector('#stat-version').textContent);
+    const drawn = Number(document.querySelector('#view').dataset.version);
+    return Number.isFinite(known) && known > floor && Number.isFinite(drawn) && drawn >= known;
+  }, after), `a frame rendered with a params version above ${after}`, timeoutMs);
+}
+
+/**
+ * What #view shows: mean luminance (0…255), its 95th percentile, the share of pixels brighter
+ * than `bright`, and a coarse 16×12 signature of the picture to tell frames apart.
+ */
+export function viewPixels(page, bright = 128) {
+  return page.evaluate((threshold) => {
+    const c = document.querySelector('#view');
+    const { data, width, height } = c.getContext('2d').getImageData(0, 0, c.width, c.height);
+    const hist = new Uint32Array(256);
+    const cells = new Float64Array(16 * 12);
+    const counts = new Uint32Array(16 * 12);
+    let sum = 0;
+    let brightCount = 0;
+    for (let y = 0; y < height; y++) {
+      for (let x = 0; x < width; x++) {
+        const i = (y * width + x) * 4;
+        const l = 0.2126 * data[i] + 0.7152 * data[i + 1] + 0.0722 * data[i + 2];
+        sum += l;
+        hist[Math.min(255, Math.round(l))] += 1;
+        if (l > threshold) brightCount += 1;
+        const cell = Math.floor((y * 12) / height) * 16 + Math.floor((x * 16) / width);
+        cells[cell] += l;
+        counts[cell] += 1;
+      }
+    }
+    const n = width * height;
+    let acc = 0;
+    let p95 = 255;
+    for (let v = 0; v < 256; v++) {
+      acc += hist[v];
+      if (acc >= 0.95 * n) { p95 = v; break; }
+    }
+    return {
+      width, height, mean: sum / n, p95, brightShare: brightCount / n,
+      signature: Array.from(cells, (s, i) => s / Math.max(1, counts[i])),
+    };
+  }, bright);
+}
+
+/** Mean absolute difference of two signatures (0…255). */
+export function signatureDistance(a, b) {
+  return a.signature.reduce((s, v, i) => s + Math.abs(v - b.signature[i]), 0) / a.signature.length;
+}
+
+/** The page's connection state: connecting | live | reconnecting | waiting | mjpeg | offline. */
+export function connectionState(page) {
+  return page.evaluate(() => document.body.dataset.connection);
+}
+
+/** Every leaf of a JSON Schema's "properties" tree: [{path, schema}]. */
+export function schemaLeaves(schema, prefix = '') {
+  return Object.entries(schema.properties ?? {}).flatMap(([key, node]) => {
+    const p = prefix ? `${prefix}.${key}` : key;
+    return node && node.type === 'object' && node.properties ? schemaLeaves(node, p) : [{ path: p, schema: node }];
+  });
+}
+
+export function getPath(doc, dotted) {
+  return dotted.split('.').reduce((node, key) => (node == null ? undefined : node[key]), doc);
+}
+
+/** Sets a control's value as a user would (fill for inputs and colours, select for selects). */
+export async function setControl(page, param, value) {
+  const locator = page.locator(`[data-param="${param}"]`).last();
+  const tag = await locator.evaluate((el) => `${el.tagName}:${el.type}`);
+  if (tag.startsWith('SELECT')) await locator.selectOption(JSON.stringify(value));
+  else if (tag === 'INPUT:checkbox') await locator.setChecked(Boolean(value));
+  else await locator.fill(String(value));
+}

@@ -1,0 +1,138 @@
+// The page's own words in Japanese and English (parameter labels come from the schema's
+// "title" and "x-title-ja"), and the language setting: "ja", "en" or "both", kept in
+// localStorage.
+
+export const STRINGS = {
+  'app.subtitle': { ja: '照明の演習 — Phong 反射モデル', en: 'Lighting exercise — the Phong reflection model' },
+  'lang.label': { ja: '表示言語', en: 'Language' },
+  'lang.both': { ja: '両方', en: 'Both' },
+  'large.label': { ja: '大きな文字', en: 'Large text' },
+  'room': { ja: 'ルーム', en: 'Room' },
+  'token': { ja: 'トークン', en: 'Token' },
+  'token.refused': { ja: 'トークンが違います: このルームは変更できません', en: 'Token refused: this room stays read-only' },
+  'state.connecting': { ja: '接続中…', en: 'Connecting…' },
+  'state.live': { ja: 'ライブ', en: 'Live' },
+  'state.reconnecting': { ja: '再接続中…', en: 'Reconnecting…' },
+  'state.retry': { ja: '{s} 秒後に再接続', en: 'Retrying in {s} s' },
+  'state.mjpeg': { ja: 'MJPEG 表示', en: 'MJPEG stream' },
+  'state.offline': { ja: 'サーバーに接続できません', en: 'Server unreachable' },
+  'view.label': { ja: 'サーバーで描画されたシーン', en: 'The scene, rendered on the server' },
+  'view.waiting': { ja: '映像を待っています…', en: 'Waiting for frames…' },
+  'view.paused': { ja: '一時停止中', en: 'Paused' },
+  'stats.fps': { ja: 'フレーム/秒', en: 'fps' },
+  'stats.latency': { ja: '変更→表示', en: 'change→frame' },
+  'stats.frame': { ja: '1 フレーム', en: 'per frame' },
+  'stats.bandwidth': { ja: '帯域', en: 'bandwidth' },
+  'stats.resolution': { ja: '解像度', en: 'resolution' },
+  'stats.viewers': { ja: '視聴者', en: 'viewers' },
+  'stats.version': { ja: '版', en: 'version' },
+  'btn.play': { ja: '再生', en: 'Play' },
+  'btn.pause': { ja: '一時停止', en: 'Pause' },
+  'btn.snapshot': { ja: 'スナップショット', en: 'Snapshot' },
+  'btn.fullscreen': { ja: '全画面', en: 'Full screen' },
+  'presets.title': { ja: '演習のステップ', en: 'Exercise steps' },
+  'presets.hint': {
+    ja: '押すと同じルームの全員の画面が変わります。3 行は組み合わせられます。',
+    en: 'Everyone in the room sees the change; the three rows combine.',
+  },
+  'presets.terms': { ja: '光の項', en: 'Light terms' },
+  'presets.shininess': { ja: '光沢度', en: 'Shininess' },
+  'presets.shading': { ja: 'シェーディング', en: 'Shading' },
+  'controls.title': { ja: 'パラメータ', en: 'Parameters' },
+  'controls.loading': { ja: 'スキーマを読み込み中…', en: 'Loading the schema…' },
+  'controls.reset': { ja: '既定値', en: 'Default' },
+  'keys.hint': {
+    ja: 'キーボード: F 全画面 · S スナップショット · Space 再生/一時停止 · Tab で操作',
+    en: 'Keys: F full screen · S snapshot · Space play/pause · Tab through the controls',
+  },
+  'skip': { ja: 'パラメータへ移動', en: 'Skip to the parameters' },
+  'error.server': { ja: 'サーバーが拒否しました', en: 'The server refused' },
+  'error.schema': { ja: 'スキーマを読めません。再試行します…', en: 'Cannot read the schema; retrying…' },
+  'group.scene': { ja: 'シーン', en: 'Scene' },
+  'group.light': { ja: '光源', en: 'Light' },
+  'group.material': { ja: '材質', en: 'Material' },
+  'group.animation': { ja: 'アニメーション', en: 'Animation' },
+  'group.camera': { ja: 'カメラ', en: 'Camera' },
+  'group.stream': { ja: '配信', en: 'Stream' },
+  'group.render': { ja: '描画', en: 'Rendering' },
+};
+
+/** Japanese words for enum values the lecture uses; anything else is shown as it is. */
+export const ENUM_TITLES = {
+  vertex: { ja: '頂点ごと (vertex)', en: 'per vertex' },
+  fragment: { ja: 'ピクセルごと (fragment)', en: 'per fragment' },
+  phong: { ja: 'Phong (r·v)', en: 'Phong (r·v)' },
+  blinn: { ja: 'Blinn-Phong (n·h)', en: 'Blinn-Phong (n·h)' },
+  sphere: { ja: '球', en: 'sphere' },
+  cube: { ja: '立方体', en: 'cube' },
+  torus: { ja: 'トーラス', en: 'torus' },
+  spiral: { ja: 'らせん', en: 'spiral' },
+  checker: { ja: '市松模様', en: 'checker' },
+  white: { ja: '白', en: 'white' },
+};
+
+const STORAGE_KEY = 'litstream.lang';
+const LANGS = ['ja', 'en', 'both'];
+
+export function initialLanguage(storage, navigatorLanguage) {
+  const saved = safeGet(storage, STORAGE_KEY);
+  if (LANGS.includes(saved)) return saved;
+  return String(navigatorLanguage || '').toLowerCase().startsWith('ja') ? 'ja' : 'both';
+}
+
+export function saveLanguage(storage, lang) {
+  safeSet(storage, STORAGE_KEY, lang);
+}
+
+/** The primary and (in "both" mode) secondary text for a {ja, en} pair. */
+export function pick(pair, lang) {
+  const ja = pair.ja ?? pair.en ?? '';
+  const en = pair.en ?? pair.ja ?? '';
+  if (lang === 'en') return { primary: en, secondary: '' };
+  if (lang === 'ja') return { primary: ja, secondary: '' };
+  return { primary: ja, secondary: en === ja ? '' : en };
+}
+
+/** One string for places that take plain text (title, aria-label, status). */
+export function text(key, lang, vars = {}) {
+  const pair = STRINGS[key] ?? { en: key };
+  const { primary, secondary } = pick(pair, lang);
+  const s = secondary ? `${primary} / ${secondary}` : primary;
+  return s.replace(/\{(\w+)\}/g, (_, k) => String(vars[k] ?? ''));
+}
+
+/** Fills an element with a primary text and, in "both" mode, a smaller secondary one. */
+export function fill(el, pair, lang) {
+  const { primary, secondary } = pick(pair, lang);
+  el.replaceChildren(primary);
+  if (secondary) {
+    const small = document.createElement('span');
+    small.className = 'alt-lang';
+    small.lang = 'en';
+    small.textContent = secondary;
+    el.append(' ', small);
+  }
+}
+
+/** Re-translates every element marked data-i18n="key". */
+export function translatePage(root, lang) {
+  document.documentElement.lang = lang === 'en' ? 'en' : 'ja';
+  for (const el of root.querySelectorAll('[data-i18n]')) {
+    const pair = STRINGS[el.dataset.i18n];
+    if (pair) fill(el, pair, lang);
+  }
+  for (const el of root.querySelectorAll('[data-i18n-title]')) {
+    el.title = text(el.dataset.i18nTitle, lang);
+  }
+  for (const el of root.querySelectorAll('[data-i18n-aria]')) {
+    el.setAttribute('aria-label', text(el.dataset.i18nAria, lang));
+  }
+}
+
+export function safeGet(storage, key) {
+  try { return storage?.getItem(key) ?? null; } catch { return null; }
+}
+
+export function safeSet(storage, key, value) {
+  try { storage?.setItem(key, value); } catch { /* private mode: not remembered */ }
+}
