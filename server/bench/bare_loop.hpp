@@ -1,0 +1,16 @@
+// The bare loop: render (draw), readback and JPEG encode of the default scene at one size,
+// serially on this thread, without the server: what the machine can do.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "bench/results.hpp"
+
+namespace litstream::bench {
+
+// Creates one renderer for all sizes; `gl_renderer` gets GL_RENDERER. Throws
+// std::runtime_error when no EGL/GL context can be made.
+std::vector<BareResult> run_bare_loop(const BenchOptions& options, std::string& gl_renderer);
+
+}  // namespace litstream::bench

@@ -1,0 +1,273 @@
+// Server sections of the bench (see scenarios.hpp).
+#include "bench/scenarios.hpp"
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <stdexcept>
+#include <thread>
+
+#include "bench/http_get.hpp"
+#include "bench/server_child.hpp"
+#include "bench/stats.hpp"
+#include "bench/ws_viewer.hpp"
+
+namespace litstream::bench {
+
+namespace {
+
+using json = nlohmann::json;
+using namespace std::chrono_literals;
+
+double seconds_between(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+void sleep_s(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
+
+std::vector<std::string> server_args(const BenchOptions& o) {
+  return {"--max-fps", std::to_string(o.max_fps), "--max-rooms", "24", "--max-viewers", "400"};
+}
+
+// The stream.fps maximum the server accepts (its --max-fps), from /api/schema.
+int server_max_fps(const ServerChild& server, int fallback) {
+  const HttpReply r = http_get(server.port(), "/api/schema");
+  if (r.status != 200) return fallback;
+  const auto schema = json::parse(r.body, nullptr, false);
+  try {
+    return schema.at("properties").at("stream").at("properties").at("fps").at("maximum").get<int>();
+  } catch (const std::exception&) {
+    return fallback;
+  }
+}
+
+std::string room_ws(const std::string& room) { return "/api/rooms/" + room + "/ws"; }
+
+// Waits for the handshake and the first params message (the room's state on joining).
+void join(Viewer& v, Clock::duration timeout = 10s) {
+  const auto deadline = Clock::now() + timeout;
+  if (!v.wait_open(deadline)) throw std::runtime_error("viewer did not connect: " + v.error());
+  if (!v.wait_params_after(0, deadline))
+    throw std::runtime_error("no params message on joining: " + v.error());
+}
+
+// Sends a params patch as a viewer would; returns its version once a frame with it arrived.
+std::uint64_t configure(Viewer& v, const json& patch, Clock::duration timeout = 10s) {
+  const auto deadline = Clock::now() + timeout;
+  const std::uint64_t before = v.params_version();
+  v.send_text(json{{"type", "params"}, {"patch", patch}}.dump());
+  const auto version = v.wait_params_after(before, deadline);
+  if (!version) throw std::runtime_error("params change not confirmed: " + v.error());
+  if (!v.wait_frame_version(*version, deadline))
+    throw std::runtime_error("no frame with params version " + std::to_string(*version));
+  return *version;
+}
+
+json stream_patch(int w, int h, int fps, int quality) {
+  return {{"stream", {{"width", w}, {"height", h}, {"fps", fps}, {"quality", quality}}},
+          {"animation", {{"playing", true}}}};
+}
+
+std::string with_stderr(const std::string& what, const ServerChild& server) {
+  return what + " (server stderr tail: " + server.stderr_tail(600) + ")";
+}
+
+double warmup_seconds(const BenchOptions& o) { return o.quick ? 0.3 : 0.5; }
+
+}  // namespace
+
+std::vector<E2eResult> run_e2e(const BenchOptions& o, const std::vector<BareResult>& bare,
+                               std::vector<SectionMemory>& memory) {
+  std::vector<E2eResult> out;
+  ServerChild server(o.server_exe, server_args(o));
+  const int fps = server_max_fps(server, 60);
+  for (std::size_t i = 0; i < o.sizes.size(); ++i) {
+    const Size size = o.sizes[i];
+    E2eResult r;
+    r.size = size;
+    r.fps_requested = fps;
+    for (const auto& b : bare)
+      if (b.size.width == size.width && b.size.height == size.height) r.bare_fps = b.fps;
+    try {
+      ViewerPool pool;
+      auto v = pool.add(server.port(), room_ws("e2e-" + size.label()));
+      join(*v);
+      configure(*v, stream_patch(size.width, size.height, fps, o.quality));
+      sleep_s(warmup_seconds(o));
+      const auto t0 = Clock::now();
+      const double c0 = server.cpu_seconds();
+      sleep_s(o.seconds);
+      const auto t1 = Clock::now();
+      const double c1 = server.cpu_seconds();
+      const double dt = seconds_between(t0, t1);
+      r.fps = double(v->frames_between(t0, t1)) / dt;
+      r.jpeg_bytes = v->mean_bytes_between(t0, t1);
+      r.server_cpu = (c1 - c0) / dt;
+      r.ratio = r.bare_fps > 0 ? r.fps / r.bare_fps : 0;
+      if (v->failed()) r.error = "viewer failed: " + v->error();
+    } catch (const std::exception& e) {
+      r.error = with_stderr(e.what(), server);
+    }
+    out.push_back(r);
+    sleep_s(0.2);  // the room's viewer has gone: it stops rendering
+  }
+  memory.push_back({"e2e", server.hwm_kib(),
+                    std::to_string(o.sizes.size()) + " rooms, one size each, 1 viewer"});
+  return out;
+}
+
+LatencyResult run_latency(const BenchOptions& o, std::vector<SectionMemory>& memory) {
+  LatencyResult r;
+  r.size = {640, 480};
+  r.fps = 30;
+  ServerChild server(o.server_exe, server_args(o));
+  try {
+    ViewerPool pool;
+    auto v = pool.add(server.port(), room_ws("latency"));
+    join(*v);
+    configure(*v, stream_patch(r.size.width, r.size.height, r.fps, o.quality));
+    sleep_s(o.quick ? 0.5 : 1.0);
+    std::mt19937 rng(6);
+    // Changes come at random phases of the frame clock, one at a time, spaced by 0..2 frame
+    // periods after the previous one was seen: below the frame rate, as a user's edits are.
+    std::uniform_real_distribution<double> gap(0.0, 2.0 / r.fps);
+    std::vector<double> ms;
+    const auto give_up = Clock::now() + 90s;
+    for (int i = 0; i < o.latency_changes && Clock::now() < give_up; ++i) {
+      sleep_s(gap(rng));
+      const double a = 0.1 + 0.004 * (i % 50);
+      const json msg = {{"type", "params"}, {"patch", {{"light", {{"ambient", {a, a, a}}}}}}};
+      const std::string text = msg.dump();
+      const std::uint64_t before = v->params_version();
+      const auto t0 = Clock::now();
+      v->send_text(text);
+      const auto version = v->wait_params_after(before, t0 + 2s);
+      const auto arrived = version ? v->wait_frame_version(*version, t0 + 2s) : std::nullopt;
+      if (!arrived) {
+        ++r.lost;
+        if (v->finished()) throw std::runtime_error("viewer closed: " + v->error());
+        continue;
+      }
+      ms.push_back(std::chrono::duration<double, std::milli>(*arrived - t0).count());
+    }
+    r.changes = int(ms.size());
+    r.p50 = percentile(ms, 50);
+    r.p95 = percentile(ms, 95);
+    r.p99 = percentile(ms, 99);
+    r.min = percentile(ms, 0);
+    r.max = percentile(ms, 100);
+    r.mean = mean(ms);
+  } catch (const std::exception& e) {
+    r.error = with_stderr(e.what(), server);
+  }
+  memory.push_back({"latency", server.hwm_kib(), "1 room at 640x480, 1 viewer"});
+  return r;
+}
+
+namespace {
+
+// Measures every viewer over one window; fills fps, CPU and memory of `p`.
+void measure_window(const BenchOptions& o, const ServerChild& server,
+                    const std::vector<std::shared_ptr<Viewer>>& viewers, CrowdPoint& p) {
+  sleep_s(warmup_seconds(o));
+  const auto t0 = Clock::now();
+  const double c0 = server.cpu_seconds();
+  const double b0 = process_cpu_ms();
+  sleep_s(o.seconds);
+  const auto t1 = Clock::now();
+  const double c1 = server.cpu_seconds();
+  const double b1 = process_cpu_ms();
+  const double dt = seconds_between(t0, t1);
+  p.client_cpu = (b1 - b0) / 1e3 / dt;
+  std::vector<double> fps;
+  p.connected = 0;
+  for (const auto& v : viewers) {
+    fps.push_back(double(v->frames_between(t0, t1)) / dt);
+    if (!v->failed()) ++p.connected;
+  }
+  p.min_fps = fps.empty() ? 0 : *std::min_element(fps.begin(), fps.end());
+  p.mean_fps = mean(fps);
+  p.server_cpu = (c1 - c0) / dt;
+  p.rss_kib = server.rss_kib();
+}
+
+}  // namespace
+
+std::vector<CrowdPoint> run_fanout(const BenchOptions& o, std::vector<SectionMemory>& memory) {
+  std::vector<CrowdPoint> out;
+  ServerChild server(o.server_exe, server_args(o));
+  ViewerPool pool;
+  std::vector<std::shared_ptr<Viewer>> viewers;
+  std::uint64_t version = 0;
+  for (const int n : o.fanout) {
+    CrowdPoint p;
+    p.count = n;
+    try {
+      const std::size_t had = viewers.size();
+      while (int(viewers.size()) < n) viewers.push_back(pool.add(server.port(), room_ws("fanout")));
+      for (std::size_t i = had; i < viewers.size(); ++i) join(*viewers[i]);
+      if (version == 0) version = configure(*viewers[0], stream_patch(640, 480, 30, o.quality));
+      const auto deadline = Clock::now() + 10s;
+      for (const auto& v : viewers)
+        if (!v->wait_frame_version(version, deadline))
+          throw std::runtime_error("a viewer got no frame: " + v->error());
+      measure_window(o, server, viewers, p);
+    } catch (const std::exception& e) {
+      p.error = with_stderr(e.what(), server);
+    }
+    out.push_back(p);
+    if (!p.error.empty()) break;
+  }
+  pool.close_all(3000ms);
+  memory.push_back({"fanout", server.hwm_kib(),
+                    "1 room at 640x480, up to " + std::to_string(o.fanout.empty() ? 0 : o.fanout.back()) +
+                        " viewers"});
+  return out;
+}
+
+std::vector<CrowdPoint> run_rooms_and_idle(const BenchOptions& o, IdleResult& idle,
+                                           std::vector<SectionMemory>& memory) {
+  std::vector<CrowdPoint> out;
+  ServerChild server(o.server_exe, server_args(o));
+  {
+    ViewerPool pool;
+    std::vector<std::shared_ptr<Viewer>> viewers;
+    for (const int n : o.rooms) {
+      CrowdPoint p;
+      p.count = n;
+      try {
+        while (int(viewers.size()) < n) {
+          auto v = pool.add(server.port(), room_ws("room-" + std::to_string(viewers.size())));
+          viewers.push_back(v);
+          join(*v);
+          configure(*v, stream_patch(640, 480, 30, o.quality));
+        }
+        measure_window(o, server, viewers, p);
+      } catch (const std::exception& e) {
+        p.error = with_stderr(e.what(), server);
+      }
+      out.push_back(p);
+      if (!p.error.empty()) break;
+    }
+    pool.close_all(3000ms);
+  }
+  memory.push_back({"rooms", server.hwm_kib(),
+                    std::to_string(o.rooms.empty() ? 0 : o.rooms.back()) + " rooms at 640x480, 1 viewer each"});
+
+  // Idle: the same server once every viewer has left (nothing may keep rendering).
+  try {
+    sleep_s(1.0);
+    const auto t0 = Clock::now();
+    const double c0 = server.cpu_seconds();
+    sleep_s(o.idle_seconds);
+    const double dt = seconds_between(t0, Clock::now());
+    idle.seconds = dt;
+    idle.cpu_percent = 100.0 * (server.cpu_seconds() - c0) / dt;
+    idle.rss_kib = server.rss_kib();
+  } catch (const std::exception& e) {
+    idle.error = e.what();
+  }
+  return out;
+}
+
+}  // namespace litstream::bench

@@ -1,0 +1,22 @@
+// The server sections of the bench: each starts its own `litstream serve` child (so its peak
+// memory is its own) and measures it with WebSocket viewers on loopback.
+#pragma once
+
+#include <vector>
+
+#include "bench/results.hpp"
+
+namespace litstream::bench {
+
+// End to end at each size: one viewer, stream.fps at the server's maximum.
+std::vector<E2eResult> run_e2e(const BenchOptions& o, const std::vector<BareResult>& bare,
+                               std::vector<SectionMemory>& memory);
+// Change-to-frame latency at 640x480 / 30 fps.
+LatencyResult run_latency(const BenchOptions& o, std::vector<SectionMemory>& memory);
+// 1, 10, 50, 100 viewers of one room at 640x480 / 30 fps.
+std::vector<CrowdPoint> run_fanout(const BenchOptions& o, std::vector<SectionMemory>& memory);
+// 1, 4, 8, 16 rooms, one viewer each, at 640x480 / 30 fps; then the idle server.
+std::vector<CrowdPoint> run_rooms_and_idle(const BenchOptions& o, IdleResult& idle,
+                                           std::vector<SectionMemory>& memory);
+
+}  // namespace litstream::bench

@@ -1,0 +1,170 @@
+// litstream bench: the bare render/readback/encode loop, then the real server on loopback with
+// WebSocket viewers (end to end, latency, fan-out, rooms, idle); a table, and JSON (--json).
+#include <algorithm>
+#include <boost/program_options.hpp>
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "bench/bare_loop.hpp"
+#include "bench/report.hpp"
+#include "bench/scenarios.hpp"
+#include "bench/stats.hpp"
+#include "cli/commands.hpp"
+
+namespace litstream::cli {
+
+namespace po = boost::program_options;
+
+namespace {
+
+bool parse_sizes(const std::vector<std::string>& args, std::vector<bench::Size>& out) {
+  out.clear();
+  for (const auto& arg : args) {
+    std::stringstream ss(arg);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+      if (item.empty()) continue;
+      bench::Size s;
+      char x = 0;
+      std::stringstream is(item);
+      if (!(is >> s.width >> x >> s.height) || x != 'x' || s.width < 64 || s.width > 1920 ||
+          s.height < 64 || s.height > 1080 || !is.eof())
+        return false;
+      out.push_back(s);
+    }
+  }
+  return !out.empty();
+}
+
+std::string machine_name() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line, model;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) {
+      model = line.substr(line.find(':') + 2);
+      break;
+    }
+  return std::to_string(std::thread::hardware_concurrency()) + " CPUs" +
+         (model.empty() ? "" : " (" + model + ")");
+}
+
+}  // namespace
+
+int run_bench(int argc, char** argv) {
+  bench::BenchOptions o;
+  std::vector<std::string> sizes, sections;
+  double seconds = 0;
+  po::options_description desc(
+      "litstream bench: measure render, readback and encode, then the real server on loopback\n"
+      "(end to end, change-to-frame latency, fan-out, rooms, idle). Prints a table.\nOptions");
+  desc.add_options()
+      ("help,h", "show this help")
+      ("json", po::value(&o.json_path), "also write the results as JSON to FILE")
+      ("quick", po::bool_switch(&o.quick), "short windows (a smoke run, under a minute)")
+      ("seconds", po::value(&seconds), "measuring window of each server point (default 4, --quick 1)")
+      ("sections", po::value(&sections)->multitoken(),
+       "run only these: bare,e2e,latency,fanout,rooms (rooms includes idle; e2e ratios need bare)")
+      ("sizes", po::value(&sizes)->multitoken(),
+       "sizes of the bare loop and end-to-end runs, e.g. 640x480,1280x720 (default 640x480 1280x720 1920x1080)");
+  po::variables_map vm;
+  try {
+    po::store(po::parse_command_line(argc, argv, desc), vm);
+    if (vm.count("help")) {
+      std::cout << desc << "\n";
+      return 0;
+    }
+    po::notify(vm);
+  } catch (const po::error& e) {
+    std::cerr << "litstream bench: " << e.what() << "\n" << desc << "\n";
+    return 2;
+  }
+  if (!sizes.empty() && !parse_sizes(sizes, o.sizes)) {
+    std::cerr << "litstream bench: --sizes takes WxH items (64..1920 x 64..1080), e.g. 640x480,1280x720\n";
+    return 2;
+  }
+  if (o.quick) {
+    o.seconds = 1.0;
+    o.bare_seconds = 0.5;
+    o.latency_changes = 100;
+    o.idle_seconds = 2.0;
+  }
+  if (vm.count("seconds")) {
+    if (!(seconds >= 0.2 && seconds <= 60)) {
+      std::cerr << "litstream bench: --seconds must be 0.2..60\n";
+      return 2;
+    }
+    o.seconds = seconds;
+  }
+  if (!sections.empty()) {
+    o.sections.clear();
+    for (const auto& arg : sections) {
+      std::stringstream ss(arg);
+      std::string item;
+      while (std::getline(ss, item, ','))
+        if (!item.empty()) o.sections.push_back(item);
+    }
+    for (const auto& s : o.sections)
+      if (s != "bare" && s != "e2e" && s != "latency" && s != "fanout" && s != "rooms") {
+        std::cerr << "litstream bench: unknown section '" << s << "' (bare, e2e, latency, fanout, rooms)\n";
+        return 2;
+      }
+  }
+  const auto wanted = [&](const char* s) {
+    return std::find(o.sections.begin(), o.sections.end(), s) != o.sections.end();
+  };
+  o.data_dir = default_data_dir().string();
+
+  bench::BenchResult r;
+  r.machine = machine_name();
+  if (const char* lp = std::getenv("LP_NUM_THREADS")) r.lp_num_threads = lp;
+  r.quick = o.quick;
+  r.seconds = o.seconds;
+  r.load_start = bench::load_average_1m();
+  const auto start = std::chrono::steady_clock::now();
+  bool ok = true;
+  auto section = [&](const char* name, auto&& body) {
+    std::cerr << "litstream bench: " << name << "...\n";
+    try {
+      body();
+    } catch (const std::exception& e) {
+      ok = false;
+      std::cerr << "litstream bench: " << name << " failed: " << e.what() << "\n";
+    }
+  };
+  if (wanted("bare")) section("bare loop", [&] { r.bare = bench::run_bare_loop(o, r.gl_renderer); });
+  if (wanted("e2e")) section("end to end", [&] { r.e2e = bench::run_e2e(o, r.bare, r.memory); });
+  if (wanted("latency")) section("latency", [&] { r.latency = bench::run_latency(o, r.memory); });
+  if (wanted("fanout")) section("fan-out", [&] { r.fanout = bench::run_fanout(o, r.memory); });
+  if (wanted("rooms"))
+    section("rooms and idle", [&] { r.rooms = bench::run_rooms_and_idle(o, r.idle, r.memory); });
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.load_end = bench::load_average_1m();
+
+  // Every section asked for must have produced its figures.
+  if (wanted("bare")) ok = ok && r.bare.size() == o.sizes.size();
+  if (wanted("e2e")) ok = ok && r.e2e.size() == o.sizes.size();
+  if (wanted("latency")) ok = ok && r.latency.error.empty() && r.latency.changes > 0;
+  if (wanted("fanout")) ok = ok && r.fanout.size() == o.fanout.size();
+  if (wanted("rooms")) ok = ok && r.rooms.size() == o.rooms.size() && r.idle.error.empty() && r.idle.seconds > 0;
+  for (const auto& e : r.e2e) ok = ok && e.error.empty();
+  for (const auto& p : r.fanout) ok = ok && p.error.empty();
+  for (const auto& p : r.rooms) ok = ok && p.error.empty();
+
+  bench::print_table(r, std::cout);
+  if (!o.json_path.empty()) {
+    std::ofstream out(o.json_path);
+    out << bench::to_json(r).dump(2) << "\n";
+    if (!out) {
+      std::cerr << "litstream bench: cannot write " << o.json_path << "\n";
+      return 1;
+    }
+  }
+  if (!ok) std::cerr << "litstream bench: some sections failed (see the errors above)\n";
+  return ok ? 0 : 1;
+}
+
+}  // namespace litstream::cli
