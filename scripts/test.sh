@@ -1,12 +1,21 @@
 #!/usr/bin/env bash
-# One command from a fresh Debian 12 machine to a passing test suite: installs what is
-# missing (Debian packages, the pinned npm packages of the browser tests), builds, runs ctest.
+# One command from a fresh Debian 12 machine to a passing test suite: installs what is missing
+# (Debian packages, the pinned npm packages of the browser tests), builds, runs the fuzzers for
+# a bounded time (a clang build), then every ctest test: unit, integration, browser, container.
+# Arguments go to the final ctest (e.g. -L unit, or -LE container to skip the image build).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh test
-if [ -f tests/e2e/package-lock.json ]; then
-  (cd tests/e2e && { [ -d node_modules ] || npm ci --no-audit --no-fund --silent; })
+(cd tests/e2e && { [ -d node_modules ] || npm ci --no-audit --no-fund --silent; })
+
+if [ "${LITSTREAM_SKIP_FUZZ:-0}" != 1 ]; then
+  fuzz_dir=${LITSTREAM_FUZZ_DIR:-build-fuzz}
+  CC=clang CXX=clang++ cmake -S . -B "$fuzz_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DLITSTREAM_FUZZERS=ON -DLITSTREAM_BUILD_TESTS=OFF >/dev/null
+  cmake --build "$fuzz_dir" -j"$(nproc)"
+  (cd "$fuzz_dir" && ctest -L fuzz --output-on-failure)
 fi
+
 scripts/build.sh
 cd "${LITSTREAM_BUILD_DIR:-build}"
-ctest --output-on-failure --timeout 600 -j2 "$@"
+ctest --output-on-failure --timeout 3000 -j2 "$@"

@@ -171,15 +171,18 @@ std::optional<Room::Clock::time_point> Room::due_locked(Clock::time_point now) c
   if (!watched) return std::nullopt;
   const double fps = rate_locked();
   const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / fps));
-  // When the bucket holds a whole token again.
   const double tokens = std::min(kBurst, tokens_ + std::chrono::duration<double>(now - tokens_at_).count() * fps);
-  const auto token_ready =
-      tokens >= 1.0 ? now
-                    : now + std::chrono::duration_cast<Clock::duration>(
-                                std::chrono::duration<double>((1.0 - tokens) / fps));
-  if (dirty_) return std::max(dirty_since_, token_ready);
+  // When the bucket holds `need` tokens. A change (dirty) may borrow one token, so it is drawn
+  // at once even right after an animation frame; animation frames wait for a whole token, so
+  // while changes come they give way, and the room still never exceeds its rate for long.
+  const auto ready = [&](double need) {
+    return tokens >= need ? now
+                          : now + std::chrono::duration_cast<Clock::duration>(
+                                      std::chrono::duration<double>((need - tokens) / fps));
+  };
+  if (dirty_) return std::max(dirty_since_, ready(0.0));
   if (!clock_.playing()) return std::nullopt;
-  return std::max(last_render_ + period, token_ready);
+  return std::max(last_render_ + period, ready(1.0));
 }
 
 std::optional<Room::Clock::time_point> Room::next_due(Clock::time_point now) const {
@@ -193,10 +196,14 @@ std::optional<RenderJob> Room::begin_render(Clock::time_point now) {
   if (!due || *due > now) return std::nullopt;
   const double fps = rate_locked();
   tokens_ = std::min(kBurst, tokens_ + std::chrono::duration<double>(now - tokens_at_).count() * fps);
-  tokens_ = std::max(0.0, tokens_ - 1.0);
+  tokens_ = std::max(-1.0, tokens_ - 1.0);
   tokens_at_ = now;
+  // Animation frames keep their cadence from when they were due (a late wake-up does not push
+  // every later frame back); a change restarts it from now.
+  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / fps));
+  const auto cadence = last_render_ + period;
+  last_render_ = (!dirty_ && now >= cadence && now - cadence < period) ? cadence : now;
   dirty_ = false;
-  last_render_ = now;
   return RenderJob{state_, clock_.time(now), next_seq_++};
 }
 

@@ -130,9 +130,10 @@ const std::vector<Row>& rows() {
       {"JsonTopLevelArray", Kind::Http, patch_request("[1,2,3]"), 400},
       {"JsonTrailingGarbage", Kind::Http, patch_request(R"({"shading":"fragment"} x)"), 400},
       {"JsonWrongContentType", Kind::Http, patch_request(R"({"shading":"fragment"})", "text/plain"), 415},
-      {"PutPartialOutOfRange", Kind::Http,
-       "PUT /api/params HTTP/1.1\r\nHost: a\r\nContent-Type: application/json\r\nContent-Length: 23\r\n"
-       "Connection: close\r\n\r\n{\"stream\":{\"fps\":-1} }", 400},
+      {"PutOutOfRange", Kind::Http, [] {
+         std::string r = patch_request(R"({"stream":{"fps":-1}})");
+         return r.replace(0, 5, "PUT");
+       }(), 400},
       {"MethodNotAllowed", Kind::Http,
        "DELETE /api/params HTTP/1.1\r\nHost: a\r\nConnection: close\r\n\r\n", 405},
       {"BadRoomName", Kind::Http, get_request("/api/rooms/..%2f/params"), 400},
@@ -159,6 +160,8 @@ const std::vector<Row>& rows() {
   };
   return table;
 }
+
+void PrintTo(const Row& row, std::ostream* os) { *os << row.name; }
 
 class HostileInput : public ::testing::TestWithParam<Row> {
  protected:

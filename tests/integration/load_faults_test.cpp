@@ -56,6 +56,8 @@ Counts settle(const ServerProcess& server) {
 void expect_no_leaks(const Counts& before, const Counts& after, std::size_t rss_slack_kib) {
   EXPECT_LE(after.fds, before.fds) << "fds " << before.fds << " -> " << after.fds;
   EXPECT_LE(after.threads, before.threads) << "threads " << before.threads << " -> " << after.threads;
+  // A sanitizer's shadow memory and quarantine grow with the work done: the bound scales.
+  rss_slack_kib = static_cast<std::size_t>(static_cast<double>(rss_slack_kib) * slowdown());
   EXPECT_LT(after.rss_kib, before.rss_kib + rss_slack_kib)
       << "RSS " << before.rss_kib << " -> " << after.rss_kib << " KiB";
   std::printf("fds %zu -> %zu, threads %zu -> %zu, RSS %zu -> %zu KiB\n", before.fds, after.fds,

@@ -258,8 +258,11 @@ TEST(Rooms, FrameBudgetIsSharedFairly) {
   const auto metrics = http(port, "GET", "/metrics").body;
   EXPECT_EQ(metric(metrics, "litstream_frame_budget_fps"), 20.0);
   EXPECT_EQ(metric(metrics, "litstream_rooms_throttled"), 1.0);
-  for (const auto& r : http(port, "GET", "/api/rooms").json()["rooms"])
-    if (r["name"] == "fast") EXPECT_NEAR(r["fps_cap"].get<double>(), 12.0, 0.11);
+  const auto list = http(port, "GET", "/api/rooms").json();
+  for (const auto& r : list["rooms"])
+    if (r["name"] == "fast") {
+      EXPECT_NEAR(r["fps_cap"].get<double>(), 12.0, 0.11);
+    }
 }
 
 TEST(Rooms, ARestartLosesNoRoomParameterOrToken) {
@@ -284,7 +287,8 @@ TEST(Rooms, ARestartLosesNoRoomParameterOrToken) {
     ServerProcess server({"--state-dir", dir}, {{"LITSTREAM_LOG", "debug"}}, log);
     const auto port = server.port();
     std::vector<std::string> names;
-    for (const auto& r : http(port, "GET", "/api/rooms").json()["rooms"]) names.push_back(r["name"]);
+    const auto list = http(port, "GET", "/api/rooms").json();
+    for (const auto& r : list["rooms"]) names.push_back(r["name"]);
     EXPECT_EQ(names, (std::vector<std::string>{"default", "free", "teacher"}));
     const auto p = http(port, "GET", "/api/rooms/teacher/params");
     ASSERT_EQ(p.status, 200);

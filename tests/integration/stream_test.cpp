@@ -3,6 +3,8 @@
 // paused scene is not re-rendered, a stalled viewer does not slow a healthy one.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <thread>
 
 #include "clients.hpp"
@@ -194,7 +196,10 @@ TEST(ServerStream, StalledViewerDoesNotSlowAHealthyOne) {
     if (healthy.read_frame(1s)) ++frames;
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double healthy_fps = frames / seconds;
-  EXPECT_GE(healthy_fps, 0.8 * fps) << "healthy viewer got " << healthy_fps << " fps";
+  // Under a sanitizer (scripts/sanitize.sh sets LITSTREAM_TEST_SLOWDOWN) the floor widens.
+  const char* slow = std::getenv("LITSTREAM_TEST_SLOWDOWN");
+  const double slowdown = slow ? std::max(1.0, std::atof(slow)) : 1.0;
+  EXPECT_GE(healthy_fps, 0.8 * fps / slowdown) << "healthy viewer got " << healthy_fps << " fps";
   EXPECT_LE(healthy_fps, 1.25 * fps);
   const std::size_t rss1 = server.rss_kib();
   EXPECT_LT(rss1, rss0 + 20 * 1024) << "server memory grew from " << rss0 << " to " << rss1 << " KiB";
