@@ -340,6 +340,16 @@ void handle_frame(ServerState& state, std::shared_ptr<stream::Room> room, const 
 
 }  // namespace
 
+void add_security_headers(Response& res) {
+  res.set("Content-Security-Policy",
+          "default-src 'self'; script-src 'self'; style-src 'self'; img-src 'self' blob: data:; "
+          "connect-src 'self' ws: wss:; worker-src 'self' blob:; frame-ancestors 'none'; "
+          "base-uri 'none'; form-action 'self'");
+  res.set("X-Content-Type-Options", "nosniff");
+  res.set("Referrer-Policy", "no-referrer");
+  res.set(http::field::x_frame_options, "DENY");
+}
+
 Response json_error(http::status status, unsigned version, bool keep_alive,
                     std::string_view message, std::string_view path) {
   Response res{status, version};

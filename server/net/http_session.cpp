@@ -108,6 +108,7 @@ void HttpSession::send(Response&& res) {
 
 void HttpSession::write(std::shared_ptr<Response> res) {
   const bool close = res->need_eof();
+  add_security_headers(*res);  // here, once, so no answer can leave without them
   writing_ = std::move(res);
   stream_.expires_after(std::chrono::seconds(30));
   http::async_write(stream_, *writing_,

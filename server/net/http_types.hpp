@@ -30,4 +30,8 @@ Response json_error(http::status status, unsigned version, bool keep_alive,
 
 Response json_response(http::status status, unsigned version, bool keep_alive, std::string body);
 
+// Headers every HTTP answer carries: a Content-Security-Policy that allows only this origin
+// (and its WebSocket), no MIME sniffing, no referrer, no framing of the page elsewhere.
+void add_security_headers(Response& res);
+
 }  // namespace litstream::net

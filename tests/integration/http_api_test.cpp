@@ -213,6 +213,12 @@ TEST(ServerHttp, StaticFilesAreServedSafely) {
     ASSERT_EQ(r.status, 200);
     EXPECT_EQ(r.header("content-type").rfind("text/html", 0), 0u);
     EXPECT_EQ(r.body, "<!doctype html><title>t</title>");
+    // The page may load only from its own origin, and never be framed elsewhere.
+    EXPECT_NE(r.header("content-security-policy").find("default-src 'self'"), std::string::npos);
+    EXPECT_NE(r.header("content-security-policy").find("frame-ancestors 'none'"), std::string::npos);
+    EXPECT_EQ(r.header("x-content-type-options"), "nosniff");
+    EXPECT_EQ(r.header("referrer-policy"), "no-referrer");
+    EXPECT_EQ(http(server.port(), "GET", "/nope").header("x-content-type-options"), "nosniff");
     r = http(server.port(), "GET", "/js/app.js");
     ASSERT_EQ(r.status, 200);
     EXPECT_EQ(r.header("content-type").rfind("text/javascript", 0), 0u);
