@@ -133,24 +133,17 @@ WsClient::~WsClient() {
 }
 
 bool WsClient::send_text(const std::string& text, std::chrono::milliseconds timeout) {
-  bool done = false;
-  beast::error_code ec;
-  impl_->ws.text(true);
-  impl_->ws.async_write(asio::buffer(text), [&](beast::error_code e, std::size_t) { ec = e; done = true; });
-  const bool ok = run_until(impl_->ioc, done, std::chrono::steady_clock::now() + timeout);
-  if (!ok) {  // the write must not outlive `text`
-    beast::error_code ignored;
-    beast::get_lowest_layer(impl_->ws).socket().close(ignored);
-    impl_->is_closed = true;
-    run_until(impl_->ioc, done, std::chrono::steady_clock::now() + 1s);
-  }
-  return ok && !ec;
+  return send_message(text, false, timeout);
 }
 
 bool WsClient::send_binary(const std::string& text, std::chrono::milliseconds timeout) {
+  return send_message(text, true, timeout);
+}
+
+bool WsClient::send_message(const std::string& text, bool binary, std::chrono::milliseconds timeout) {
   bool done = false;
   beast::error_code ec;
-  impl_->ws.binary(true);
+  impl_->ws.binary(binary);
   impl_->ws.async_write(asio::buffer(text), [&](beast::error_code e, std::size_t) { ec = e; done = true; });
   const bool ok = run_until(impl_->ioc, done, std::chrono::steady_clock::now() + timeout);
   if (!ok) {  // the write must not outlive `text`

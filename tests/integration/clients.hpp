@@ -69,6 +69,7 @@ class WsClient {
   int close_code() const;  // from the peer's close frame, 0 if none
 
  private:
+  bool send_message(const std::string& data, bool binary, std::chrono::milliseconds timeout);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
