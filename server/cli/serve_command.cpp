@@ -3,20 +3,47 @@
 #include <boost/program_options.hpp>
 #include <cctype>
 #include <iostream>
+#include <stdexcept>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "cli/commands.hpp"
 #include "net/server.hpp"
+#include "net/server_state.hpp"
 #include "stream/token.hpp"
 
 namespace litstream::cli {
 
 namespace po = boost::program_options;
 
+namespace {
+
+// "a, b" "c" -> a b c: a list option may come as several values, each a comma list (the
+// environment variable gives one string).
+std::vector<std::string> split_list(const std::vector<std::string>& values) {
+  std::vector<std::string> out;
+  for (const auto& v : values) {
+    std::size_t i = 0;
+    while (i < v.size()) {
+      const std::size_t end = std::min(v.find(',', i), v.size());
+      std::string item = v.substr(i, end - i);
+      item.erase(0, item.find_first_not_of(" \t"));
+      item.erase(item.find_last_not_of(" \t") + 1);
+      if (!item.empty()) out.push_back(std::move(item));
+      i = end + 1;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 int run_serve(int argc, char** argv) {
   const auto data = default_data_dir();
   net::ServeConfig cfg;
   std::string web_root, shaders, textures, admin_token, state_dir;
+  std::vector<std::string> allow_origin;
   int port = 8080;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   po::options_description desc(
@@ -39,7 +66,9 @@ int run_serve(int argc, char** argv) {
       ("frame-budget", po::value(&cfg.frame_budget)->default_value(0.0), "rendered frames per second, all rooms together, shared fairly (0: no limit)")
       ("admin-token", po::value(&admin_token), "admin mode: creating/deleting rooms needs Authorization: Bearer TOKEN, unknown rooms are 404; the admin may change every room (prefer LITSTREAM_ADMIN_TOKEN: a command line is visible to other users)")
       ("state-dir", po::value(&state_dir), "save rooms and their parameters in DIR/rooms.json and load them at start (no persistence when unset)")
-      ("http-timeout", po::value(&cfg.http_idle_timeout_s)->default_value(cfg.http_idle_timeout_s), "seconds an idle HTTP connection stays open");
+      ("http-timeout", po::value(&cfg.http_idle_timeout_s)->default_value(cfg.http_idle_timeout_s), "seconds an idle HTTP connection stays open")
+      ("allow-origin", po::value(&allow_origin)->composing(), "a web page origin (https://host[:port]) besides the server's own that may change parameters and rooms and open the WebSocket from a browser; repeat it or separate with commas; 'null' for file:// pages, '*' for any page")
+      ("patch-rate", po::value(&cfg.patch_rate)->default_value(cfg.patch_rate), "WebSocket messages, or REST changes, one connection may send a second (bursts up to as many); beyond it they are refused (0: no limit)");
   po::variables_map vm;
   try {
     po::store(po::parse_command_line(argc, argv, desc), vm);
@@ -80,6 +109,16 @@ int run_serve(int argc, char** argv) {
     }
     cfg.admin_token = stream::hash_token(admin_token);
     std::fill(admin_token.begin(), admin_token.end(), '\0');
+  }
+  if (!(cfg.patch_rate >= 0.0 && cfg.patch_rate < 1e6)) {
+    std::cerr << "litstream serve: --patch-rate must be 0 (no limit) or a positive number a second\n";
+    return 2;
+  }
+  try {
+    cfg.origins = net::OriginPolicy(split_list(allow_origin));
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "litstream serve: " << e.what() << "\n";
+    return 2;
   }
   cfg.state_dir = state_dir;
   cfg.port = static_cast<std::uint16_t>(port);

@@ -2,12 +2,16 @@
 
 #include "log.hpp"
 #include "net/mjpeg_session.hpp"
+#include "net/request_guard.hpp"
 #include "net/websocket_session.hpp"
 
 namespace litstream::net {
 
 HttpSession::HttpSession(tcp::socket&& socket, ServerState& state)
-    : stream_(std::move(socket)), strand_(stream_.get_executor()), state_(state) {}
+    : stream_(std::move(socket)),
+      strand_(stream_.get_executor()),
+      state_(state),
+      limiter_(state.config.patch_rate, state.config.patch_rate) {}
 
 HttpSession::~HttpSession() { state_.sessions.remove(this); }
 
@@ -63,11 +67,16 @@ void HttpSession::on_read(beast::error_code ec, std::size_t) {
 
 void HttpSession::dispatch(Request&& req) {
   const Route r = route(std::string_view(req.target().data(), req.target().size()));
+  GuardResult guard = guard_request(state_, r, req, limiter_);
+  if (guard.answer) return write(std::make_shared<Response>(std::move(*guard.answer)));
   const bool streaming = (r.resource == Resource::WebSocket && websocket::is_upgrade(req)) ||
                          (r.resource == Resource::Mjpeg && req.method() == http::verb::get);
   if (!streaming) {
     return handle_request(state_, r, std::move(req),
-                          [self = shared_from_this()](Response&& res) { self->send(std::move(res)); });
+                          [self = shared_from_this(), cors = std::move(guard.cors_origin)](Response&& res) {
+                            add_cors_headers(res, cors);
+                            self->send(std::move(res));
+                          });
   }
   std::optional<Response> err;
   auto room = room_for(state_, r, req, err);

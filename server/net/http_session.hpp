@@ -1,6 +1,7 @@
 // One HTTP/1.1 connection: reads requests with size limits (431 headers, 413 body), answers
 // the REST API and static files, and hands WebSocket upgrades and MJPEG streams to their own
-// sessions. One request at a time, on the connection's strand.
+// sessions. One request at a time, on the connection's strand. Each request first passes the
+// origin and rate checks of request_guard.hpp.
 #pragma once
 
 #include <memory>
@@ -8,6 +9,7 @@
 
 #include "net/api.hpp"
 #include "net/http_types.hpp"
+#include "net/rate_limiter.hpp"
 #include "net/server_state.hpp"
 
 namespace litstream::net {
@@ -35,6 +37,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession>, public Clo
   std::optional<http::request_parser<http::string_body>> parser_;
   std::shared_ptr<Response> writing_;
   std::array<char, 4096> drain_{};
+  RateLimiter limiter_;    // state changes on this connection
   bool detached_ = false;  // the socket went to a WebSocket or MJPEG session
 };
 

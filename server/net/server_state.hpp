@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "net/origin_policy.hpp"
 #include "params/param_table.hpp"
 #include "stream/metrics.hpp"
 #include "stream/render_service.hpp"
@@ -40,6 +41,8 @@ struct ServeConfig {
   std::size_t body_limit = 64 * 1024;
   std::size_t header_limit = 8 * 1024;
   std::size_t ws_message_limit = 64 * 1024;
+  OriginPolicy origins;     // pages of other origins allowed to change state (--allow-origin)
+  double patch_rate = 100;  // per connection: WebSocket messages, or REST changes, a second (0: none)
 };
 
 // A session that can be told to end (server shutdown).

@@ -5,6 +5,7 @@
 
 #include "log.hpp"
 #include "net/client_message.hpp"
+#include "net/request_guard.hpp"
 #include "params/param_json.hpp"
 #include "stream/room.hpp"
 
@@ -17,7 +18,8 @@ constexpr std::size_t kMaxPendingText = 16;  // error replies waiting for a busy
 WebsocketSession::WebsocketSession(tcp::socket&& socket, ServerState& state,
                                    std::shared_ptr<stream::Room> room)
     : ws_(std::move(socket)), strand_(ws_.get_executor()), state_(state), room_(std::move(room)),
-      stats_timer_(strand_) {
+      stats_timer_(strand_),
+      limiter_(state.config.patch_rate, state.config.patch_rate) {
   beast::error_code ec;
   const auto ep = ws_.next_layer().socket().remote_endpoint(ec);
   if (!ec) peer_ = ep.address().to_string() + ":" + std::to_string(ep.port());
@@ -77,6 +79,10 @@ void WebsocketSession::on_read(beast::error_code ec, std::size_t) {
       log::debug("ws", "viewer " + peer_ + ": " + ec.message());
     return finish();
   }
+  if (!admit_message()) {
+    read_buffer_.consume(read_buffer_.size());
+    return do_read();
+  }
   if (!ws_.got_text()) {
     read_buffer_.consume(read_buffer_.size());
     send_error("binary messages are not understood; send JSON text", "");
@@ -109,9 +115,29 @@ void WebsocketSession::handle_text(const std::string& text) {
   if (err) send_error(err->message, err->path);
 }
 
-void WebsocketSession::send_error(const std::string& message, const std::string& path) {
-  std::string text = nlohmann::json{{"type", "error"}, {"error", message}, {"path", path}}.dump(
-      -1, ' ', false, nlohmann::json::error_handler_t::replace);
+// Every message costs a token, whatever its type: junk floods the server as well as patches.
+bool WebsocketSession::admit_message() {
+  const auto now = RateLimiter::Clock::now();
+  if (limiter_.try_take(now)) {
+    rate_notice_sent_ = false;
+    return true;
+  }
+  state_.metrics.refuse(stream::Refusal::RateLimited);
+  if (!rate_notice_sent_) {
+    rate_notice_sent_ = true;
+    log::debug("ws", "viewer " + peer_ + " is over the message rate limit");
+    send_error(rate_limit_message(state_.config.patch_rate, "messages") +
+                   "; this one and the next until then are dropped",
+               "", limiter_.retry_after(now));
+  }
+  return false;
+}
+
+void WebsocketSession::send_error(const std::string& message, const std::string& path,
+                                  std::optional<std::chrono::milliseconds> retry_after) {
+  nlohmann::json reply{{"type", "error"}, {"error", message}, {"path", path}};
+  if (retry_after) reply["retry_after_ms"] = retry_after->count();
+  std::string text = reply.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   std::lock_guard lock(mutex_);
   if (pending_text_.size() >= kMaxPendingText) pending_text_.pop_front();
   pending_text_.push_back(std::move(text));

@@ -1,7 +1,8 @@
 // One WebSocket viewer: frames (a "frame" text message, then the JPEG as a binary message),
 // params broadcasts, stats once a second, errors; reads {"type":"params","patch":...}.
 // The outbox is bounded: one pending frame (latest wins), the latest params and stats, and at
-// most a few error messages, so a slow or stalled client costs no more than that.
+// most a few error messages, so a slow or stalled client costs no more than that. Messages
+// beyond --patch-rate a second are dropped, answered by one "rate limited" error.
 #pragma once
 
 #include <boost/asio/steady_timer.hpp>
@@ -12,6 +13,7 @@
 
 #include "net/client_message.hpp"
 #include "net/http_types.hpp"
+#include "net/rate_limiter.hpp"
 #include "net/server_state.hpp"
 #include "stream/subscriber.hpp"
 
@@ -35,7 +37,9 @@ class WebsocketSession : public std::enable_shared_from_this<WebsocketSession>,
   void do_read();
   void on_read(beast::error_code ec, std::size_t bytes);
   void handle_text(const std::string& text);
-  void send_error(const std::string& message, const std::string& path);
+  void send_error(const std::string& message, const std::string& path,
+                  std::optional<std::chrono::milliseconds> retry_after = std::nullopt);
+  bool admit_message();       // strand: within the rate limit? (says so once when not)
   void kick();                // any thread, mutex_ held
   void pump();                // strand: start the next write
   void on_write(beast::error_code ec, std::size_t bytes);
@@ -72,6 +76,8 @@ class WebsocketSession : public std::enable_shared_from_this<WebsocketSession>,
   std::string close_reason_ = "server shutting down";  // strand only
   ClientAuth auth_;  // write permission from an auth message (strand only)
 
+  RateLimiter limiter_;       // client messages (strand only)
+  bool rate_notice_sent_ = false;  // the "rate limited" error of the current excess is sent
   // per-second stats (strand only)
   std::uint64_t frames_window_ = 0;
   std::uint64_t bytes_window_ = 0;

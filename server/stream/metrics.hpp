@@ -23,7 +23,14 @@ class Histogram {
 };
 
 enum class DropReason { Superseded, Stale, Error, kCount };
-enum class Refusal { MaxRooms, MaxViewers, Busy, MaxViewersPerRoom, Unauthorized, Forbidden, kCount };
+enum class Refusal {
+  MaxRooms, MaxViewers, Busy, MaxViewersPerRoom, Unauthorized, Forbidden,
+  CrossOrigin,  // a page of another origin, not allowed by --allow-origin
+  RateLimited,  // over --patch-rate on one connection
+  kCount
+};
+// Why a frame failed to render (labels of litstream_render_failures_total).
+enum class RenderFailureCause { Params, Renderer, ContextLost, kCount };
 
 struct Metrics {
   std::atomic<std::uint64_t> frames_rendered{0};
@@ -41,11 +48,19 @@ struct Metrics {
   std::atomic<std::int64_t> rooms{0};
   std::atomic<std::int64_t> frame_budget{0};     // configured total fps, 0: none
   std::atomic<std::int64_t> rooms_throttled{0};  // rooms held below their fps by the budget
+  std::array<std::atomic<std::uint64_t>, static_cast<int>(RenderFailureCause::kCount)> render_failures{};
+  std::atomic<std::uint64_t> render_recoveries{0};        // renderer rebuilt after a failure
+  std::atomic<std::uint64_t> render_recreate_failures{0};  // rebuilds that failed
+  std::atomic<std::int64_t> renderer_failing{0};           // 1 while no frame renders
+  std::atomic<std::int64_t> rooms_render_failing{0};       // rooms whose latest frame failed
   Histogram render_seconds;
   Histogram encode_seconds;
 
   void drop(DropReason r) { dropped[static_cast<int>(r)].fetch_add(1, std::memory_order_relaxed); }
   void refuse(Refusal r) { refused[static_cast<int>(r)].fetch_add(1, std::memory_order_relaxed); }
+  void render_failed(RenderFailureCause c) {
+    render_failures[static_cast<int>(c)].fetch_add(1, std::memory_order_relaxed);
+  }
   std::string prometheus() const;
 };
 

@@ -1,6 +1,6 @@
 // libFuzzer target: raw bytes -> Beast request parser with the server's limits -> route ->
-// the REST handler (no sockets; the render thread is not started, so frame requests queue and
-// then get 503). Requests may be pipelined. Checked: every request gets one response that
+// the origin and rate checks of one connection -> the REST handler (no sockets; the render
+// thread is not started, so frame requests queue and then get 503). Requests may be pipelined. Checked: every request gets one response that
 // serialises; a refused request (status >= 400) leaves the room's parameters unchanged.
 #include <boost/beast/http.hpp>
 #include <cstddef>
@@ -11,6 +11,7 @@
 
 #include "net/api.hpp"
 #include "net/http_types.hpp"
+#include "net/request_guard.hpp"
 #include "net/routes.hpp"
 #include "net/server_state.hpp"
 #include "stream/room.hpp"
@@ -26,6 +27,8 @@ ServerState& server_state() {
     c.web_root = LITSTREAM_SOURCE_DIR "/web_client";
     c.shader_dir = LITSTREAM_SOURCE_DIR "/shaders";
     c.texture_dir = LITSTREAM_SOURCE_DIR "/textures";
+    c.origins = OriginPolicy({"https://lecture.example", "null"});
+    c.patch_rate = 3;  // low, so that pipelined changes reach the limit
     return c;
   }());
   return state;
@@ -44,6 +47,7 @@ int refusal_status(beast::error_code ec) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   ServerState& state = server_state();
   asio::const_buffer in(data, size);
+  RateLimiter limiter(state.config.patch_rate, state.config.patch_rate);  // one connection
   for (int n = 0; n < 4 && in.size() > 0; ++n) {  // up to four pipelined requests
     http::request_parser<http::string_body> parser;
     parser.header_limit(static_cast<std::uint32_t>(state.config.header_limit));
@@ -69,7 +73,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (auto room = state.rooms.find(r.room)) version_before = room->state()->version;
     const bool has_room = version_before != 0;
     auto out = std::make_shared<std::optional<Response>>();
-    handle_request(state, r, std::move(req), [out](Response&& res) { *out = std::move(res); });
+    GuardResult guard = guard_request(state, r, req, limiter);
+    if (guard.answer) {
+      *out = std::move(*guard.answer);
+    } else {
+      handle_request(state, r, std::move(req), [out, cors = guard.cors_origin](Response&& res) {
+        add_cors_headers(res, cors);
+        *out = std::move(res);
+      });
+    }
     if (!*out) {
       // Only a frame request may answer later (queued for the render thread, which is off).
       if (r.resource != Resource::Frame) __builtin_trap();

@@ -23,3 +23,6 @@ add_dependencies(server_hostile_input_test litstream)
 litstream_test(server_load_faults_test SOURCES load_faults_test.cpp LIBS litstream_itest_support
                LABELS integration)
 add_dependencies(server_load_faults_test litstream)
+litstream_test(server_origin_rate_test SOURCES origin_rate_test.cpp LIBS litstream_itest_support
+               LABELS integration)
+add_dependencies(server_origin_rate_test litstream)

@@ -31,6 +31,10 @@ bool run_until(asio::io_context& ioc, const bool& done, std::chrono::steady_cloc
   return done;
 }
 
+// Reads one response from `stream` (the connection is closed when none comes in time).
+HttpResult read_response(asio::io_context& ioc, beast::tcp_stream& stream, beast::flat_buffer& buffer,
+                         std::chrono::steady_clock::time_point deadline, bool head);
+
 HttpResult exchange(std::uint16_t port, const std::function<void(beast::tcp_stream&, std::function<void()>)>& send,
                     std::chrono::milliseconds timeout, bool head = false) {
   asio::io_context ioc;
@@ -46,6 +50,28 @@ HttpResult exchange(std::uint16_t port, const std::function<void(beast::tcp_stre
   send(stream, [&] { written = true; });
   run_until(ioc, written, deadline);  // a write refused midway (413, 431) still gets read
   beast::flat_buffer buffer;
+  return read_response(ioc, stream, buffer, deadline, head);
+}
+
+using RequestPtr = std::shared_ptr<bhttp::request<bhttp::string_body>>;
+
+RequestPtr make_request(const std::string& method, const std::string& target, const std::string& body,
+                        const std::vector<std::pair<std::string, std::string>>& headers) {
+  auto req = std::make_shared<bhttp::request<bhttp::string_body>>();
+  req->method_string(method);
+  req->target(target);
+  req->version(11);
+  req->set(bhttp::field::host, "127.0.0.1");
+  for (const auto& [k, v] : headers) req->set(k, v);
+  req->body() = body;
+  if (!body.empty() || method == "PATCH" || method == "PUT" || method == "POST") req->prepare_payload();
+  return req;
+}
+
+HttpResult read_response(asio::io_context& ioc, beast::tcp_stream& stream, beast::flat_buffer& buffer,
+                         std::chrono::steady_clock::time_point deadline, bool head) {
+  HttpResult result;
+  beast::error_code ec;
   bhttp::response_parser<bhttp::string_body> parser;
   parser.body_limit(64u << 20);
   parser.skip(head);  // a reply to HEAD has no body whatever its Content-Length says
@@ -76,17 +102,43 @@ HttpResult http(std::uint16_t port, const std::string& method, const std::string
                 const std::string& body,
                 const std::vector<std::pair<std::string, std::string>>& headers,
                 std::chrono::milliseconds timeout) {
-  auto req = std::make_shared<bhttp::request<bhttp::string_body>>();
-  req->method_string(method);
-  req->target(target);
-  req->version(11);
-  req->set(bhttp::field::host, "127.0.0.1");
-  for (const auto& [k, v] : headers) req->set(k, v);
-  req->body() = body;
-  if (!body.empty() || method == "PATCH" || method == "PUT" || method == "POST") req->prepare_payload();
+  auto req = make_request(method, target, body, headers);
   return exchange(port, [req](beast::tcp_stream& s, std::function<void()> done) {
     bhttp::async_write(s, *req, [req, done](beast::error_code, std::size_t) { done(); });
   }, timeout, method == "HEAD");
+}
+
+struct HttpConnection::Impl {
+  asio::io_context ioc;
+  beast::tcp_stream stream{ioc};
+  beast::flat_buffer buffer;
+};
+
+HttpConnection::HttpConnection(std::uint16_t port) : impl_(std::make_unique<Impl>()) {
+  bool done = false;
+  beast::error_code ec;
+  impl_->stream.async_connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port),
+                              [&](beast::error_code e) { ec = e; done = true; });
+  if (!run_until(impl_->ioc, done, std::chrono::steady_clock::now() + 10s) || ec)
+    throw std::runtime_error("http connect failed: " + ec.message());
+}
+
+HttpConnection::~HttpConnection() {
+  beast::error_code ignored;
+  impl_->stream.socket().close(ignored);
+}
+
+HttpResult HttpConnection::request(const std::string& method, const std::string& target,
+                                   const std::string& body,
+                                   const std::vector<std::pair<std::string, std::string>>& headers,
+                                   std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  auto req = make_request(method, target, body, headers);
+  bool written = false;
+  beast::error_code ec;
+  bhttp::async_write(impl_->stream, *req, [&](beast::error_code e, std::size_t) { ec = e; written = true; });
+  if (!run_until(impl_->ioc, written, deadline) || ec) return {};
+  return read_response(impl_->ioc, impl_->stream, impl_->buffer, deadline, method == "HEAD");
 }
 
 HttpResult http_raw(std::uint16_t port, const std::string& request, std::chrono::milliseconds timeout) {
@@ -106,7 +158,8 @@ struct WsClient::Impl {
   bool is_closed = false;
 };
 
-WsClient::WsClient(std::uint16_t port, const std::string& target, int receive_buffer)
+WsClient::WsClient(std::uint16_t port, const std::string& target, int receive_buffer,
+                   const std::vector<std::pair<std::string, std::string>>& headers)
     : impl_(std::make_unique<Impl>()) {
   auto& sock = beast::get_lowest_layer(impl_->ws).socket();
   sock.open(tcp::v4());
@@ -120,6 +173,9 @@ WsClient::WsClient(std::uint16_t port, const std::string& target, int receive_bu
     throw std::runtime_error("ws connect failed: " + ec.message());
   done = false;
   impl_->ws.read_message_max(64u << 20);
+  impl_->ws.set_option(websocket::stream_base::decorator([headers](websocket::request_type& req) {
+    for (const auto& [k, v] : headers) req.set(k, v);
+  }));
   impl_->ws.async_handshake("127.0.0.1", target, [&](beast::error_code e) { ec = e; done = true; });
   if (!run_until(impl_->ioc, done, deadline) || ec)
     throw std::runtime_error("ws handshake failed: " + (ec ? ec.message() : std::string("timeout")));

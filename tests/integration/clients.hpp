@@ -32,6 +32,24 @@ HttpResult http(std::uint16_t port, const std::string& method, const std::string
                 const std::vector<std::pair<std::string, std::string>>& headers = {},
                 std::chrono::milliseconds timeout = 10s);
 
+// One keep-alive connection: requests one after another on the same socket (what the
+// per-connection limits see).
+class HttpConnection {
+ public:
+  explicit HttpConnection(std::uint16_t port);  // throws when it cannot connect
+  ~HttpConnection();
+  HttpConnection(const HttpConnection&) = delete;
+  HttpConnection& operator=(const HttpConnection&) = delete;
+  HttpResult request(const std::string& method, const std::string& target,
+                     const std::string& body = "",
+                     const std::vector<std::pair<std::string, std::string>>& headers = {},
+                     std::chrono::milliseconds timeout = 10s);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 // A raw request (bytes as given) and the response read back.
 HttpResult http_raw(std::uint16_t port, const std::string& request,
                     std::chrono::milliseconds timeout = 10s);
@@ -44,8 +62,10 @@ struct WsMessage {
 class WsClient {
  public:
   // Connects and completes the handshake (throws on failure). `receive_buffer`: SO_RCVBUF
-  // bytes for the socket (0: the system default), set before connecting.
-  WsClient(std::uint16_t port, const std::string& target, int receive_buffer = 0);
+  // bytes for the socket (0: the system default), set before connecting. `headers` go with
+  // the handshake request (e.g. Origin).
+  WsClient(std::uint16_t port, const std::string& target, int receive_buffer = 0,
+           const std::vector<std::pair<std::string, std::string>>& headers = {});
   ~WsClient();
   WsClient(const WsClient&) = delete;
   WsClient& operator=(const WsClient&) = delete;

@@ -34,6 +34,11 @@ std::string get_request(const std::string& target) {
   return "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n";
 }
 
+// The request with an Origin header: a browser page of that origin sent it.
+std::string from_origin(std::string request, const std::string& origin) {
+  return request.insert(request.find("\r\n") + 2, "Origin: " + origin + "\r\n");
+}
+
 std::string nested(int depth) {
   return "{\"light\":" + std::string(static_cast<std::size_t>(depth), '[') + "1" +
          std::string(static_cast<std::size_t>(depth), ']') + "}";
@@ -139,6 +144,23 @@ const std::vector<Row>& rows() {
       {"BadRoomName", Kind::Http, get_request("/api/rooms/..%2f/params"), 400},
       {"FrameTimeNaN", Kind::Http, get_request("/api/frame.jpg?t=nan"), 400},
       {"FrameTimeHuge", Kind::Http, get_request("/api/frame.jpg?t=1e400"), 400},
+      // pages of other origins: no changes, no WebSocket (same origin unless --allow-origin)
+      {"CrossOriginPatch", Kind::Http, from_origin(patch_request(R"({"shading":"vertex"})"), "http://evil.example"), 403},
+      {"CrossOriginPut", Kind::Http, [] {
+         std::string r = from_origin(patch_request(R"({"shading":"vertex"})"), "http://evil.example");
+         return r.replace(0, 5, "PUT");
+       }(), 403},
+      {"NullOriginPatch", Kind::Http, from_origin(patch_request(R"({"shading":"vertex"})"), "null"), 403},
+      {"CrossOriginRoomCreate", Kind::Http,
+       from_origin("POST /api/rooms HTTP/1.1\r\nHost: a\r\nContent-Type: application/json\r\n"
+                   "Content-Length: 15\r\nConnection: close\r\n\r\n{\"name\":\"evil\"}", "https://evil.example"), 403},
+      {"CrossOriginPreflight", Kind::Http,
+       from_origin("OPTIONS /api/params HTTP/1.1\r\nHost: a\r\nAccess-Control-Request-Method: PATCH\r\n"
+                   "Connection: close\r\n\r\n", "http://evil.example"), 403},
+      {"CrossOriginWebSocket", Kind::Http,
+       from_origin("GET /ws HTTP/1.1\r\nHost: a\r\nConnection: Upgrade\r\nUpgrade: websocket\r\n"
+                   "Sec-WebSocket-Version: 13\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n\r\n",
+                   "http://evil.example"), 403},
       // WebSocket
       {"WsJunkText", Kind::WsText, "this is not json", 0},
       {"WsEmptyText", Kind::WsText, "", 0},

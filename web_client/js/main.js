@@ -224,6 +224,10 @@ async function restPatch(patch) {
       body: JSON.stringify(patch),
     });
     const body = await res.json().catch(() => null);
+    if (res.status === 429) {  // over the server's rate limit: sent again when it allows
+      sender.onRateLimited(1000 * (Number(res.headers.get('Retry-After')) || 1));
+      return;
+    }
     if (!res.ok) {
       showError(body?.error ?? `HTTP ${res.status}`, body?.path);
       sender.onError();
@@ -352,7 +356,9 @@ connection.addEventListener('message', (event) => {
   if (msg.type === 'params') onParams(msg.params, Number(msg.version), true);
   else if (msg.type === 'stats') state.serverStats = msg;
   else if (msg.type === 'auth') { if (!msg.ok) showError(text('token.refused', state.lang)); }
-  else if (msg.type === 'error') {
+  else if (msg.type === 'error' && msg.retry_after_ms !== undefined) {
+    sender.onRateLimited(msg.retry_after_ms);  // not the user's mistake: no message, a retry
+  } else if (msg.type === 'error') {
     showError(msg.error, msg.path);
     sender.onError();
   }

@@ -1,6 +1,7 @@
 // Coalesces control changes into merge patches: edits merge into one pending patch, sent at
 // most once per animation frame and only while no earlier patch is waiting for the server's
 // answer. A drag of a slider thus costs a handful of messages, each with the newest value.
+// Over the server's rate limit (--patch-rate) the refused patch goes again once it allows.
 
 import { combinePatches, leafPaths, reflects } from './json-path.js';
 
@@ -13,14 +14,18 @@ export class PatchSender {
    * @param {(fn: () => void) => void} [o.schedule]  next animation frame (or a short timer)
    * @param {() => number} [o.now]
    * @param {number} [o.timeoutMs]  give up waiting for an answer after this long
+   * @param {(fn: () => void, ms: number) => void} [o.later]  runs fn after ms (setTimeout)
    */
-  constructor({ send, current, onAcknowledged = () => {}, schedule = nextFrame, now = () => performance.now(), timeoutMs = 1500 }) {
+  constructor({ send, current, onAcknowledged = () => {}, schedule = nextFrame, now = () => performance.now(), timeoutMs = 1500,
+    later = (fn, ms) => setTimeout(fn, ms) }) {
     this.sendFn = send;
     this.current = current;
     this.onAcknowledged = onAcknowledged;
     this.schedule = schedule;
     this.now = now;
     this.timeoutMs = timeoutMs;
+    this.later = later;
+    this.holdUntil = 0;       // rate limited: nothing goes out before this time
     this.pending = null;
     this.inflight = null;     // {patch, sentAt}
     this.scheduled = false;
@@ -45,6 +50,7 @@ export class PatchSender {
 
   flush() {
     if (!this.pending) return;
+    if (this.now() < this.holdUntil) return;  // the retry timer flushes
     if (this.inflight) {
       if (this.now() - this.inflight.sentAt < this.timeoutMs) return;  // the answer will flush
       this.inflight = null;
@@ -84,8 +90,23 @@ export class PatchSender {
     if (this.pending) this.requestFlush();
   }
 
+  /**
+   * The server dropped the patch in flight for its rate limit: it goes again, merged with
+   * newer edits, after `retryAfterMs`, so no edit is lost.
+   */
+  onRateLimited(retryAfterMs) {
+    this.requeueInflight();
+    const wait = Math.max(0, Number(retryAfterMs) || 0);
+    this.holdUntil = this.now() + wait;
+    this.later(() => this.requestFlush(), wait);
+  }
+
   /** The connection dropped: the answer will never come. Pending edits stay for the next one. */
   onDisconnect() {
+    this.requeueInflight();
+  }
+
+  requeueInflight() {
     if (this.inflight) this.pending = this.pending ? combinePatches(this.inflight.patch, this.pending) : this.inflight.patch;
     this.inflight = null;
     clearTimeout(this.timer);

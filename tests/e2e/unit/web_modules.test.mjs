@@ -77,6 +77,7 @@ function fakeSender() {
   const frames = [];
   let t = 0;
   const acks = [];
+  const timers = [];
   const sender = new PatchSender({
     send: (patch) => { sent.push(patch); return true; },
     current: () => doc,
@@ -84,9 +85,10 @@ function fakeSender() {
     schedule: (fn) => frames.push(fn),
     now: () => t,
     timeoutMs: 1000,
+    later: (fn, ms) => timers.push({ fn, at: t + ms }),
   });
   return {
-    sender, sent, acks,
+    sender, sent, acks, timers,
     frame: () => frames.splice(0).forEach((fn) => fn()),
     setDoc: (d) => { doc = d; },
     advance: (ms) => { t += ms; },
@@ -135,6 +137,22 @@ test('patch coalescing: a no-op is not sent; a lost answer times out; errors rel
   assert.equal(f.sent.length, 3, 'an error answer frees the next patch');
   f.sender.onDisconnect();
   assert.ok(f.sender.unconfirmedPaths().has('material.shininess'), 'kept for the next connection');
+});
+
+test('patch coalescing: a rate-limited patch goes again, merged, when the limit allows', () => {
+  const f = fakeSender();
+  f.sender.queue(patchFor('material.shininess', 40));
+  f.frame();
+  f.sender.queue(patchFor('light.ambient', [1, 1, 1]));
+  f.sender.onRateLimited(250);
+  f.frame();
+  assert.equal(f.sent.length, 1, 'nothing goes out while the server refuses');
+  assert.equal(f.timers.length, 1);
+  f.advance(250);
+  f.timers.splice(0).forEach((timer) => { assert.equal(timer.at, 250); timer.fn(); });
+  f.frame();
+  assert.deepEqual(f.sent[1], { material: { shininess: 40 }, light: { ambient: [1, 1, 1] } },
+    'the refused edit is not lost');
 });
 
 test('frame numbers: fps, bytes per frame, bandwidth over a window', () => {
