@@ -139,17 +139,25 @@ Response handle_params(ServerState& state, stream::Room& room, const Request& re
 
 Response handle_healthz(ServerState& state, const Request& req) {
   const auto& info = state.render.info();
+  const auto renderer = state.render.health();  // unhealthy: failing long enough to be restarted
   const double uptime =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - state.started).count();
-  json body = {{"status", state.stopping ? "stopping" : "ok"},
+  json body = {{"status", state.stopping ? "stopping" : renderer.unhealthy ? "renderer_failing" : "ok"},
                {"gl_renderer", info.gl_renderer},
                {"gl_version", info.gl_version},
                {"egl_path", info.egl_path},
                {"uptime_seconds", std::round(uptime * 1000.0) / 1000.0},
                {"rooms", state.metrics.rooms.load()},
-               {"viewers", state.metrics.viewers_ws.load() + state.metrics.viewers_mjpeg.load()}};
-  Response res = base(state.stopping ? http::status::service_unavailable : http::status::ok, req,
-                      "application/json");
+               {"viewers", state.metrics.viewers_ws.load() + state.metrics.viewers_mjpeg.load()},
+               {"renderer", {{"state", stream::state_name(renderer.state)},
+                             {"failing_seconds", std::round(renderer.failing_seconds * 10.0) / 10.0},
+                             {"last_error", renderer.last_error},
+                             {"rebuild_attempts", renderer.rebuild_attempts},
+                             {"detects_resets", info.reset_notification},
+                             {"rooms_failing", state.metrics.rooms_render_failing.load()}}}};
+  Response res = base(state.stopping || renderer.unhealthy ? http::status::service_unavailable
+                                                           : http::status::ok,
+                      req, "application/json");
   res.set(http::field::cache_control, "no-store");
   res.body() = body.dump();
   res.prepare_payload();

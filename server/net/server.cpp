@@ -1,6 +1,8 @@
 #include "net/server.hpp"
 
+#include <atomic>
 #include <boost/asio/io_context.hpp>
+#include <boost/asio/post.hpp>
 #include <boost/asio/signal_set.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <cstdio>
@@ -15,15 +17,21 @@ namespace litstream::net {
 
 int serve(const ServeConfig& config) {
   ServerState state(config);
+  const int threads = std::max(1, config.io_threads);
+  asio::io_context ioc(threads);
+  // Stops accepting, closes the viewers and ends ioc.run() (a signal, or the renderer gave up).
+  std::function<void(const std::string&)> stop_serving;
+  std::atomic<bool> renderer_gave_up{false};
   try {
-    state.render.start(state.rooms);
+    state.render.start(state.rooms, [&](const std::string&) {
+      renderer_gave_up = true;
+      asio::post(ioc, [&] { stop_serving("the renderer cannot be rebuilt"); });
+    });
   } catch (const std::exception& e) {
     log::error("serve", std::string("cannot start the renderer: ") + e.what());
     return 1;
   }
 
-  const int threads = std::max(1, config.io_threads);
-  asio::io_context ioc(threads);
   std::shared_ptr<Listener> listener;
   tcp::endpoint endpoint;
   try {
@@ -52,17 +60,17 @@ int serve(const ServeConfig& config) {
     deadline.expires_after(std::chrono::milliseconds(20));
     deadline.async_wait([&](beast::error_code) { drain(); });
   };
-  signals.async_wait([&](beast::error_code ec, int signo) {
-    if (ec) return;
-    log::info("serve", std::string("got ") + (signo == SIGINT ? "SIGINT" : "SIGTERM") +
-                           ": closing viewers and stopping");
-    state.stopping = true;
+  stop_serving = [&](const std::string& why) {
+    if (state.stopping.exchange(true)) return;
+    log::info("serve", why + ": closing viewers and stopping");
     listener->stop();
     state.sessions.shutdown_all();
     // Closing handshakes get a moment; a viewer that does not answer does not hold us up.
     give_up = std::chrono::steady_clock::now() + std::chrono::milliseconds(1000);
     drain();
-
+  };
+  signals.async_wait([&](beast::error_code ec, int signo) {
+    if (!ec) stop_serving(std::string("got ") + (signo == SIGINT ? "SIGINT" : "SIGTERM"));
   });
 
   std::printf("listening on http://%s:%u\n", host.c_str(), static_cast<unsigned>(bound.port()));
@@ -76,6 +84,11 @@ int serve(const ServeConfig& config) {
   ioc.run();
   for (auto& t : pool) t.join();
   state.render.stop();
+  if (renderer_gave_up) {
+    log::error("serve", "stopped: exiting with status " + std::to_string(stream::kExitRendererGaveUp) +
+                            " (renderer lost) for the supervisor to restart the server");
+    return stream::kExitRendererGaveUp;
+  }
   log::info("serve", "stopped");
   return 0;
 }

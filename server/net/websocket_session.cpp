@@ -283,6 +283,8 @@ void WebsocketSession::shutdown() {
   });
 }
 
+void WebsocketSession::on_render_error(const std::string& message) { send_error(message, ""); }
+
 void WebsocketSession::on_room_closed() {
   asio::post(strand_, [self = shared_from_this()] {
     self->close_reason_ = "room deleted";

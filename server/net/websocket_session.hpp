@@ -31,6 +31,7 @@ class WebsocketSession : public std::enable_shared_from_this<WebsocketSession>,
   void on_params(stream::ParamsStatePtr state) override;
   void shutdown() override;
   void on_room_closed() override;  // the room was deleted: close (1001, "room deleted")
+  void on_render_error(const std::string& message) override;  // one "error" message, path ""
 
  private:
   void on_accept(beast::error_code ec);
@@ -75,9 +76,9 @@ class WebsocketSession : public std::enable_shared_from_this<WebsocketSession>,
   bool close_sent_ = false;
   std::string close_reason_ = "server shutting down";  // strand only
   ClientAuth auth_;  // write permission from an auth message (strand only)
-
   RateLimiter limiter_;       // client messages (strand only)
   bool rate_notice_sent_ = false;  // the "rate limited" error of the current excess is sent
+
   // per-second stats (strand only)
   std::uint64_t frames_window_ = 0;
   std::uint64_t bytes_window_ = 0;

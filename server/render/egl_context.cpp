@@ -2,6 +2,8 @@
 #include "render/egl_context.hpp"
 
 #include <EGL/eglext.h>
+#include <GLES3/gl3.h>
+#include <GLES2/gl2ext.h>
 
 #include <cstdlib>
 #include <cstring>
@@ -38,6 +40,7 @@ std::string egl_error_name(EGLint e) {
     case EGL_BAD_MATCH: return "EGL_BAD_MATCH";
     case EGL_BAD_PARAMETER: return "EGL_BAD_PARAMETER";
     case EGL_BAD_SURFACE: return "EGL_BAD_SURFACE";
+    case EGL_CONTEXT_LOST: return "EGL_CONTEXT_LOST";
     default: return "EGL error 0x" + std::to_string(e);
   }
 }
@@ -120,6 +123,39 @@ std::vector<Candidate> device_candidates(const char* client_ext, std::vector<std
   return out;
 }
 
+// An ES 3.0 context that reports GPU resets where the display can (the application must then
+// make a new one: GL_KHR_robustness), else a plain one.
+EGLContext create_es3_context(EGLDisplay display, EGLConfig config, bool& reports_resets) {
+  reports_resets = false;
+  if (has_extension(eglQueryString(display, EGL_EXTENSIONS), "EGL_EXT_create_context_robustness")) {
+    // Reset notification only: robust buffer access would add bounds checks to every draw.
+    const EGLint robust[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 0,
+                             EGL_CONTEXT_OPENGL_RESET_NOTIFICATION_STRATEGY_EXT,
+                             EGL_LOSE_CONTEXT_ON_RESET_EXT, EGL_NONE};
+    if (EGLContext ctx = eglCreateContext(display, config, EGL_NO_CONTEXT, robust); ctx != EGL_NO_CONTEXT) {
+      reports_resets = true;
+      return ctx;
+    }
+    log::debug("render", "no context with reset notification: " + egl_error_name(eglGetError()));
+  }
+  const EGLint plain[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 0, EGL_NONE};
+  return eglCreateContext(display, config, EGL_NO_CONTEXT, plain);
+}
+
+// glGetGraphicsResetStatus of the current context, when it has one and is set to report
+// resets (GL_LOSE_CONTEXT_ON_RESET); null otherwise.
+unsigned int (*reset_status_function())() {
+  const auto* ext = reinterpret_cast<const char*>(glGetString(GL_EXTENSIONS));
+  const char* name = has_extension(ext, "GL_KHR_robustness")   ? "glGetGraphicsResetStatusKHR"
+                     : has_extension(ext, "GL_EXT_robustness") ? "glGetGraphicsResetStatusEXT"
+                                                               : nullptr;
+  if (!name) return nullptr;
+  GLint strategy = 0;
+  glGetIntegerv(GL_RESET_NOTIFICATION_STRATEGY_KHR, &strategy);
+  if (glGetError() != GL_NO_ERROR || strategy != GL_LOSE_CONTEXT_ON_RESET_KHR) return nullptr;
+  return reinterpret_cast<unsigned int (*)()>(eglGetProcAddress(name));
+}
+
 }  // namespace
 
 EglContext::EglContext() {
@@ -175,9 +211,8 @@ EglContext::EglContext() {
       give_up("no OpenGL ES 3 config");
       continue;
     }
-    const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 0,
-                                      EGL_NONE};
-    EGLContext ctx = eglCreateContext(c.display, config, EGL_NO_CONTEXT, context_attribs);
+    bool reports_resets = false;
+    EGLContext ctx = create_es3_context(c.display, config, reports_resets);
     if (ctx == EGL_NO_CONTEXT) {
       give_up("eglCreateContext (ES 3.0) failed");
       continue;
@@ -202,6 +237,7 @@ EglContext::EglContext() {
     context_ = ctx;
     surface_ = surface;
     path_ = c.name + (surfaceless ? "" : " (pbuffer)");
+    if (reports_resets) reset_status_ = reset_status_function();
     for (const auto& f : failures) log::debug("render", "EGL path not taken: " + f);
     return;
   }
@@ -209,6 +245,21 @@ EglContext::EglContext() {
   std::string message = "no usable EGL display for OpenGL ES 3.0; tried:";
   for (const auto& f : failures) message += "\n  " + f;
   throw std::runtime_error(message);
+}
+
+std::optional<std::string> EglContext::reset_reason() const {
+  if (!reset_status_) return std::nullopt;
+  switch (reset_status_()) {
+    case GL_NO_ERROR: return std::nullopt;
+    case GL_GUILTY_CONTEXT_RESET_KHR: return "GL context reset, caused by this context";
+    case GL_INNOCENT_CONTEXT_RESET_KHR: return "GL context reset, caused by another context";
+    default: return "GL context reset, cause unknown";
+  }
+}
+
+std::optional<std::string> EglContext::egl_failure() const {
+  if (eglMakeCurrent(display_, surface_, surface_, context_)) return std::nullopt;
+  return "eglMakeCurrent failed: " + egl_error_name(eglGetError());
 }
 
 EglContext::~EglContext() {

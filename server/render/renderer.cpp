@@ -3,16 +3,19 @@
 #include "render/renderer.hpp"
 
 #include <GLES3/gl3.h>
+#include <GLES2/gl2ext.h>  // after gl3.h: GL_KHR_robustness tokens
 
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <array>
 #include <chrono>
+#include <cstdio>
 #include <stdexcept>
 
 #include "log.hpp"
 #include "render/egl_context.hpp"
 #include "render/gpu_mesh.hpp"
+#include "render/render_errors.hpp"
 #include "render/render_target.hpp"
 #include "render/scene_layout.hpp"
 #include "render/scene_program.hpp"
@@ -45,7 +48,8 @@ struct Renderer::Impl {
   const GpuMesh& mesh(MeshKind kind) const { return meshes[std::size_t(kind)]; }
 
   EglContext context;  // first member: created first, destroyed last
-  ContextInfo info{context.path(), gl_string(GL_RENDERER), gl_string(GL_VERSION)};
+  ContextInfo info{context.path(), gl_string(GL_RENDERER), gl_string(GL_VERSION),
+                   context.detects_resets()};
   SceneProgram scene_program;
   MarkerProgram marker_program;
   std::array<GpuMesh, 6> meshes;  // indexed by MeshKind
@@ -57,7 +61,8 @@ struct Renderer::Impl {
 
 Renderer::Renderer(const RendererOptions& options) : impl_(std::make_unique<Impl>(options)) {
   log::info("render", "EGL path: " + impl_->info.egl_path + "; GL_RENDERER: " +
-                          impl_->info.gl_renderer + "; " + impl_->info.gl_version);
+                          impl_->info.gl_renderer + "; " + impl_->info.gl_version +
+                          (impl_->info.reset_notification ? "; reports GPU resets" : ""));
 }
 
 Renderer::~Renderer() = default;
@@ -118,8 +123,14 @@ void Renderer::render(const params::Params& params, double t, RgbaFrame& out) {
   const auto read = Clock::now();
   r.times.draw_ms = std::chrono::duration<double, std::milli>(drawn - start).count();
   r.times.readback_ms = std::chrono::duration<double, std::milli>(read - drawn).count();
+  // A reset may leave no GL error behind (every call after it is a no-op): ask first.
+  if (auto reset = r.context.reset_reason()) throw ContextLostError(*reset);
   if (const GLenum error = glGetError(); error != GL_NO_ERROR) {
-    throw std::runtime_error("GL error 0x" + std::to_string(error) + " while rendering a frame");
+    char hex[16];
+    std::snprintf(hex, sizeof hex, "0x%04x", error);
+    if (error == GL_CONTEXT_LOST_KHR) throw ContextLostError("GL_CONTEXT_LOST while rendering a frame");
+    if (auto egl = r.context.egl_failure()) throw ContextLostError(std::string("GL error ") + hex + ", then " + *egl);
+    throw std::runtime_error(std::string("GL error ") + hex + " while rendering a frame");
   }
 }
 

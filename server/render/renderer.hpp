@@ -36,6 +36,7 @@ struct ContextInfo {
   std::string egl_path;  // e.g. "EGL_EXT_platform_device #1 (NVIDIA)", "surfaceless", "default"
   std::string gl_renderer;
   std::string gl_version;
+  bool reset_notification = false;  // the context reports GPU resets (GL_KHR_robustness)
 };
 
 class Renderer {
@@ -51,7 +52,9 @@ class Renderer {
   // the frame into `out` (resized only when the size changes). The animation phase is
   // animation.speed * t; animation.playing is for the caller's clock (a paused room keeps
   // passing the same t), it is not read here. The same params and t give the same pixels.
-  // Throws std::runtime_error for a texture that cannot be loaded; the renderer stays usable.
+  // Throws (render_errors.hpp) FrameInputError for a texture that cannot be loaded (the
+  // renderer stays usable), ContextLostError when the context was reset or lost (the renderer
+  // is unusable: make a new one), std::runtime_error for another GL error.
   void render(const params::Params& params, double t, RgbaFrame& out);
 
   const ContextInfo& info() const;

@@ -4,28 +4,67 @@
 #include <stdexcept>
 
 #include "log.hpp"
+#include "render/render_errors.hpp"
 #include "render/texture_image.hpp"
 
 namespace litstream::render {
 
 namespace {
 
+std::filesystem::path texture_file(const std::filesystem::path& dir, std::string_view name) {
+  for (const char* ext : {".jpg", ".jpeg"}) {
+    auto file = dir / (std::string(name) + ext);
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(file, ec)) return file;
+  }
+  return {};
+}
+
 TextureImage load_image(const std::filesystem::path& dir, std::string_view name) {
   if (auto builtin = procedural_texture(name)) return std::move(*builtin);
-  for (const char* ext : {".jpg", ".jpeg"}) {
-    const auto file = dir / (std::string(name) + ext);
-    std::error_code ec;
-    if (std::filesystem::is_regular_file(file, ec)) return load_jpeg_texture(file);
-  }
+  if (const auto file = texture_file(dir, name); !file.empty()) return load_jpeg_texture(file);
   throw std::runtime_error("unknown texture \"" + std::string(name) + "\" (not built in, no " +
                            (dir / (std::string(name) + ".jpg")).string() + ")");
 }
 
+// The message without the texture folder: it reaches clients ("render failed: ..."), which
+// need the file's name, not the server's folders.
+std::string without_folder(std::string message, const std::filesystem::path& dir) {
+  const std::string folder = (dir / "").string();
+  if (dir.empty()) return message;
+  for (auto at = message.find(folder); at != std::string::npos; at = message.find(folder, at))
+    message.erase(at, folder.size());
+  return message;
+}
+
 }  // namespace
+
+TextureCache::FileStamp TextureCache::stamp(std::string_view name) const {
+  FileStamp s;
+  s.path = texture_file(dir_, name);
+  if (s.path.empty()) return s;
+  std::error_code ec;
+  s.size = std::filesystem::file_size(s.path, ec);
+  s.modified = std::filesystem::last_write_time(s.path, ec);
+  return s;
+}
 
 GLuint TextureCache::get(std::string_view name) {
   if (auto it = textures_.find(name); it != textures_.end()) return it->second.get();
-  const TextureImage image = load_image(dir_, name);
+  // A failed file is decoded again only once it changed: a room showing a broken texture at
+  // 30 fps costs a stat per frame, not a decode.
+  if (auto failed = failures_.find(name); failed != failures_.end()) {
+    if (failed->second.stamp == stamp(name)) throw FrameInputError(failed->second.message);
+    failures_.erase(failed);
+  }
+  TextureImage image;
+  try {
+    image = load_image(dir_, name);
+  } catch (const std::exception& e) {
+    std::string message = without_folder(e.what(), dir_);
+    failures_.insert_or_assign(std::string(name), Failure{stamp(name), message});
+    throw FrameInputError(message);
+  }
   GlTexture texture = make_texture();
   glBindTexture(GL_TEXTURE_2D, texture.get());
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);

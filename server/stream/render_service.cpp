@@ -2,14 +2,14 @@
 
 #include <cinttypes>
 #include <cstdio>
+#include <cstdlib>
 
 #include "encode/jpeg_encoder.hpp"
 #include "log.hpp"
+#include "render/render_errors.hpp"
 #include "stream/metrics.hpp"
 
 namespace litstream::stream {
-
-using Clock = std::chrono::steady_clock;
 
 RenderService::RenderService(RenderServiceOptions options, Metrics& metrics)
     : options_(std::move(options)), metrics_(metrics) {
@@ -20,8 +20,14 @@ RenderService::RenderService(RenderServiceOptions options, Metrics& metrics)
 
 RenderService::~RenderService() { stop(); }
 
-void RenderService::start(RoomRegistry& rooms) {
+void RenderService::start(RoomRegistry& rooms, GiveUp give_up) {
   rooms_ = &rooms;
+  give_up_ = std::move(give_up);
+  if (const char* spec = std::getenv(kFaultInjectEnv); spec && *spec) {
+    faults_ = FaultInjection::parse(spec);  // throws for a spec it does not understand
+    log::warn("render", std::string("FAULT INJECTION ACTIVE (") + kFaultInjectEnv + "=" + spec +
+                            "): " + faults_.describe() + ". For tests only: never in production.");
+  }
   std::promise<void> ready;
   auto ready_future = ready.get_future();
   render_thread_ = std::thread([this, &ready] { render_loop(ready); });
@@ -34,6 +40,24 @@ void RenderService::start(RoomRegistry& rooms) {
   const int encoders = std::max(1, options_.encoder_threads);
   for (int i = 0; i < encoders; ++i) encoders_.emplace_back([this] { encode_loop(); });
   started_ = true;
+}
+
+render::ContextInfo RenderService::info() const {
+  std::lock_guard lock(health_mutex_);
+  return info_;
+}
+
+RendererHealth RenderService::health() const {
+  const auto now = Clock::now();
+  std::lock_guard lock(health_mutex_);
+  RendererHealth h;
+  h.state = recovery_.state();
+  if (const auto since = recovery_.failing_since())
+    h.failing_seconds = std::chrono::duration<double>(now - *since).count();
+  if (h.state != RenderRecovery::State::Ok) h.last_error = last_error_;
+  h.rebuild_attempts = recovery_.attempts();
+  h.unhealthy = recovery_.unhealthy(now);
+  return h;
 }
 
 void RenderService::stop() {
@@ -95,6 +119,7 @@ std::future<FramePtr> RenderService::snapshot(std::shared_ptr<Room> room, std::o
 void RenderService::render_loop(std::promise<void>& ready) {
   try {
     renderer_.emplace(options_.renderer);
+    std::lock_guard health(health_mutex_);
     info_ = renderer_->info();
   } catch (...) {
     ready.set_exception(std::current_exception());
@@ -107,6 +132,32 @@ void RenderService::render_loop(std::promise<void>& ready) {
   bool last_was_snapshot = false;
   std::unique_lock lock(mutex_);
   while (!stopping_) {
+    if (!renderer_) {  // being rebuilt, or given up: nothing can be drawn
+      refuse_snapshots(lock, gave_up_at_ ? "render failed: the renderer could not be rebuilt; the server is exiting"
+                                         : "render failed: the renderer is being rebuilt after: " + last_error_);
+      if (stopping_) break;
+      if (gave_up_at_) {
+        // The owner stops us (stopping_); should that hang, the process ends anyway.
+        if (!give_up_) {
+          cv_.wait(lock);
+        } else if (Clock::now() - *gave_up_at_ < kGiveUpGrace) {
+          cv_.wait_until(lock, *gave_up_at_ + kGiveUpGrace);
+        } else {
+          log::error("render", "the server did not stop within " + std::to_string(kGiveUpGrace.count()) +
+                                   " s of giving up; exiting now");
+          std::_Exit(kExitRendererGaveUp);
+        }
+        continue;
+      }
+      if (Clock::now() < recovery_.next_attempt()) {
+        cv_.wait_until(lock, recovery_.next_attempt());
+        continue;
+      }
+      lock.unlock();
+      rebuild_renderer();
+      lock.lock();
+      continue;
+    }
     if (free_buffers_.empty()) {
       cv_.wait(lock);
       continue;
@@ -117,6 +168,7 @@ void RenderService::render_loop(std::promise<void>& ready) {
 
     rooms_->list(rooms);
     const auto now = Clock::now();
+    log_summaries(now);
     std::shared_ptr<Room> best;
     std::optional<Clock::time_point> best_due;
     std::size_t best_index = 0;
@@ -142,7 +194,7 @@ void RenderService::render_loop(std::promise<void>& ready) {
       lock.unlock();
       last_was_snapshot = true;
       RenderJob job = s.room->snapshot_job(s.t);
-      render_one(buffer, nullptr, std::move(job), std::move(s.done));
+      render_one(buffer, std::move(s.room), std::move(job), std::move(s.done));
       lock.lock();
       continue;
     }
@@ -163,8 +215,19 @@ void RenderService::render_loop(std::promise<void>& ready) {
     rooms.clear();  // hold no room alive while waiting
     best.reset();
     if (wake_gen_ != gen) continue;  // something changed while we looked
-    if (best_due)
-      cv_.wait_until(lock, *best_due);
+    if (recovery_.state() == RenderRecovery::State::Failing) {
+      // Frames failed and none is due to tell whether the renderer works: ask a probe frame
+      // rather than leave the renderer marked as failing (and /healthz unhealthy).
+      lock.unlock();
+      act(RenderRecovery::Action::Probe);
+      lock.lock();
+      continue;
+    }
+    std::optional<Clock::time_point> until = best_due;
+    if (const auto summary = log_limiter_.next_due(); summary && (!until || *summary < *until))
+      until = summary;
+    if (until)
+      cv_.wait_until(lock, *until);
     else
       cv_.wait(lock);
   }
@@ -175,22 +238,196 @@ void RenderService::render_loop(std::promise<void>& ready) {
 void RenderService::render_one(int buffer, std::shared_ptr<Room> room, RenderJob job,
                                SnapshotDone done) {
   const auto start = Clock::now();
+  std::optional<FrameFailure> failure;
+  std::string error;
   try {
     renderer_->render(job.state->params, job.time, buffers_[static_cast<std::size_t>(buffer)]);
+    if (faults_.lose_context_now())  // test only: handled exactly as a real loss
+      throw render::ContextLostError(std::string("GL context lost (injected by ") + kFaultInjectEnv + ")");
+  } catch (const render::FrameInputError& e) {
+    failure = FrameFailure::Input;
+    error = e.what();
+  } catch (const render::ContextLostError& e) {
+    failure = FrameFailure::ContextLost;
+    error = e.what();
   } catch (const std::exception& e) {
-    metrics_.drop(DropReason::Error);
-    log::error("render", std::string("frame failed: ") + e.what());
+    failure = FrameFailure::Unexplained;
+    error = e.what();
+  }
+  if (failure) {
     release_buffer(buffer);
-    if (done) done(nullptr, std::string("render failed: ") + e.what());
+    if (done) done(nullptr, "render failed: " + error);
+    frame_failed(*room, *failure, error);
     return;
   }
   metrics_.render_seconds.observe(std::chrono::duration<double>(Clock::now() - start).count());
   metrics_.frames_rendered.fetch_add(1, std::memory_order_relaxed);
+  if (recovery_.state() != RenderRecovery::State::Ok) {
+    std::lock_guard health(health_mutex_);
+    recovery_.frame_ok();
+    publish_health();
+  }
+  if (const auto ended = room->render_ok()) {
+    char took[32];
+    std::snprintf(took, sizeof took, "%.1f", std::chrono::duration<double>(Clock::now() - ended->since).count());
+    log::info("render", "room \"" + room->name() + "\" renders again after " +
+                            std::to_string(ended->frames) + " failed frames in " + took + " s");
+  }
   {
     std::lock_guard lock(encode_mutex_);
     encode_jobs_.push_back(EncodeJob{std::move(room), std::move(done), std::move(job), buffer, start});
   }
   encode_cv_.notify_one();
+}
+
+void RenderService::frame_failed(Room& room, FrameFailure failure, const std::string& error) {
+  metrics_.drop(DropReason::Error);
+  metrics_.render_failed(failure == FrameFailure::Input         ? RenderFailureCause::Params
+                         : failure == FrameFailure::ContextLost ? RenderFailureCause::ContextLost
+                                                                : RenderFailureCause::Renderer);
+  room.render_failed(error);
+  log_limited("room \"" + room.name() + "\": frame failed: " + error);
+  RenderRecovery::Action action;
+  {
+    std::lock_guard health(health_mutex_);
+    if (failure != FrameFailure::Input) last_error_ = error;
+    action = recovery_.frame_failed(failure, Clock::now());
+    publish_health();
+  }
+  act(action);
+}
+
+void RenderService::act(RenderRecovery::Action action) {
+  switch (action) {
+    case RenderRecovery::Action::None: return;
+    case RenderRecovery::Action::Probe: {
+      RenderRecovery::Action next;
+      const bool works = probe(next);
+      log_limited(works ? "frames failed without a known cause, but a probe frame with default "
+                          "parameters renders: the renderer works, the failures are those rooms' own"
+                        : "a probe frame with default parameters fails too: the renderer is broken");
+      return act(next);
+    }
+    case RenderRecovery::Action::Recreate:
+      log::error("render", "the renderer is unusable (" + last_error_ +
+                               "): tearing down the EGL context and GL objects to rebuild them");
+      renderer_.reset();
+      return;
+    case RenderRecovery::Action::GiveUp: return give_up();
+  }
+}
+
+bool RenderService::probe(RenderRecovery::Action& next) {
+  params::Params p;  // the defaults: a built-in texture, no file
+  p.stream.width = 64;
+  p.stream.height = 64;
+  bool works = false;
+  std::string error = "no renderer";
+  if (renderer_) {
+    try {
+      renderer_->render(p, 0.0, probe_frame_);
+      works = true;
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  }
+  std::lock_guard health(health_mutex_);
+  if (!works) last_error_ = "probe frame: " + error;
+  next = recovery_.probe_done(works, Clock::now());
+  publish_health();
+  return works;
+}
+
+void RenderService::rebuild_renderer() {
+  log_summaries(Clock::now());
+  try {
+    if (faults_.fail_recreate_now())  // test only
+      throw std::runtime_error(std::string("cannot create the renderer (injected by ") + kFaultInjectEnv + ")");
+    renderer_.emplace(options_.renderer);
+  } catch (const std::exception& e) {
+    renderer_.reset();
+    metrics_.render_recreate_failures.fetch_add(1, std::memory_order_relaxed);
+    RenderRecovery::Action next;
+    {
+      std::lock_guard health(health_mutex_);
+      last_error_ = e.what();
+      next = recovery_.recreate_failed(Clock::now());
+      publish_health();
+    }
+    log_limited(std::string("rebuilding the renderer failed: ") + e.what());
+    if (next == RenderRecovery::Action::GiveUp) give_up();
+    return;
+  }
+  metrics_.render_recoveries.fetch_add(1, std::memory_order_relaxed);
+  std::string took;
+  int attempts = 0;
+  {
+    std::lock_guard health(health_mutex_);
+    recovery_.recreated();
+    info_ = renderer_->info();
+    attempts = recovery_.attempts();
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.1f",
+                  std::chrono::duration<double>(Clock::now() - recovery_.failing_since().value_or(Clock::now())).count());
+    took = buf;
+    publish_health();
+  }
+  // The rebuilt renderer proves itself at once, even when no room is watched.
+  RenderRecovery::Action next;
+  if (!probe(next)) {
+    log_limited("the rebuilt renderer fails a probe frame: " + last_error_);
+    return act(next);
+  }
+  log::info("render", "renderer rebuilt (attempt " + std::to_string(attempts) + ", " + took +
+                          " s after the first failure) and drawing again");
+  std::vector<std::shared_ptr<Room>> rooms;
+  rooms_->list(rooms);
+  for (const auto& r : rooms) r->redraw();  // frames lost while rebuilding
+}
+
+void RenderService::give_up() {
+  gave_up_at_ = Clock::now();
+  renderer_.reset();
+  std::string why;
+  {
+    std::lock_guard health(health_mutex_);
+    char secs[32];
+    std::snprintf(secs, sizeof secs, "%.1f",
+                  std::chrono::duration<double>(*gave_up_at_ - recovery_.failing_since().value_or(*gave_up_at_)).count());
+    why = std::string("no working renderer for ") + secs + " s after " + std::to_string(recovery_.attempts()) +
+          " rebuild attempts (last error: " + last_error_ + ")";
+    publish_health();
+  }
+  log::error("render", "FATAL: " + why + (give_up_ ? "; exiting with status " + std::to_string(kExitRendererGaveUp) +
+                                                         " for the supervisor to restart the server"
+                                                   : "; every frame fails from now on"));
+  if (give_up_) give_up_(why);
+}
+
+void RenderService::refuse_snapshots(std::unique_lock<std::mutex>& lock, const std::string& why) {
+  if (snapshots_.empty()) return;
+  std::deque<Snapshot> refused;
+  refused.swap(snapshots_);
+  lock.unlock();
+  for (auto& s : refused) s.done(nullptr, why);
+  lock.lock();
+}
+
+void RenderService::publish_health() {
+  metrics_.renderer_failing.store(recovery_.state() == RenderRecovery::State::Ok ? 0 : 1,
+                                  std::memory_order_relaxed);
+}
+
+void RenderService::log_limited(const std::string& line) {
+  if (log_limiter_.should_log(line, Clock::now())) log::error("render", line);
+}
+
+void RenderService::log_summaries(Clock::time_point now) {
+  for (const auto& s : log_limiter_.take_summaries(now)) {
+    char secs[32];
+    std::snprintf(secs, sizeof secs, "%.0f", std::chrono::duration<double>(s.over).count());
+    log::warn("render", s.key + " (" + std::to_string(s.repeats) + " more in the last " + secs + " s)");
+  }
 }
 
 void RenderService::release_buffer(int buffer) {

@@ -1,6 +1,7 @@
 #include "stream/room.hpp"
 
 #include <algorithm>
+#include <utility>
 
 #include "params/param_json.hpp"
 #include "stream/metrics.hpp"
@@ -22,6 +23,10 @@ Room::Room(std::string name, const params::ParamTable& table, Metrics& metrics, 
   dirty_since_ = now;
   tokens_at_ = now;
   fps_window_start_ = now;
+}
+
+Room::~Room() {
+  if (failure_) metrics_.rooms_render_failing.fetch_sub(1, std::memory_order_relaxed);
 }
 
 ParamsStatePtr Room::make_state(std::uint64_t version, const params::Params& p) const {
@@ -109,6 +114,7 @@ void Room::subscribe(const std::shared_ptr<Subscriber>& viewer) {
   bool closed = false;
   FramePtr current;
   ParamsStatePtr state;
+  std::string render_error;
   {
     std::lock_guard lock(mutex_);
     std::erase_if(viewers_, [](const std::weak_ptr<Subscriber>& w) { return w.expired(); });
@@ -123,11 +129,13 @@ void Room::subscribe(const std::shared_ptr<Subscriber>& viewer) {
       if (!dirty_) dirty_since_ = Clock::now();
       dirty_ = true;
     }
+    if (failure_) render_error = failure_->error;
     }
   }
   if (closed) return viewer->on_room_closed();
   viewer->on_params(state);
   if (current) viewer->on_frame(current);
+  if (!render_error.empty()) viewer->on_render_error("render failed: " + render_error);
   if (wake_) wake_();
 }
 
@@ -235,6 +243,45 @@ void Room::publish(FramePtr frame) {
   }
   for (const auto& s : targets) s->on_frame(frame);
   targets.clear();
+}
+
+void Room::redraw() {
+  {
+    std::lock_guard lock(mutex_);
+    if (!dirty_) dirty_since_ = Clock::now();
+    dirty_ = true;
+  }
+  if (wake_) wake_();
+}
+
+bool Room::render_failed(const std::string& error) {
+  std::vector<std::shared_ptr<Subscriber>> targets;
+  {
+    std::lock_guard lock(mutex_);
+    if (failure_) {
+      failure_->error = error;
+      ++failure_->frames;
+      return false;
+    }
+    failure_ = RenderFailure{error, Clock::now(), 1};
+    metrics_.rooms_render_failing.fetch_add(1, std::memory_order_relaxed);
+    for (const auto& w : viewers_)
+      if (auto s = w.lock()) targets.push_back(std::move(s));
+  }
+  for (const auto& s : targets) s->on_render_error("render failed: " + error);
+  return true;
+}
+
+std::optional<Room::RenderFailure> Room::render_ok() {
+  std::lock_guard lock(mutex_);
+  if (!failure_) return std::nullopt;
+  metrics_.rooms_render_failing.fetch_sub(1, std::memory_order_relaxed);
+  return std::exchange(failure_, std::nullopt);
+}
+
+std::optional<Room::RenderFailure> Room::render_failure() const {
+  std::lock_guard lock(mutex_);
+  return failure_;
 }
 
 }  // namespace litstream::stream

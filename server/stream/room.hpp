@@ -43,6 +43,7 @@ class Room {
 
   Room(std::string name, const params::ParamTable& table, Metrics& metrics, Wake wake,
        const params::Params& initial = {}, RoomInit init = {});
+  ~Room();
   Room(const Room&) = delete;
   Room& operator=(const Room&) = delete;
 
@@ -92,6 +93,21 @@ class Room {
   // An encoded live frame: becomes the room's latest and goes to every viewer. Frames older
   // than the latest are dropped (reason "stale").
   void publish(FramePtr frame);
+  // Draw the picture again even if nothing changed (the renderer was rebuilt).
+  void redraw();
+
+  // Frames of this room that fail to render, in a row (gauge litstream_rooms_render_failing).
+  struct RenderFailure {
+    std::string error;  // the latest failure's reason
+    Clock::time_point since;
+    std::uint64_t frames = 0;
+  };
+  // A frame of this room failed; when it is the first in a row, every viewer is told once
+  // (Subscriber::on_render_error) and true is returned.
+  bool render_failed(const std::string& error);
+  // A frame of this room rendered: the failures it ends, if any.
+  std::optional<RenderFailure> render_ok();
+  std::optional<RenderFailure> render_failure() const;
 
  private:
   std::optional<Clock::time_point> due_locked(Clock::time_point now) const;
@@ -113,6 +129,7 @@ class Room {
   std::vector<std::weak_ptr<Subscriber>> viewers_;
   FramePtr last_frame_;
   bool closed_ = false;
+  std::optional<RenderFailure> failure_;
   std::uint64_t next_seq_ = 1;
   // Render schedule: a token bucket (rate stream.fps, burst 2) so a change renders at once yet
   // the room never exceeds its fps for long; `dirty`: the picture must be redrawn.

@@ -26,6 +26,9 @@ class Subscriber {
   virtual void on_params(ParamsStatePtr state) = 0;
   // The room was deleted: end the connection (WebSocket close, end of the MJPEG stream).
   virtual void on_room_closed() {}
+  // The room's frames stopped rendering ("render failed: why"): told once when that starts,
+  // and to a viewer joining while it lasts. Frames simply resume when they render again.
+  virtual void on_render_error(const std::string& /*message*/) {}
 };
 
 }  // namespace litstream::stream

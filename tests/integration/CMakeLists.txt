@@ -3,7 +3,7 @@ add_library(litstream_itest_support STATIC server_process.cpp clients.cpp)
 target_compile_definitions(litstream_itest_support PUBLIC
   LITSTREAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" LITSTREAM_BINARY="$<TARGET_FILE:litstream>")
 target_link_libraries(litstream_itest_support PUBLIC Boost::boost nlohmann_json::nlohmann_json
-                      libjpeg-turbo::turbojpeg Threads::Threads)
+                      libjpeg-turbo::turbojpeg GTest::gtest Threads::Threads)
 
 litstream_test(server_http_test SOURCES http_api_test.cpp LIBS litstream_itest_support
                LABELS integration)
@@ -26,3 +26,6 @@ add_dependencies(server_load_faults_test litstream)
 litstream_test(server_origin_rate_test SOURCES origin_rate_test.cpp LIBS litstream_itest_support
                LABELS integration)
 add_dependencies(server_origin_rate_test litstream)
+litstream_test(server_render_faults_test SOURCES render_faults_test.cpp LIBS litstream_itest_support
+               LABELS integration)
+add_dependencies(server_render_faults_test litstream)

@@ -5,7 +5,6 @@
 #include <dirent.h>
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <memory>
 #include <string>
 #include <thread>
@@ -16,12 +15,6 @@
 
 namespace litstream::itest {
 namespace {
-
-double slowdown() {
-  const char* v = std::getenv("LITSTREAM_TEST_SLOWDOWN");
-  const double f = v ? std::atof(v) : 1.0;
-  return f >= 1.0 ? f : 1.0;
-}
 
 std::size_t count_entries(const std::string& dir) {
   std::size_t n = 0;

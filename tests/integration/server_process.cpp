@@ -1,11 +1,14 @@
 #include "server_process.hpp"
 
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdlib>
+#include <algorithm>
 #include <fstream>
 #include <stdexcept>
 #include <thread>
@@ -28,8 +31,11 @@ ServerProcess::ServerProcess(std::vector<std::string> args,
                              std::string stderr_file) {
   std::vector<std::string> argv{LITSTREAM_BINARY, "serve", "--host", "127.0.0.1", "--port", "0",
                                 "--shaders", std::string(LITSTREAM_SOURCE_DIR) + "/shaders",
-                                "--textures", std::string(LITSTREAM_SOURCE_DIR) + "/textures",
                                 "--threads", "2", "--encoders", "2"};
+  if (std::find(args.begin(), args.end(), "--textures") == args.end()) {  // a test may bring its own
+    argv.push_back("--textures");
+    argv.push_back(std::string(LITSTREAM_SOURCE_DIR) + "/textures");
+  }
   for (auto& a : args) argv.push_back(std::move(a));
   int fds[2];
   if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
@@ -75,7 +81,15 @@ ServerProcess::ServerProcess(std::vector<std::string> args,
 }
 
 ServerProcess::~ServerProcess() {
-  if (pid_ > 0) terminate(std::chrono::milliseconds(5000));
+  if (pid_ > 0) {
+    const pid_t pid = pid_;
+    const auto limit = std::chrono::milliseconds(static_cast<long>(5000 * slowdown()));
+    const int status = terminate(limit);
+    if (status != 0)
+      ADD_FAILURE() << "litstream serve (pid " << pid << ") did not exit 0 on SIGTERM within "
+                    << limit.count() << " ms: status " << status
+                    << " (a crash, or a sanitizer report: scripts/sanitize.sh prints those)";
+  }
   if (stdout_fd_ >= 0) close(stdout_fd_);
 }
 
@@ -102,12 +116,32 @@ int ServerProcess::terminate(std::chrono::milliseconds limit, std::chrono::milli
   return -1;
 }
 
+std::optional<int> ServerProcess::wait_exit(std::chrono::milliseconds limit) {
+  if (pid_ <= 0) return std::nullopt;
+  const auto give_up = std::chrono::steady_clock::now() + limit;
+  int status = 0;
+  while (std::chrono::steady_clock::now() < give_up) {
+    if (waitpid(pid_, &status, WNOHANG) == pid_) {
+      pid_ = -1;
+      return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return std::nullopt;
+}
+
 std::size_t ServerProcess::rss_kib() const {
   std::ifstream in("/proc/" + std::to_string(pid_) + "/status");
   std::string line;
   while (std::getline(in, line))
     if (line.rfind("VmRSS:", 0) == 0) return std::stoul(line.substr(6));
   return 0;
+}
+
+double slowdown() {
+  const char* v = std::getenv("LITSTREAM_TEST_SLOWDOWN");
+  const double f = v ? std::atof(v) : 1.0;
+  return f >= 1.0 ? f : 1.0;
 }
 
 std::pair<int, std::string> run_command(const std::vector<std::string>& argv_in) {

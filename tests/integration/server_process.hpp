@@ -26,7 +26,13 @@ class ServerProcess {
   std::uint16_t port() const { return port_; }
   pid_t pid() const { return pid_; }
   // Sends SIGTERM and waits up to `limit`; the exit status (-1 if it had to be killed).
+  // A server the test did not stop itself is stopped by the destructor, and the current test
+  // fails unless it exits 0: a crash or a sanitizer report in the server (exit status 1 or
+  // 66, or a signal) fails the test that drove it even when every answer looked right.
   int terminate(std::chrono::milliseconds limit, std::chrono::milliseconds* took = nullptr);
+  // Waits up to `limit` for the server to exit by itself: its exit status (-1: killed by a
+  // signal), or nullopt while it still runs.
+  std::optional<int> wait_exit(std::chrono::milliseconds limit);
   std::size_t rss_kib() const;  // resident memory from /proc/PID/status
 
  private:
@@ -34,6 +40,10 @@ class ServerProcess {
   int stdout_fd_ = -1;
   std::uint16_t port_ = 0;
 };
+
+// How much slower than a plain build this one runs (LITSTREAM_TEST_SLOWDOWN, set by
+// scripts/sanitize.sh; at least 1): timing limits multiply by it.
+double slowdown();
 
 // Runs a command, returns (exit status, stdout).
 std::pair<int, std::string> run_command(const std::vector<std::string>& argv);

@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <thread>
 
 #include "clients.hpp"
@@ -197,9 +196,7 @@ TEST(ServerStream, StalledViewerDoesNotSlowAHealthyOne) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double healthy_fps = frames / seconds;
   // Under a sanitizer (scripts/sanitize.sh sets LITSTREAM_TEST_SLOWDOWN) the floor widens.
-  const char* slow = std::getenv("LITSTREAM_TEST_SLOWDOWN");
-  const double slowdown = slow ? std::max(1.0, std::atof(slow)) : 1.0;
-  EXPECT_GE(healthy_fps, 0.8 * fps / slowdown) << "healthy viewer got " << healthy_fps << " fps";
+  EXPECT_GE(healthy_fps, 0.8 * fps / slowdown()) << "healthy viewer got " << healthy_fps << " fps";
   EXPECT_LE(healthy_fps, 1.25 * fps);
   const std::size_t rss1 = server.rss_kib();
   EXPECT_LT(rss1, rss0 + 20 * 1024) << "server memory grew from " << rss0 << " to " << rss1 << " KiB";

@@ -5,6 +5,7 @@ litstream_test(render_pixels_test SOURCES render_pixels_test.cpp render_deform_t
                phong_reference.cpp
                LIBS litstream_render LABELS unit)
 litstream_test(render_behaviour_test SOURCES render_behaviour_test.cpp texture_image_test.cpp
+               texture_failure_test.cpp
                LIBS litstream_render LABELS unit)
 litstream_test(render_cli_test SOURCES render_cli_test.cpp LIBS libjpeg-turbo::turbojpeg PNG::PNG
                LABELS unit)
