@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# The unit and integration tests under a sanitizer:
+# The unit, integration and browser tests under a sanitizer, against a sanitized server:
 #   scripts/sanitize.sh address   -> build-asan, -fsanitize=address,undefined (LSan on)
 #   scripts/sanitize.sh thread    -> build-tsan, -fsanitize=thread
-# Extra arguments go to ctest (e.g. -R hostile). Prints the build and test times.
+# Extra arguments go to ctest (e.g. -R hostile). LITSTREAM_SANITIZE_E2E=0 leaves out the
+# browser tests. Prints tests passed, sanitizer reports, build and test times.
 # Timing assertions widen by LITSTREAM_TEST_SLOWDOWN (set here), they are not skipped.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,34 +16,66 @@ case "$kind" in
   *) echo "usage: $0 address|thread [ctest args...]" >&2; exit 2 ;;
 esac
 jobs=${LITSTREAM_JOBS:-$(nproc)}
+labels='unit|integration'
+[ "${LITSTREAM_SANITIZE_E2E:-1}" = 1 ] && labels='unit|integration|e2e'
 
-t0=$(date +%s)
-cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLITSTREAM_SANITIZE="$flags" \
-      -DLITSTREAM_BUILD_TESTS=ON -DLITSTREAM_FUZZERS=OFF >/dev/null
-cmake --build "$dir" -j"$jobs"
-t1=$(date +%s)
-
-export LITSTREAM_TEST_SLOWDOWN=$slow
-# Every report fails the run: halt_on_error for ASan/UBSan/TSan, exit codes non-zero.
-# quarantine_size_mb: freed memory held back by ASan is bounded, so the RSS checks of the
-# load tests measure our memory, not ASan's quarantine (256 MiB by default).
-export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:quarantine_size_mb=16:detect_stack_use_after_return=1:strict_init_order=1:check_initialization_order=1"
-export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-export LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp:print_suppressions=1"
-export TSAN_OPTIONS="second_deadlock_stack=1:halt_on_error=1:history_size=4:suppressions=$root/tests/sanitizers/tsan.supp"
-
-# Mesa dlclose()s its gallium driver (swrast_dri.so) at eglTerminate; LSan then sees its
-# few hundred bytes of driver state as leaks from an unnamed module that no suppression can
-# match. Pinning the driver (preloaded: never unloaded) keeps it named and its state reachable.
-dri=/usr/lib/x86_64-linux-gnu/dri/swrast_dri.so
-asan_lib=$(ldd "$dir/litstream" | awk '/libasan/ {print $3}')
-if [ "$kind" = address ] && [ -f "$dri" ] && [ -n "$asan_lib" ]; then
-  export LD_PRELOAD="$asan_lib $dri"  # the ASan runtime must come first
+launcher=()
+if command -v ccache >/dev/null; then
+  # Objects are shared between clones of the repository (CI's fresh clone included).
+  export CCACHE_BASEDIR=$root CCACHE_NOHASHDIR=1
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 fi
 
-status=0
-(cd "$dir" && ctest --output-on-failure --timeout 900 -j"$jobs" -L 'unit|integration' \
-   -LE 'e2e|fuzz|container' "$@") || status=$?
+t0=$(date +%s)
+# clang: its TSan is the one Debian's compiler-rt ships, and it compiles this code faster
+# than g++. -O1 and line tables only: the sanitizer builds compile in about half the time of
+# -O2 -g and still give file:line stacks. Only the server and the test binaries are built.
+CC=${CC:-clang} CXX=${CXX:-clang++} cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
+      -DLITSTREAM_SANITIZE="$flags" -DLITSTREAM_BUILD_TESTS=ON -DLITSTREAM_FUZZERS=OFF \
+      "${launcher[@]}" >/dev/null
+cmake --build "$dir" -j"$jobs" --target litstream_tests
+t1=$(date +%s)
+
+# Every report fails the run, whichever process it is in (a test, the server it spawned, the
+# server a browser test spawned): each process writes its reports to $reports/<tool>.<pid>,
+# and any such file fails the run below, whatever exit status the process had or whoever
+# (didn't) check it. halt_on_error: the first report ends the process (the tests that
+# spawned it then fail on its exit status too).
+reports=$root/$dir/sanitizer-reports
+rm -rf "$reports"
+mkdir -p "$reports"
+export LITSTREAM_TEST_SLOWDOWN=$slow
+# quarantine_size_mb: freed memory held back by ASan is bounded, so the RSS checks of the
+# load tests measure our memory, not ASan's quarantine (256 MiB by default).
+export ASAN_OPTIONS="log_path=$reports/asan:detect_leaks=1:halt_on_error=1:quarantine_size_mb=16:detect_stack_use_after_return=1:strict_init_order=1:check_initialization_order=1"
+export UBSAN_OPTIONS="log_path=$reports/ubsan:print_stacktrace=1:halt_on_error=1"
+export LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp:print_suppressions=0"
+export TSAN_OPTIONS="log_path=$reports/tsan:second_deadlock_stack=1:halt_on_error=1:history_size=4:suppressions=$root/tests/sanitizers/tsan.supp:print_suppressions=0"
+
+# Mesa dlclose()s its gallium driver (swrast_dri.so) at eglTerminate. LSan then sees its few
+# hundred bytes of driver state as leaks from an unnamed module that no suppression can match,
+# and TSan reports that a library its suppressions matched was unloaded. Preloading the driver
+# (so it is never unloaded) keeps it named and its state reachable. clang links the sanitizer
+# runtimes statically, so nothing must come before them.
+dri=/usr/lib/x86_64-linux-gnu/dri/swrast_dri.so
+if [ -f "$dri" ]; then
+  export LD_PRELOAD="$dri${LD_PRELOAD:+ $LD_PRELOAD}"
+fi
+
+set +e
+(cd "$dir" && ctest --output-on-failure --timeout 900 -j"$jobs" -L "$labels" \
+   -LE 'fuzz|container|bench' "$@") 2>&1 | tee "$dir/sanitize-ctest.log"
+status=${PIPESTATUS[0]}
+set -e
 t2=$(date +%s)
-echo "sanitize $kind: build $((t1 - t0)) s, tests $((t2 - t1)) s, ctest exit $status"
+
+found=$(find "$reports" -type f | wc -l)
+if [ "$found" -gt 0 ]; then
+  echo "=== sanitize $kind: $found report file(s) ===" >&2
+  for f in "$reports"/*; do echo "--- $f" >&2; head -c 20000 "$f" >&2; done
+  [ "$status" = 0 ] && status=1
+fi
+summary=$(grep -Eo '[0-9]+% tests passed, [0-9]+ tests failed out of [0-9]+' "$dir/sanitize-ctest.log" || true)
+echo "sanitize $kind: ${summary:-no ctest summary}; reports $found; build $((t1 - t0)) s, tests $((t2 - t1)) s; exit $status"
 exit $status

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # One command from a fresh Debian 12 machine to a passing test suite: installs what is missing
 # (Debian packages, the pinned npm packages of the browser tests), builds, runs the fuzzers for
-# a bounded time (a clang build), then every ctest test: unit, integration, browser, container.
+# a bounded time (a clang build), runs the unit, integration and browser tests under ASan+UBSan
+# and under TSan (scripts/sanitize.sh), then every ctest test: unit, integration, browser,
+# container. LITSTREAM_SKIP_FUZZ=1 / LITSTREAM_SKIP_SANITIZE=1 leave those parts out.
 # Arguments go to the final ctest (e.g. -L unit, or -LE container to skip the image build).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,6 +16,12 @@ if [ "${LITSTREAM_SKIP_FUZZ:-0}" != 1 ]; then
     -DLITSTREAM_FUZZERS=ON -DLITSTREAM_BUILD_TESTS=OFF >/dev/null
   cmake --build "$fuzz_dir" -j"$(nproc)"
   (cd "$fuzz_dir" && ctest -L fuzz --output-on-failure)
+fi
+
+if [ "${LITSTREAM_SKIP_SANITIZE:-0}" != 1 ]; then
+  # The suite again against sanitized builds (build-asan, build-tsan): any report fails.
+  scripts/sanitize.sh address
+  scripts/sanitize.sh thread
 fi
 
 scripts/build.sh

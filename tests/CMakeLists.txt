@@ -5,6 +5,7 @@ include(GoogleTest)
 function(litstream_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
+  set_property(GLOBAL APPEND PROPERTY LITSTREAM_TEST_TARGETS ${name})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     LITSTREAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -19,3 +20,8 @@ add_subdirectory(integration)
 add_subdirectory(e2e)
 add_subdirectory(container)
 add_subdirectory(bench)
+
+# `litstream_tests`: the server and every C++ test binary, nothing else (no probe, fuzzers):
+# what the sanitizer runs (scripts/sanitize.sh) build.
+get_property(litstream_test_targets GLOBAL PROPERTY LITSTREAM_TEST_TARGETS)
+add_custom_target(litstream_tests DEPENDS litstream ${litstream_test_targets})

@@ -118,6 +118,7 @@ export async function launchBrowser({ viewport = { width: 1280, height: 800 } } 
 export async function withSession(body, { path: pagePath = '/', viewport, beforeLoad } = {}) {
   const server = await startServer();
   let browser;
+  let status;
   try {
     browser = await launchBrowser({ viewport });
     const page = await browser.newPage();
@@ -131,8 +132,11 @@ export async function withSession(body, { path: pagePath = '/', viewport, before
     throw err;
   } finally {
     if (browser) await browser.close();
-    await server.stop();
+    status = await server.stop();
   }
+  // The body passed; a crash or a sanitizer report in the server shows only in its exit status.
+  assert.equal(status.code, 0,
+    `the server exits 0 on SIGTERM (got ${JSON.stringify(status)}); stderr:\n${server.log().slice(-4000)}`);
 }
 
 /** Polls fn until it returns a truthy value (returned) or timeoutMs passes (throws with what). */
