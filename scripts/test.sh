@@ -15,7 +15,12 @@ if [ "${LITSTREAM_SKIP_FUZZ:-0}" != 1 ]; then
   CC=clang CXX=clang++ cmake -S . -B "$fuzz_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DLITSTREAM_FUZZERS=ON -DLITSTREAM_BUILD_TESTS=OFF >/dev/null
   cmake --build "$fuzz_dir" -j"$(nproc)"
-  (cd "$fuzz_dir" && ctest -L fuzz --output-on-failure)
+  # The fuzzers' own output is long: kept in fuzz.log, shown whole only when one fails.
+  if ! (cd "$fuzz_dir" && ctest -L fuzz -V > fuzz.log 2>&1); then
+    tail -n 300 "$fuzz_dir/fuzz.log"
+    exit 1
+  fi
+  grep -E '^[0-9]+: Done [0-9]+ runs|tests passed' "$fuzz_dir/fuzz.log"
 fi
 
 if [ "${LITSTREAM_SKIP_SANITIZE:-0}" != 1 ]; then
