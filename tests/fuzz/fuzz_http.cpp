@@ -1,7 +1,8 @@
 // libFuzzer target: raw bytes -> Beast request parser with the server's limits -> route ->
 // the origin and rate checks of one connection -> the REST handler (no sockets; the render
-// thread is not started, so frame requests queue and then get 503). Requests may be pipelined. Checked: every request gets one response that
-// serialises; a refused request (status >= 400) leaves the room's parameters unchanged.
+// thread is not started, so frame requests queue and then get 503). Requests may be
+// pipelined. Checked: every request gets one response that serialises; a refused request
+// (status >= 400) leaves the room's parameters unchanged.
 #include <boost/beast/http.hpp>
 #include <cstddef>
 #include <cstdint>
