@@ -55,9 +55,10 @@ PY
 churn; sleep 2
 read -r rss0 fds0 threads0 < <(sample)
 echo "t=0s rss=${rss0}KiB fds=$fds0 threads=$threads0"
-start=$(date +%s); next=$((start + 30)); status=0
+start=$(date +%s); next=$((start + 30)); status=0; rounds=0
 while [ $(( $(date +%s) - start )) -lt "$seconds" ]; do
   churn
+  rounds=$((rounds + 1))
   if [ "$(date +%s)" -ge "$next" ]; then
     read -r rss fds threads < <(sample)
     echo "t=$(( $(date +%s) - start ))s rss=${rss}KiB fds=$fds threads=$threads"
@@ -67,6 +68,8 @@ done
 sleep 3
 read -r rss fds threads < <(sample)
 echo "end rss=${rss}KiB (start ${rss0}) fds=$fds (start $fds0) threads=$threads (start $threads0)"
+# A round: 20 WebSocket viewers, 10 health checks, 10 patches, a snapshot, an MJPEG viewer.
+echo "rounds $rounds: $((rounds * 42)) connections in $(( $(date +%s) - start )) s"
 if [ "$rss" -gt $((rss0 + rss_bound)) ]; then echo "FAIL: RSS grew by $((rss - rss0)) KiB"; status=1; fi
 if [ "$fds" -gt $((fds0 + 8)) ]; then echo "FAIL: fds grew from $fds0 to $fds"; status=1; fi
 if [ "$threads" -gt "$threads0" ]; then echo "FAIL: threads grew from $threads0 to $threads"; status=1; fi
