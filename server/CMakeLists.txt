@@ -10,7 +10,7 @@ add_subdirectory(net)
 add_subdirectory(bench)
 
 add_executable(litstream main.cpp cli/data_dir.cpp cli/render_command.cpp cli/serve_command.cpp
-               cli/bench_command.cpp)
+               cli/bench_command.cpp cli/option_list.cpp)
 target_compile_definitions(litstream PRIVATE LITSTREAM_SOURCE_DATA_DIR="${LITSTREAM_DATA_DIR}")
 set_target_properties(litstream PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(litstream PRIVATE litstream_bench litstream_net litstream_stream litstream_render

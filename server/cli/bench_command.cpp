@@ -14,6 +14,7 @@
 #include "bench/scenarios.hpp"
 #include "bench/stats.hpp"
 #include "cli/commands.hpp"
+#include "cli/option_list.hpp"
 
 namespace litstream::cli {
 
@@ -23,19 +24,14 @@ namespace {
 
 bool parse_sizes(const std::vector<std::string>& args, std::vector<bench::Size>& out) {
   out.clear();
-  for (const auto& arg : args) {
-    std::stringstream ss(arg);
-    std::string item;
-    while (std::getline(ss, item, ',')) {
-      if (item.empty()) continue;
-      bench::Size s;
-      char x = 0;
-      std::stringstream is(item);
-      if (!(is >> s.width >> x >> s.height) || x != 'x' || s.width < 64 || s.width > 1920 ||
-          s.height < 64 || s.height > 1080 || !is.eof())
-        return false;
-      out.push_back(s);
-    }
+  for (const auto& item : split_list(args)) {
+    bench::Size s;
+    char x = 0;
+    std::stringstream is(item);
+    if (!(is >> s.width >> x >> s.height) || x != 'x' || s.width < 64 || s.width > 1920 ||
+        s.height < 64 || s.height > 1080 || !is.eof())
+      return false;
+    out.push_back(s);
   }
   return !out.empty();
 }
@@ -100,13 +96,7 @@ int run_bench(int argc, char** argv) {
     o.seconds = seconds;
   }
   if (!sections.empty()) {
-    o.sections.clear();
-    for (const auto& arg : sections) {
-      std::stringstream ss(arg);
-      std::string item;
-      while (std::getline(ss, item, ','))
-        if (!item.empty()) o.sections.push_back(item);
-    }
+    o.sections = split_list(sections);
     for (const auto& s : o.sections)
       if (s != "bare" && s != "e2e" && s != "latency" && s != "fanout" && s != "rooms") {
         std::cerr << "litstream bench: unknown section '" << s << "' (bare, e2e, latency, fanout, rooms)\n";

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/option_list.hpp"
 #include "net/server.hpp"
 #include "net/server_state.hpp"
 #include "stream/token.hpp"
@@ -16,28 +17,6 @@
 namespace litstream::cli {
 
 namespace po = boost::program_options;
-
-namespace {
-
-// "a, b" "c" -> a b c: a list option may come as several values, each a comma list (the
-// environment variable gives one string).
-std::vector<std::string> split_list(const std::vector<std::string>& values) {
-  std::vector<std::string> out;
-  for (const auto& v : values) {
-    std::size_t i = 0;
-    while (i < v.size()) {
-      const std::size_t end = std::min(v.find(',', i), v.size());
-      std::string item = v.substr(i, end - i);
-      item.erase(0, item.find_first_not_of(" \t"));
-      item.erase(item.find_last_not_of(" \t") + 1);
-      if (!item.empty()) out.push_back(std::move(item));
-      i = end + 1;
-    }
-  }
-  return out;
-}
-
-}  // namespace
 
 int run_serve(int argc, char** argv) {
   const auto data = default_data_dir();

@@ -11,6 +11,17 @@
 
 namespace litstream::stream {
 
+namespace {
+
+// "2.5" for the log: a duration in seconds with `decimals` digits after the point.
+std::string seconds_text(std::chrono::steady_clock::duration d, int decimals = 1) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, std::chrono::duration<double>(d).count());
+  return buf;
+}
+
+}  // namespace
+
 RenderService::RenderService(RenderServiceOptions options, Metrics& metrics)
     : options_(std::move(options)), metrics_(metrics) {
   const int n = std::max(2, options_.rgba_buffers);
@@ -268,10 +279,9 @@ void RenderService::render_one(int buffer, std::shared_ptr<Room> room, RenderJob
     publish_health();
   }
   if (const auto ended = room->render_ok()) {
-    char took[32];
-    std::snprintf(took, sizeof took, "%.1f", std::chrono::duration<double>(Clock::now() - ended->since).count());
     log::info("render", "room \"" + room->name() + "\" renders again after " +
-                            std::to_string(ended->frames) + " failed frames in " + took + " s");
+                            std::to_string(ended->frames) + " failed frames in " +
+                            seconds_text(Clock::now() - ended->since) + " s");
   }
   {
     std::lock_guard lock(encode_mutex_);
@@ -366,10 +376,8 @@ void RenderService::rebuild_renderer() {
     recovery_.recreated();
     info_ = renderer_->info();
     attempts = recovery_.attempts();
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.1f",
-                  std::chrono::duration<double>(Clock::now() - recovery_.failing_since().value_or(Clock::now())).count());
-    took = buf;
+    const auto now = Clock::now();
+    took = seconds_text(now - recovery_.failing_since().value_or(now));
     publish_health();
   }
   // The rebuilt renderer proves itself at once, even when no room is watched.
@@ -391,10 +399,8 @@ void RenderService::give_up() {
   std::string why;
   {
     std::lock_guard health(health_mutex_);
-    char secs[32];
-    std::snprintf(secs, sizeof secs, "%.1f",
-                  std::chrono::duration<double>(*gave_up_at_ - recovery_.failing_since().value_or(*gave_up_at_)).count());
-    why = std::string("no working renderer for ") + secs + " s after " + std::to_string(recovery_.attempts()) +
+    why = "no working renderer for " +
+          seconds_text(*gave_up_at_ - recovery_.failing_since().value_or(*gave_up_at_)) + " s after " + std::to_string(recovery_.attempts()) +
           " rebuild attempts (last error: " + last_error_ + ")";
     publish_health();
   }
@@ -424,9 +430,8 @@ void RenderService::log_limited(const std::string& line) {
 
 void RenderService::log_summaries(Clock::time_point now) {
   for (const auto& s : log_limiter_.take_summaries(now)) {
-    char secs[32];
-    std::snprintf(secs, sizeof secs, "%.0f", std::chrono::duration<double>(s.over).count());
-    log::warn("render", s.key + " (" + std::to_string(s.repeats) + " more in the last " + secs + " s)");
+    log::warn("render", s.key + " (" + std::to_string(s.repeats) + " more in the last " +
+                            seconds_text(s.over, 0) + " s)");
   }
 }
 

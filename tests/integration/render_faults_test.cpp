@@ -9,7 +9,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <thread>
 
@@ -47,13 +46,6 @@ std::string log_file(const std::string& name) {
                     ("litstream-" + name + "-" + std::to_string(::getpid()) + ".log");
   std::filesystem::remove(path);
   return path.string();
-}
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // What a WebSocket viewer received over a period.
@@ -195,7 +187,7 @@ TEST(RenderFaults, ALostContextIsRebuiltAndFramesResume) {
   EXPECT_TRUE(decode_jpeg(frame.body));
   EXPECT_EQ(server.terminate(scaled(5s)), 0);
 
-  const std::string text = read_file(log);
+  const std::string text = file_text(log);
   EXPECT_NE(text.find("FAULT INJECTION ACTIVE"), std::string::npos) << text;
   EXPECT_NE(text.find("tearing down the EGL context"), std::string::npos) << text;
   EXPECT_NE(text.find("renderer rebuilt"), std::string::npos) << text;
@@ -244,7 +236,7 @@ TEST(RenderFaults, ARendererThatCannotBeRebuiltMakesTheServerExitForItsSuperviso
   EXPECT_EQ(*status, 3);
   EXPECT_GE(took, 29.0);
   EXPECT_LE(took, 45.0 * slowdown());
-  const std::string text = read_file(log);
+  const std::string text = file_text(log);
   EXPECT_NE(text.find("FATAL: no working renderer"), std::string::npos) << text;
   EXPECT_NE(text.find("exiting with status 3"), std::string::npos) << text;
   // repeated rebuild failures are not logged one by one

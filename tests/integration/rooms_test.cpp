@@ -6,7 +6,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <thread>
 
 #include "clients.hpp"
@@ -53,13 +52,6 @@ struct TempDir {
   ~TempDir() { fs::remove_all(path); }
   std::string str() const { return path.string(); }
 };
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 TEST(Rooms, ThirtyStudentsEachControlOnlyTheirOwnRoomAndEveryoneWatchesAny) {
   TempDir tmp("thirty");
@@ -148,7 +140,7 @@ TEST(Rooms, ThirtyStudentsEachControlOnlyTheirOwnRoomAndEveryoneWatchesAny) {
     EXPECT_GE(metric(metrics, "litstream_refused_total{limit=\"forbidden\"}"), 61.0);
     EXPECT_EQ(server.terminate(5000ms), 0);
   }
-  const std::string text = slurp(log);
+  const std::string text = file_text(log);
   EXPECT_NE(text.find("room s01 created"), std::string::npos) << "the log was captured";
   for (int i = 1; i <= 30; ++i)
     EXPECT_EQ(text.find(student_token(i)), std::string::npos) << "token " << i << " in the log";
@@ -280,7 +272,7 @@ TEST(Rooms, ARestartLosesNoRoomParameterOrToken) {
     // SIGTERM at once: the debounced save must be flushed on the way out
     EXPECT_EQ(server.terminate(5000ms), 0);
   }
-  const std::string saved = slurp(fs::path(dir) / "rooms.json");
+  const std::string saved = file_text(fs::path(dir) / "rooms.json");
   EXPECT_NE(saved.find("teacher"), std::string::npos);
   EXPECT_EQ(saved.find("teach-Tok-9191"), std::string::npos) << "a token saved in plain text";
   {
@@ -311,7 +303,7 @@ TEST(Rooms, ARestartLosesNoRoomParameterOrToken) {
     EXPECT_EQ(p.header("x-litstream-version"), "4");
     EXPECT_EQ(http(server.port(), "GET", "/api/rooms").json()["rooms"].size(), 2u);
   }
-  EXPECT_EQ(slurp(log).find("teach-Tok-9191"), std::string::npos) << "the token is in the log";
+  EXPECT_EQ(file_text(log).find("teach-Tok-9191"), std::string::npos) << "the token is in the log";
 }
 
 TEST(Rooms, ACorruptStateFileIsMovedAsideAndTheServerStarts) {
@@ -327,14 +319,14 @@ TEST(Rooms, ACorruptStateFileIsMovedAsideAndTheServerStarts) {
   for (const auto& e : fs::directory_iterator(dir))
     if (e.path().filename().string().starts_with("rooms.json.corrupt-")) aside.push_back(e.path());
   ASSERT_EQ(aside.size(), 1u);
-  EXPECT_EQ(slurp(aside[0]), R"({"format":1,"rooms":[{"name":"x","params":)");
-  const std::string text = slurp(log);
+  EXPECT_EQ(file_text(aside[0]), R"({"format":1,"rooms":[{"name":"x","params":)");
+  const std::string text = file_text(log);
   EXPECT_NE(text.find("corrupt"), std::string::npos) << text;
   EXPECT_NE(text.find("not JSON"), std::string::npos) << text;
   // and it saves again
   ASSERT_EQ(create(server.port(), "after").status, 201);
   EXPECT_EQ(server.terminate(5000ms), 0);
-  EXPECT_NE(slurp(dir / "rooms.json").find("\"after\""), std::string::npos);
+  EXPECT_NE(file_text(dir / "rooms.json").find("\"after\""), std::string::npos);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <algorithm>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
@@ -142,6 +143,13 @@ double slowdown() {
   const char* v = std::getenv("LITSTREAM_TEST_SLOWDOWN");
   const double f = v ? std::atof(v) : 1.0;
   return f >= 1.0 ? f : 1.0;
+}
+
+std::string file_text(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 std::pair<int, std::string> run_command(const std::vector<std::string>& argv_in) {

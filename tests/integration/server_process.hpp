@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <utility>
@@ -44,6 +45,9 @@ class ServerProcess {
 // How much slower than a plain build this one runs (LITSTREAM_TEST_SLOWDOWN, set by
 // scripts/sanitize.sh; at least 1): timing limits multiply by it.
 double slowdown();
+
+// A file's whole content ("" when it cannot be read): logs and saved state the server wrote.
+std::string file_text(const std::filesystem::path& path);
 
 // Runs a command, returns (exit status, stdout).
 std::pair<int, std::string> run_command(const std::vector<std::string>& argv);
