@@ -2,7 +2,7 @@
 // The scene's vertex shader: wave deformation of vertex AND normal (lecture sample
 // webgl_sample_lighting_01), eye-space transform, and per-vertex Phong (the lecture's
 // vLightWeighting) unless PER_FRAGMENT is defined. BLINN selects the Blinn-Phong specular term.
-// The renderer adds those #defines after the #version line; lightWeighting() matches scene.frag.
+// The renderer adds those #defines after the #version line, then lighting.glsl (lightWeighting()).
 precision highp float;
 
 layout(location = 0) in vec3 aVertexPosition;
@@ -18,37 +18,10 @@ uniform mat3 uNMatrix;  // transpose(inverse(mat3(uMVMatrix))), computed on the 
 uniform float uDeform;  // wave amplitude (animation.deform)
 uniform float uPhase;   // animation.speed * t
 
-uniform vec3 uLightPosition;  // eye coordinates
-uniform vec3 uAmbientLightColor;
-uniform vec3 uDiffuseLightColor;
-uniform vec3 uSpecularLightColor;
-uniform vec3 uAmbientReflection;
-uniform vec3 uDiffuseReflection;
-uniform vec3 uSpecularReflection;
-uniform float uShininess;
-
 out vec2 vTextureCoordinates;
 out vec3 vLightWeighting;
 out vec3 vPositionEye;
 out vec3 vNormalEye;
-
-// Phong (or Blinn-Phong) light weighting in eye coordinates, as in the lecture. Specular is
-// not gated on n.l, exactly like the lecture's code.
-vec3 lightWeighting(vec3 positionEye, vec3 normalEye) {
-  vec3 vectorToLightSource = normalize(uLightPosition - positionEye);
-  vec3 viewVectorEye = -normalize(positionEye);
-  float diffuseLightWeighting = max(dot(normalEye, vectorToLightSource), 0.0);
-#ifdef BLINN
-  vec3 halfVector = normalize(vectorToLightSource + viewVectorEye);
-  float specularLightWeighting = pow(max(dot(normalEye, halfVector), 0.0), uShininess);
-#else
-  vec3 reflectionVector = normalize(reflect(-vectorToLightSource, normalEye));
-  float specularLightWeighting = pow(max(dot(reflectionVector, viewVectorEye), 0.0), uShininess);
-#endif
-  return uAmbientLightColor * uAmbientReflection +
-         uDiffuseLightColor * uDiffuseReflection * diffuseLightWeighting +
-         uSpecularLightColor * uSpecularReflection * specularLightWeighting;
-}
 
 // The wave s(p) and its gradient, in object coordinates.
 float wave(vec3 p, out vec3 gradient) {

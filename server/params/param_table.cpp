@@ -10,37 +10,42 @@ std::string ParamDef::pointer() const {
   return out;
 }
 
+ParamDef ParamDef::feeds(std::string uniform_name) && {
+  uniform = std::move(uniform_name);
+  return std::move(*this);
+}
+
 namespace {
 
 ParamDef number(std::string path, double lo, double hi, ParamDef::NumberRef ref, std::string en,
                 std::string ja, std::string description) {
   return {std::move(path), Kind::Number, std::move(en), std::move(ja), std::move(description),
-          lo, hi, {}, {}, ref};
+          lo, hi, {}, {}, ref, {}};
 }
 ParamDef integer(std::string path, int lo, int hi, ParamDef::IntegerRef ref, std::string en,
                  std::string ja, std::string description, std::vector<int> allowed = {}) {
   return {std::move(path), Kind::Integer, std::move(en), std::move(ja), std::move(description),
-          double(lo), double(hi), {}, std::move(allowed), ref};
+          double(lo), double(hi), {}, std::move(allowed), ref, {}};
 }
 ParamDef boolean(std::string path, ParamDef::BooleanRef ref, std::string en, std::string ja,
                  std::string description) {
   return {std::move(path), Kind::Boolean, std::move(en), std::move(ja), std::move(description),
-          0, 0, {}, {}, ref};
+          0, 0, {}, {}, ref, {}};
 }
 ParamDef choice(std::string path, std::vector<std::string> choices, ParamDef::ChoiceRef ref,
                 std::string en, std::string ja, std::string description) {
   return {std::move(path), Kind::Choice, std::move(en), std::move(ja), std::move(description),
-          0, 0, std::move(choices), {}, ref};
+          0, 0, std::move(choices), {}, ref, {}};
 }
 ParamDef vec3(std::string path, double lo, double hi, ParamDef::Vec3Ref ref, std::string en,
               std::string ja, std::string description) {
   return {std::move(path), Kind::Vec3, std::move(en), std::move(ja), std::move(description),
-          lo, hi, {}, {}, ref};
+          lo, hi, {}, {}, ref, {}};
 }
 ParamDef color(std::string path, ParamDef::Vec3Ref ref, std::string en, std::string ja,
                std::string description) {
   return {std::move(path), Kind::Color, std::move(en), std::move(ja), std::move(description),
-          0.0, 1.0, {}, {}, ref};
+          0.0, 1.0, {}, {}, ref, {}};
 }
 
 }  // namespace
@@ -50,23 +55,31 @@ ParamTable::ParamTable(TableOptions options) {
   defs_ = {
       vec3("light.position", -100, 100, [](P& p) -> Vec3& { return p.light.position; },
            "Light position", "光源の位置",
-           "Point light position in eye coordinates (camera at the origin looking down -z)."),
+           "Point light position in eye coordinates (camera at the origin looking down -z).")
+          .feeds("uLightPosition"),
       color("light.ambient", [](P& p) -> Vec3& { return p.light.ambient; }, "Ambient light",
-            "環境光", "La: light from every direction, standing in for indirect light."),
+            "環境光", "La: light from every direction, standing in for indirect light.")
+          .feeds("uAmbientLightColor"),
       color("light.diffuse", [](P& p) -> Vec3& { return p.light.diffuse; }, "Diffuse light",
-            "拡散光", "Ld: scaled by max(n·l, 0); independent of the eye."),
+            "拡散光", "Ld: scaled by max(n·l, 0); independent of the eye.")
+          .feeds("uDiffuseLightColor"),
       color("light.specular", [](P& p) -> Vec3& { return p.light.specular; }, "Specular light",
-            "鏡面光", "Ls: scaled by pow(max(r·v, 0), shininess)."),
+            "鏡面光", "Ls: scaled by pow(max(r·v, 0), shininess).")
+          .feeds("uSpecularLightColor"),
       boolean("light.marker", [](P& p) -> bool& { return p.light.marker; }, "Show light marker",
               "光源マーカー", "Draw a small marker where the light is."),
       color("material.ambient", [](P& p) -> Vec3& { return p.material.ambient; },
-            "Ambient reflection", "環境光反射", "Ka: how much ambient light the surface reflects."),
+            "Ambient reflection", "環境光反射", "Ka: how much ambient light the surface reflects.")
+          .feeds("uAmbientReflection"),
       color("material.diffuse", [](P& p) -> Vec3& { return p.material.diffuse; },
-            "Diffuse reflection", "拡散反射", "Kd: how much diffuse light the surface reflects."),
+            "Diffuse reflection", "拡散反射", "Kd: how much diffuse light the surface reflects.")
+          .feeds("uDiffuseReflection"),
       color("material.specular", [](P& p) -> Vec3& { return p.material.specular; },
-            "Specular reflection", "鏡面反射", "Ks: how much specular light the surface reflects."),
+            "Specular reflection", "鏡面反射", "Ks: how much specular light the surface reflects.")
+          .feeds("uSpecularReflection"),
       number("material.shininess", 1, 512, [](P& p) -> double& { return p.material.shininess; },
-             "Shininess", "光沢度", "Exponent of the specular term; 32 in the lecture's sample."),
+             "Shininess", "光沢度", "Exponent of the specular term; 32 in the lecture's sample.")
+          .feeds("uShininess"),
       choice("material.specular_model", {"phong", "blinn"},
              [](P& p) -> std::string& { return p.material.specular_model; }, "Specular model",
              "鏡面反射モデル",
@@ -85,7 +98,8 @@ ParamTable::ParamTable(TableOptions options) {
              "Speed", "速度", "Animation speed factor."),
       number("animation.deform", 0, 0.5, [](P& p) -> double& { return p.animation.deform; },
              "Deformation", "変形",
-             "Amplitude of the wave computed in the vertex shader (vertex and normal move)."),
+             "Amplitude of the wave computed in the vertex shader (vertex and normal move).")
+          .feeds("uDeform"),
       number("camera.distance", 2, 50, [](P& p) -> double& { return p.camera.distance; },
              "Camera distance", "カメラ距離", "Distance from the camera to the scene centre."),
       number("camera.fov", 10, 120, [](P& p) -> double& { return p.camera.fov; },

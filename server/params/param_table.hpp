@@ -29,8 +29,13 @@ struct ParamDef {
   std::vector<std::string> choices;  // Choice
   std::vector<int> allowed;          // Integer restricted to a set (empty: any in range)
   std::variant<NumberRef, IntegerRef, BooleanRef, ChoiceRef, Vec3Ref> ref;
+  // The scene shaders' uniform this parameter feeds as it is, e.g. "uAmbientLightColor"
+  // (empty: none). The renderer sets every such uniform from this table, so a new lighting
+  // parameter needs only its row here and its uniform in the shader.
+  std::string uniform;
 
   std::string pointer() const;  // JSON pointer of the path, e.g. "/light/ambient"
+  ParamDef feeds(std::string uniform_name) &&;  // this definition, feeding that uniform
 };
 
 // What the table needs from outside: the textures the renderer can show (built-in and files),

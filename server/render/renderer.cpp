@@ -11,10 +11,12 @@
 #include <chrono>
 #include <cstdio>
 #include <stdexcept>
+#include <utility>
 
 #include "log.hpp"
 #include "render/egl_context.hpp"
 #include "render/gpu_mesh.hpp"
+#include "render/mesh_data.hpp"
 #include "render/render_errors.hpp"
 #include "render/render_target.hpp"
 #include "render/scene_layout.hpp"
@@ -31,16 +33,32 @@ std::string gl_string(GLenum name) {
   return s ? s : "?";
 }
 
+// Vertex counts matter on a software rasteriser, whose vertex stage is not threaded.
+MeshData mesh_data(MeshKind kind) {
+  switch (kind) {
+    case MeshKind::Sphere: return make_sphere(96, 72);
+    case MeshKind::MediumSphere: return make_sphere(48, 32);
+    case MeshKind::Cube: return make_cube(16);
+    case MeshKind::Torus: return make_torus(1.1f, 0.45f, 96, 48);
+    case MeshKind::SmallSphere: return make_sphere(24, 16);
+    case MeshKind::SmallCube: return make_cube(4);
+  }
+  throw std::logic_error("unknown MeshKind");
+}
+
+// One GPU mesh per MeshKind, at the index of its kind: the order cannot drift from the enum.
+template <std::size_t... Kind>
+std::array<GpuMesh, sizeof...(Kind)> make_meshes(std::index_sequence<Kind...>) {
+  return {GpuMesh(mesh_data(MeshKind(Kind)))...};
+}
+
 }  // namespace
 
 struct Renderer::Impl {
   explicit Impl(const RendererOptions& options)
-      : scene_program(options.shader_dir),
+      : scene_program(options.shader_dir, table),
         marker_program(options.shader_dir),
-        // Vertex counts matter on a software rasteriser, whose vertex stage is not threaded.
-        meshes{GpuMesh(make_sphere(96, 72)), GpuMesh(make_sphere(48, 32)), GpuMesh(make_cube(16)),
-               GpuMesh(make_torus(1.1f, 0.45f, 96, 48)), GpuMesh(make_sphere(24, 16)),
-               GpuMesh(make_cube(4))},
+        meshes(make_meshes(std::make_index_sequence<kMeshKinds>())),
         textures(options.texture_dir) {
     draws.reserve(kSpiralObjects + 1);
   }
@@ -50,9 +68,10 @@ struct Renderer::Impl {
   EglContext context;  // first member: created first, destroyed last
   ContextInfo info{context.path(), gl_string(GL_RENDERER), gl_string(GL_VERSION),
                    context.detects_resets()};
+  params::ParamTable table;  // which parameters feed which uniforms
   SceneProgram scene_program;
   MarkerProgram marker_program;
-  std::array<GpuMesh, 6> meshes;  // indexed by MeshKind
+  std::array<GpuMesh, kMeshKinds> meshes;  // indexed by MeshKind
   TextureCache textures;
   RenderTarget target;
   std::vector<DrawItem> draws;

@@ -2,6 +2,7 @@
 // the spiral of small textured objects after the lecture's webgl_spiral_kobe). No GL.
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -11,6 +12,7 @@
 namespace litstream::render {
 
 enum class MeshKind { Sphere, MediumSphere, Cube, Torus, SmallSphere, SmallCube };
+inline constexpr std::size_t kMeshKinds = std::size_t(MeshKind::SmallCube) + 1;
 
 struct DrawItem {
   MeshKind mesh;

@@ -2,6 +2,7 @@
 #include "render/shader_program.hpp"
 
 #include <fstream>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <stdexcept>
@@ -38,29 +39,21 @@ std::string info_log(GLuint object, bool is_program) {
   return log;
 }
 
-// The first line number in a driver log: "0:12(5): error" (Mesa), "ERROR: 0:12:" (others).
-std::string first_line_number(const std::string& log) {
-  static const std::regex pattern(R"((?:^|\s|ERROR:\s*)\d+:(\d+)[(:])");
+// Where a driver log puts its first error: source string and line, from "0:12(5): error"
+// (Mesa) or "ERROR: 0:12:" (others); nullopt when the log has no such position.
+struct LogPosition {
+  std::size_t source = 0;
+  std::string line;
+};
+std::optional<LogPosition> first_position(const std::string& log) {
+  static const std::regex pattern(R"((?:^|\s|ERROR:\s*)(\d+):(\d+)[(:])");
   std::smatch m;
-  if (std::regex_search(log, m, pattern)) return m[1].str();
-  return "?";
+  if (!std::regex_search(log, m, pattern)) return std::nullopt;
+  return LogPosition{std::stoul(m[1].str()), m[2].str()};
 }
 
-// Inserts the defines after the first line (#version must stay first) and resets the line count.
-std::string with_defines(const std::string& source, const std::vector<std::string>& defines) {
-  if (defines.empty()) return source;
-  const std::size_t eol = source.find('\n');
-  if (eol == std::string::npos) return source;
-  std::string out = source.substr(0, eol + 1);
-  for (const auto& d : defines) out += "#define " + d + " 1\n";
-  out += "#line 2\n";
-  out += source.substr(eol + 1);
-  return out;
-}
-
-GlShader compile(GLenum type, const std::filesystem::path& file,
-                 const std::vector<std::string>& defines) {
-  const std::string source = with_defines(read_file(file), defines);
+GlShader compile(GLenum type, const std::filesystem::path& file, const ShaderSplice& splice) {
+  const std::string source = spliced_source(file, splice);
   GlShader shader(glCreateShader(type));
   const char* text = source.c_str();
   const GLint length = static_cast<GLint>(source.size());
@@ -70,7 +63,10 @@ GlShader compile(GLenum type, const std::filesystem::path& file,
   glGetShaderiv(shader.get(), GL_COMPILE_STATUS, &ok);
   if (ok != GL_TRUE) {
     const std::string log = info_log(shader.get(), false);
-    throw std::runtime_error(file.string() + ":" + first_line_number(log) +
+    const auto at = first_position(log);
+    const bool in_include = at && at->source >= 1 && at->source <= splice.includes.size();
+    const auto& culprit = in_include ? splice.includes[at->source - 1] : file;
+    throw std::runtime_error(culprit.string() + ":" + (at ? at->line : "?") +
                              ": shader compile error:\n" + log);
   }
   return shader;
@@ -78,11 +74,28 @@ GlShader compile(GLenum type, const std::filesystem::path& file,
 
 }  // namespace
 
+std::string spliced_source(const std::filesystem::path& file, const ShaderSplice& splice) {
+  const std::string source = read_file(file);
+  if (splice.defines.empty() && splice.includes.empty()) return source;
+  const std::size_t eol = source.find('\n');  // #version must stay the first line
+  if (eol == std::string::npos) return source;
+  std::string out = source.substr(0, eol + 1);
+  for (const auto& d : splice.defines) out += "#define " + d + " 1\n";
+  for (std::size_t k = 0; k < splice.includes.size(); ++k) {
+    out += "#line 1 " + std::to_string(k + 1) + "\n";
+    out += read_file(splice.includes[k]);
+    if (out.back() != '\n') out += '\n';
+  }
+  out += "#line 2 0\n";
+  out += source.substr(eol + 1);
+  return out;
+}
+
 GlProgram load_program(const std::filesystem::path& vertex_file,
                        const std::filesystem::path& fragment_file,
-                       const std::vector<std::string>& defines) {
-  const GlShader vs = compile(GL_VERTEX_SHADER, vertex_file, defines);
-  const GlShader fs = compile(GL_FRAGMENT_SHADER, fragment_file, defines);
+                       const ShaderSplice& splice) {
+  const GlShader vs = compile(GL_VERTEX_SHADER, vertex_file, splice);
+  const GlShader fs = compile(GL_FRAGMENT_SHADER, fragment_file, splice);
   GlProgram program(glCreateProgram());
   glAttachShader(program.get(), vs.get());
   glAttachShader(program.get(), fs.get());

@@ -215,7 +215,9 @@ std::filesystem::path broken_shaders(const std::string& file, int line) {
 }
 
 TEST(ShaderErrors, CompileErrorNamesFileAndLine) {
-  const std::pair<std::string, int> cases[] = {{"scene.frag", 9}, {"scene.vert", 30}, {"marker.frag", 5}};
+  // lighting.glsl is spliced into both scene shaders: its own line is named, not the shader's.
+  const std::pair<std::string, int> cases[] = {
+      {"scene.frag", 9}, {"scene.vert", 30}, {"marker.frag", 5}, {"lighting.glsl", 20}};
   for (const auto& [file, line] : cases) {
     const auto dir = broken_shaders(file, line);
     try {
@@ -229,6 +231,52 @@ TEST(ShaderErrors, CompileErrorNamesFileAndLine) {
     }
     std::filesystem::remove_all(dir);
   }
+}
+
+// A copy of shaders/ with every `from` replaced by `to` in `file` (which must contain it).
+std::filesystem::path edited_shaders(const std::string& file, const std::string& from,
+                                     const std::string& to) {
+  const auto dir = broken_shaders(file, 0);
+  std::ifstream in(dir / file);
+  std::ostringstream text;
+  text << in.rdbuf();
+  std::string source = text.str();
+  EXPECT_NE(source.find(from), std::string::npos) << from << " not in " << file;
+  for (auto at = source.find(from); at != std::string::npos; at = source.find(from, at + to.size()))
+    source.replace(at, from.size(), to);
+  std::ofstream(dir / file, std::ios::trunc) << source;
+  return dir;
+}
+
+TEST(ShaderUniforms, AUniformOneVariantOptimisesAwayIsFine) {
+  // Phong's specular term left out of the lighting: uShininess is used by the Blinn variants
+  // only, and the drivers drop it from the others.
+  const auto dir = edited_shaders(
+      "lighting.glsl",
+      "float specularLightWeighting = pow(max(dot(reflectionVector, viewVectorEye), 0.0), uShininess);",
+      "float specularLightWeighting = 0.0 * dot(reflectionVector, viewVectorEye);");
+  Renderer r({dir, kSource / "textures"});
+  RgbaFrame f;
+  params::Params p = small();
+  r.render(p, 0.0, f);
+  p.material.specular_model = "blinn";
+  r.render(p, 0.0, f);
+  EXPECT_EQ(f.width, 160);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ShaderUniforms, AUniformNoVariantUsesIsNamed) {
+  // A misspelt uniform: the parameter table's uShininess is then used nowhere.
+  const auto dir = edited_shaders("lighting.glsl", "uShininess", "uShine");
+  try {
+    Renderer r({dir, kSource / "textures"});
+    FAIL() << "a shader set without uShininess was accepted";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("uShininess"), std::string::npos) << what;
+    EXPECT_NE(what.find("material.shininess"), std::string::npos) << what;
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(ShaderErrors, LinkErrorNamesBothFiles) {
