@@ -1,8 +1,25 @@
-# Shared bits every part may use: logging.
+# The server's libraries, one per folder, and the litstream binary that wires them.
+#
+# Layering: a library's headers are included as "<folder>/<file>.hpp", and a target finds
+# only the folders of the libraries it links (its own, and those its dependencies expose
+# PUBLIC/INTERFACE). Each library gets an include root of its own in the build tree holding
+# just a link to its folder, so an include of a layer a target does not depend on fails to
+# compile instead of quietly working.
+function(litstream_expose target folder scope)
+  set(root ${CMAKE_BINARY_DIR}/include/${target})
+  file(MAKE_DIRECTORY ${root})
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/server/${folder} ${root}/${folder} SYMBOLIC)
+  target_include_directories(${target} ${scope} ${root})
+endfunction()
+
+# Shared bits every part may use (every library links it PUBLIC): logging ("log.hpp") and
+# LITSTREAM_VERSION, the project's version.
 add_library(litstream_common STATIC log.cpp)
-target_include_directories(litstream_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+litstream_expose(litstream_common log.hpp PUBLIC)
+target_compile_definitions(litstream_common PUBLIC LITSTREAM_VERSION="${PROJECT_VERSION}")
 
 add_subdirectory(params)
+add_subdirectory(protocol)
 add_subdirectory(encode)
 add_subdirectory(render)
 add_subdirectory(stream)
@@ -10,7 +27,8 @@ add_subdirectory(net)
 add_subdirectory(bench)
 
 add_executable(litstream main.cpp cli/data_dir.cpp cli/render_command.cpp cli/serve_command.cpp
-               cli/bench_command.cpp cli/option_list.cpp)
+               cli/bench_command.cpp cli/option_list.cpp cli/read_options.cpp)
+litstream_expose(litstream cli PRIVATE)
 target_compile_definitions(litstream PRIVATE LITSTREAM_SOURCE_DATA_DIR="${LITSTREAM_DATA_DIR}")
 set_target_properties(litstream PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(litstream PRIVATE litstream_bench litstream_net litstream_stream litstream_render

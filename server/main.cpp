@@ -12,6 +12,7 @@ void usage(std::ostream& out) {
          "  serve    stream the animated, lit scene over HTTP/WebSocket\n"
          "  render   write one frame to a PNG or JPEG file\n"
          "  bench    measure render, encode and streaming performance\n"
+         "  version  print the version (also --version)\n"
          "Run 'litstream <command> --help' for the options of a command.\n";
 }
 
@@ -29,6 +30,10 @@ int main(int argc, char** argv) {
   if (command == "bench") return litstream::cli::run_bench(argc - 1, argv + 1);
   if (command == "--help" || command == "-h" || command == "help") {
     usage(std::cout);
+    return 0;
+  }
+  if (command == "--version" || command == "version") {
+    std::cout << "litstream " LITSTREAM_VERSION "\n";  // project(VERSION), from the build
     return 0;
   }
   std::cerr << "litstream: unknown command '" << command << "'\n";

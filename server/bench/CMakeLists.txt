@@ -2,7 +2,7 @@
 # server as a child process measured by Beast WebSocket viewers on loopback).
 add_library(litstream_bench STATIC bare_loop.cpp server_child.cpp ws_viewer.cpp http_get.cpp
             scenarios.cpp report.cpp stats.cpp)
-target_include_directories(litstream_bench PUBLIC ${PROJECT_SOURCE_DIR}/server)
+litstream_expose(litstream_bench bench PUBLIC)
 target_compile_definitions(litstream_bench PUBLIC BOOST_ASIO_NO_DEPRECATED)
 target_link_libraries(litstream_bench PUBLIC litstream_render litstream_encode litstream_params
                       litstream_common Boost::boost nlohmann_json::nlohmann_json Threads::Threads)

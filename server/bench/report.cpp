@@ -10,11 +10,23 @@ namespace {
 
 using json = nlohmann::json;
 
+enum class Outcome { Met, Missed, NotRun };
+
+// One target of issue 6. A target of a section that was not run (--sections) is neither met
+// nor missed.
 struct Target {
   std::string name;
-  bool met = false;
+  Outcome outcome = Outcome::Missed;
   std::string measured;
 };
+
+Target target(std::string name, bool met, std::string measured) {
+  return {std::move(name), met ? Outcome::Met : Outcome::Missed, std::move(measured)};
+}
+
+Target not_run(std::string name, std::string why = "not run") {
+  return {std::move(name), Outcome::NotRun, std::move(why)};
+}
 
 std::string fmt(const char* f, double a) {
   char buf[64];
@@ -30,25 +42,54 @@ const CrowdPoint* find_point(const std::vector<CrowdPoint>& v, int count) {
 
 std::vector<Target> targets(const BenchResult& r) {
   std::vector<Target> t;
-  for (const auto& e : r.e2e)
-    t.push_back({"e2e fps >= 90% of bare loop at " + e.size.label(), e.error.empty() && e.ratio >= 0.9,
-                 e.error.empty() ? fmt("%.0f%%", e.ratio * 100) : "error"});
+  const std::string e2e_name = "e2e fps >= 90% of bare loop";
+  if (!r.ran("e2e")) {
+    t.push_back(not_run(e2e_name));
+  } else if (!r.ran("bare")) {
+    t.push_back(not_run(e2e_name, "no ratio: bare loop not run"));
+  } else if (r.e2e.empty()) {
+    t.push_back(target(e2e_name, false, "no figures"));
+  } else {
+    for (const auto& e : r.e2e)
+      t.push_back(target(e2e_name + " at " + e.size.label(), e.error.empty() && e.ratio >= 0.9,
+                         e.error.empty() ? fmt("%.0f%%", e.ratio * 100) : "error"));
+  }
+
   const auto& l = r.latency;
-  const bool lat_ok = l.error.empty() && l.changes >= 100;
-  t.push_back({"latency p50 <= 15 ms", lat_ok && l.p50 <= 15, fmt("%.1f ms", l.p50)});
-  t.push_back({"latency p95 <= 30 ms", lat_ok && l.p95 <= 30, fmt("%.1f ms", l.p95)});
-  const CrowdPoint* one = find_point(r.fanout, 1);
-  const CrowdPoint* hundred = find_point(r.fanout, 100);
-  t.push_back({"100 viewers each >= 29 fps", hundred && hundred->min_fps >= 29 && hundred->connected == 100,
-               hundred ? fmt("lowest %.1f fps", hundred->min_fps) : "not measured"});
-  const double ratio = (one && hundred && one->server_cpu > 0) ? hundred->server_cpu / one->server_cpu : 0;
-  t.push_back({"100 viewers: server CPU <= 1.3x one viewer", one && hundred && ratio <= 1.3,
-               one && hundred ? fmt("%.2fx", ratio) : "not measured"});
-  const CrowdPoint* eight = find_point(r.rooms, 8);
-  t.push_back({"8 rooms at 30 fps held (each >= 29 fps)", eight && eight->min_fps >= 29,
-               eight ? fmt("lowest %.1f fps", eight->min_fps) : "not measured"});
-  t.push_back({"idle < 1% of a core", r.idle.error.empty() && r.idle.seconds > 0 && r.idle.cpu_percent < 1.0,
-               fmt("%.2f%%", r.idle.cpu_percent)});
+  if (r.ran("latency")) {
+    const bool lat_ok = l.error.empty() && l.changes >= 100;
+    t.push_back(target("latency p50 <= 15 ms", lat_ok && l.p50 <= 15, fmt("%.1f ms", l.p50)));
+    t.push_back(target("latency p95 <= 30 ms", lat_ok && l.p95 <= 30, fmt("%.1f ms", l.p95)));
+  } else {
+    t.push_back(not_run("latency p50 <= 15 ms"));
+    t.push_back(not_run("latency p95 <= 30 ms"));
+  }
+
+  if (r.ran("fanout")) {
+    const CrowdPoint* one = find_point(r.fanout, 1);
+    const CrowdPoint* hundred = find_point(r.fanout, 100);
+    t.push_back(target("100 viewers each >= 29 fps",
+                       hundred && hundred->min_fps >= 29 && hundred->connected == 100,
+                       hundred ? fmt("lowest %.1f fps", hundred->min_fps) : "not measured"));
+    const double ratio = (one && hundred && one->server_cpu > 0) ? hundred->server_cpu / one->server_cpu : 0;
+    t.push_back(target("100 viewers: server CPU <= 1.3x one viewer", one && hundred && ratio <= 1.3,
+                       one && hundred ? fmt("%.2fx", ratio) : "not measured"));
+  } else {
+    t.push_back(not_run("100 viewers each >= 29 fps"));
+    t.push_back(not_run("100 viewers: server CPU <= 1.3x one viewer"));
+  }
+
+  if (r.ran("rooms")) {
+    const CrowdPoint* eight = find_point(r.rooms, 8);
+    t.push_back(target("8 rooms at 30 fps held (each >= 29 fps)", eight && eight->min_fps >= 29,
+                       eight ? fmt("lowest %.1f fps", eight->min_fps) : "not measured"));
+    t.push_back(target("idle < 1% of a core",
+                       r.idle.error.empty() && r.idle.seconds > 0 && r.idle.cpu_percent < 1.0,
+                       fmt("%.2f%%", r.idle.cpu_percent)));
+  } else {
+    t.push_back(not_run("8 rooms at 30 fps held (each >= 29 fps)"));
+    t.push_back(not_run("idle < 1% of a core"));
+  }
   return t;
 }
 
@@ -72,33 +113,49 @@ json to_json(const BenchResult& r) {
                   {"lp_num_threads", r.lp_num_threads}, {"load_1m_start", r.load_start},
                   {"load_1m_end", r.load_end}, {"wall_seconds", r.wall_seconds},
                   {"quick", r.quick}, {"window_seconds", r.seconds}};
-  j["bare"] = json::array();
-  for (const auto& b : r.bare)
-    j["bare"].push_back({{"size", b.size.label()}, {"width", b.size.width}, {"height", b.size.height},
-                         {"frames", b.frames}, {"draw_readback_split", b.split},
-                         {b.split ? "draw" : "draw_readback", stage(b.draw)},
-                         {"readback", b.split ? stage(b.readback) : json(nullptr)},
-                         {"encode", stage(b.encode)}, {"total", stage(b.total)},
-                         {"jpeg_bytes", b.jpeg_bytes}, {"fps", b.fps}, {"cpu_ms_per_frame", b.cpu_ms}});
-  j["e2e"] = json::array();
-  for (const auto& e : r.e2e)
-    j["e2e"].push_back({{"size", e.size.label()}, {"stream_fps", e.fps_requested}, {"fps", e.fps},
-                        {"bare_fps", e.bare_fps}, {"ratio", e.ratio}, {"jpeg_bytes", e.jpeg_bytes},
-                        {"server_cpu_cores", e.server_cpu}, {"error", e.error}});
-  const auto& l = r.latency;
-  j["latency"] = {{"size", l.size.label()}, {"fps", l.fps}, {"changes", l.changes}, {"lost", l.lost},
-                  {"p50_ms", l.p50}, {"p95_ms", l.p95}, {"p99_ms", l.p99}, {"min_ms", l.min},
-                  {"max_ms", l.max}, {"mean_ms", l.mean}, {"error", l.error}};
-  j["fanout"] = crowd(r.fanout, "viewers");
-  j["rooms"] = crowd(r.rooms, "rooms");
-  j["idle"] = {{"seconds", r.idle.seconds}, {"cpu_percent_of_core", r.idle.cpu_percent},
-               {"server_rss_kib", r.idle.rss_kib}, {"error", r.idle.error}};
+  // Which sections ran; a section not run has no member of its own ("idle" is part of "rooms").
+  j["sections"] = json::object();
+  for (const auto s : kSections) j["sections"][std::string(s)] = r.ran(s);
+  if (r.ran("bare")) {
+    j["bare"] = json::array();
+    for (const auto& b : r.bare)
+      j["bare"].push_back({{"size", b.size.label()}, {"width", b.size.width}, {"height", b.size.height},
+                           {"frames", b.frames}, {"draw_readback_split", b.split},
+                           {b.split ? "draw" : "draw_readback", stage(b.draw)},
+                           {"readback", b.split ? stage(b.readback) : json(nullptr)},
+                           {"encode", stage(b.encode)}, {"total", stage(b.total)},
+                           {"jpeg_bytes", b.jpeg_bytes}, {"fps", b.fps}, {"cpu_ms_per_frame", b.cpu_ms}});
+  }
+  if (r.ran("e2e")) {
+    j["e2e"] = json::array();
+    for (const auto& e : r.e2e)
+      j["e2e"].push_back({{"size", e.size.label()}, {"stream_fps", e.fps_requested}, {"fps", e.fps},
+                          {"bare_fps", e.bare_fps}, {"ratio", e.ratio}, {"jpeg_bytes", e.jpeg_bytes},
+                          {"server_cpu_cores", e.server_cpu}, {"error", e.error}});
+  }
+  if (r.ran("latency")) {
+    const auto& l = r.latency;
+    j["latency"] = {{"size", l.size.label()}, {"fps", l.fps}, {"changes", l.changes}, {"lost", l.lost},
+                    {"p50_ms", l.p50}, {"p95_ms", l.p95}, {"p99_ms", l.p99}, {"min_ms", l.min},
+                    {"max_ms", l.max}, {"mean_ms", l.mean}, {"error", l.error}};
+  }
+  if (r.ran("fanout")) j["fanout"] = crowd(r.fanout, "viewers");
+  if (r.ran("rooms")) {
+    j["rooms"] = crowd(r.rooms, "rooms");
+    j["idle"] = {{"seconds", r.idle.seconds}, {"cpu_percent_of_core", r.idle.cpu_percent},
+                 {"server_rss_kib", r.idle.rss_kib}, {"error", r.idle.error}};
+  }
   j["memory"] = json::array();
   for (const auto& m : r.memory)
     j["memory"].push_back({{"section", m.section}, {"peak_rss_kib", m.hwm_kib}, {"held", m.what}});
+  // "met": true or false for a target measured; null, with "run": false, for one not run.
   j["targets"] = json::array();
-  for (const auto& t : targets(r))
-    j["targets"].push_back({{"target", t.name}, {"met", t.met}, {"measured", t.measured}});
+  for (const auto& t : targets(r)) {
+    const bool run = t.outcome != Outcome::NotRun;
+    j["targets"].push_back({{"target", t.name}, {"run", run},
+                            {"met", run ? json(t.outcome == Outcome::Met) : json(nullptr)},
+                            {"measured", t.measured}});
+  }
   return j;
 }
 
@@ -108,78 +165,108 @@ void print_table(const BenchResult& r, std::ostream& out) {
     std::snprintf(line, sizeof line, f, a...);
     out << line;
   };
+  // A section not run keeps its heading, then says so instead of an empty table.
+  const auto skipped = [&](const char* section) {
+    if (r.ran(section)) return false;
+    p("   not run (--sections)\n\n");
+    return true;
+  };
   p("litstream bench%s: %s; GL_RENDERER %s; LP_NUM_THREADS=%s\n", r.quick ? " --quick" : "",
-    r.machine.c_str(), r.gl_renderer.c_str(), r.lp_num_threads.empty() ? "(unset)" : r.lp_num_threads.c_str());
+    r.machine.c_str(), r.gl_renderer.empty() ? "(unknown)" : r.gl_renderer.c_str(),
+    r.lp_num_threads.empty() ? "(unset)" : r.lp_num_threads.c_str());
   p("load average (1 min) %.2f at start, %.2f at end; %.0f s in all; window %.1f s per point\n\n",
     r.load_start, r.load_end, r.wall_seconds, r.seconds);
 
-  const bool split = !r.bare.empty() && r.bare.front().split;
   p("1. Bare loop: default scene, JPEG q80 4:2:0, one thread: render -> readback -> encode\n");
-  if (split)
-    p("%-10s %6s %15s %15s %15s %15s %8s %7s %8s\n", "size", "frames", "draw med/p99", "readback med/p99",
-      "encode med/p99", "total med/p99", "JPEG KiB", "fps", "CPU ms");
-  else
-    p("%-10s %6s %19s %15s %15s %8s %7s %8s\n", "size", "frames", "draw+readback m/p99", "encode med/p99",
-      "total med/p99", "JPEG KiB", "fps", "CPU ms");
-  for (const auto& b : r.bare) {
+  if (!skipped("bare")) {
+    const bool split = !r.bare.empty() && r.bare.front().split;
     if (split)
-      p("%-10s %6d %7.2f/%7.2f %7.2f/%7.2f %7.2f/%7.2f %7.2f/%7.2f %8.1f %7.1f %8.2f\n", b.size.label().c_str(),
-        b.frames, b.draw.median_ms, b.draw.p99_ms, b.readback.median_ms, b.readback.p99_ms,
-        b.encode.median_ms, b.encode.p99_ms, b.total.median_ms, b.total.p99_ms, b.jpeg_bytes / 1024,
-        b.fps, b.cpu_ms);
+      p("%-10s %6s %15s %15s %15s %15s %8s %7s %8s\n", "size", "frames", "draw med/p99", "readback med/p99",
+        "encode med/p99", "total med/p99", "JPEG KiB", "fps", "CPU ms");
     else
-      p("%-10s %6d %9.2f/%9.2f %7.2f/%7.2f %7.2f/%7.2f %8.1f %7.1f %8.2f\n", b.size.label().c_str(), b.frames,
-        b.draw.median_ms, b.draw.p99_ms, b.encode.median_ms, b.encode.p99_ms, b.total.median_ms,
-        b.total.p99_ms, b.jpeg_bytes / 1024, b.fps, b.cpu_ms);
+      p("%-10s %6s %19s %15s %15s %8s %7s %8s\n", "size", "frames", "draw+readback m/p99", "encode med/p99",
+        "total med/p99", "JPEG KiB", "fps", "CPU ms");
+    for (const auto& b : r.bare) {
+      if (split)
+        p("%-10s %6d %7.2f/%7.2f %7.2f/%7.2f %7.2f/%7.2f %7.2f/%7.2f %8.1f %7.1f %8.2f\n", b.size.label().c_str(),
+          b.frames, b.draw.median_ms, b.draw.p99_ms, b.readback.median_ms, b.readback.p99_ms,
+          b.encode.median_ms, b.encode.p99_ms, b.total.median_ms, b.total.p99_ms, b.jpeg_bytes / 1024,
+          b.fps, b.cpu_ms);
+      else
+        p("%-10s %6d %9.2f/%9.2f %7.2f/%7.2f %7.2f/%7.2f %8.1f %7.1f %8.2f\n", b.size.label().c_str(), b.frames,
+          b.draw.median_ms, b.draw.p99_ms, b.encode.median_ms, b.encode.p99_ms, b.total.median_ms,
+          b.total.p99_ms, b.jpeg_bytes / 1024, b.fps, b.cpu_ms);
+    }
+    p("   (CPU ms: process CPU time, llvmpipe threads included, per frame)\n\n");
   }
-  p("   (CPU ms: process CPU time, llvmpipe threads included, per frame)\n\n");
 
   p("2. End to end: real server on loopback, one WebSocket viewer, stream.fps at the server maximum\n");
-  p("%-10s %8s %8s %9s %7s %9s %11s\n", "size", "stream", "fps", "bare fps", "ratio", "JPEG KiB", "server CPU");
-  for (const auto& e : r.e2e) {
-    p("%-10s %8d %8.1f %9.1f %6.0f%% %9.1f %10.2fc\n", e.size.label().c_str(), e.fps_requested, e.fps,
-      e.bare_fps, e.ratio * 100, e.jpeg_bytes / 1024, e.server_cpu);
-    if (!e.error.empty()) p("   error: %s\n", e.error.c_str());
+  if (!skipped("e2e")) {
+    p("%-10s %8s %8s %9s %7s %9s %11s\n", "size", "stream", "fps", "bare fps", "ratio", "JPEG KiB", "server CPU");
+    for (const auto& e : r.e2e) {
+      p("%-10s %8d %8.1f %9.1f %6.0f%% %9.1f %10.2fc\n", e.size.label().c_str(), e.fps_requested, e.fps,
+        e.bare_fps, e.ratio * 100, e.jpeg_bytes / 1024, e.server_cpu);
+      if (!e.error.empty()) p("   error: %s\n", e.error.c_str());
+    }
+    if (!r.ran("bare")) p("   (bare loop not run: no bare fps, no ratio)\n");
+    p("   (server CPU in cores: CPU seconds per second of the server process, from /proc/PID/stat)\n\n");
   }
-  p("   (server CPU in cores: CPU seconds per second of the server process, from /proc/PID/stat)\n\n");
 
   const auto& l = r.latency;
-  p("3. Latency: WebSocket params change -> first frame with its version at that viewer, %s / %d fps\n",
-    l.size.label().c_str(), l.fps);
-  p("   changes %d (lost %d): p50 %.1f ms, p95 %.1f ms, p99 %.1f ms (min %.1f, mean %.1f, max %.1f)\n",
-    l.changes, l.lost, l.p50, l.p95, l.p99, l.min, l.mean, l.max);
-  if (!l.error.empty()) p("   error: %s\n", l.error.c_str());
+  p("3. Latency: WebSocket params change -> first frame with its version at that viewer");
+  if (r.ran("latency")) p(", %s / %d fps", l.size.label().c_str(), l.fps);
   p("\n");
+  if (!skipped("latency")) {
+    p("   changes %d (lost %d): p50 %.1f ms, p95 %.1f ms, p99 %.1f ms (min %.1f, mean %.1f, max %.1f)\n",
+      l.changes, l.lost, l.p50, l.p95, l.p99, l.min, l.mean, l.max);
+    if (!l.error.empty()) p("   error: %s\n", l.error.c_str());
+    p("\n");
+  }
 
-  const CrowdPoint* one = find_point(r.fanout, 1);
   p("4. Fan-out: viewers of one room, 640x480 / 30 fps\n");
-  p("%-8s %9s %8s %9s %11s %10s %9s %11s\n", "viewers", "connected", "min fps", "mean fps", "server CPU",
-    "x 1 viewer", "RSS MiB", "bench CPU");
-  for (const auto& f : r.fanout) {
-    p("%-8d %9d %8.1f %9.1f %10.3fc %9.2fx %9.1f %10.3fc\n", f.count, f.connected, f.min_fps, f.mean_fps,
-      f.server_cpu, one && one->server_cpu > 0 ? f.server_cpu / one->server_cpu : 0.0, f.rss_kib / 1024.0,
-      f.client_cpu);
-    if (!f.error.empty()) p("   error: %s\n", f.error.c_str());
+  if (!skipped("fanout")) {
+    const CrowdPoint* one = find_point(r.fanout, 1);
+    p("%-8s %9s %8s %9s %11s %10s %9s %11s\n", "viewers", "connected", "min fps", "mean fps", "server CPU",
+      "x 1 viewer", "RSS MiB", "bench CPU");
+    for (const auto& f : r.fanout) {
+      p("%-8d %9d %8.1f %9.1f %10.3fc %9.2fx %9.1f %10.3fc\n", f.count, f.connected, f.min_fps, f.mean_fps,
+        f.server_cpu, one && one->server_cpu > 0 ? f.server_cpu / one->server_cpu : 0.0, f.rss_kib / 1024.0,
+        f.client_cpu);
+      if (!f.error.empty()) p("   error: %s\n", f.error.c_str());
+    }
+    p("\n");
   }
-  p("\n5. Rooms: one viewer each, 640x480 / 30 fps\n");
-  p("%-8s %8s %9s %11s %9s %11s\n", "rooms", "min fps", "mean fps", "server CPU", "RSS MiB", "bench CPU");
-  for (const auto& f : r.rooms) {
-    p("%-8d %8.1f %9.1f %10.3fc %9.1f %10.3fc\n", f.count, f.min_fps, f.mean_fps, f.server_cpu,
-      f.rss_kib / 1024.0, f.client_cpu);
-    if (!f.error.empty()) p("   error: %s\n", f.error.c_str());
+  p("5. Rooms: one viewer each, 640x480 / 30 fps\n");
+  if (!skipped("rooms")) {
+    p("%-8s %8s %9s %11s %9s %11s\n", "rooms", "min fps", "mean fps", "server CPU", "RSS MiB", "bench CPU");
+    for (const auto& f : r.rooms) {
+      p("%-8d %8.1f %9.1f %10.3fc %9.1f %10.3fc\n", f.count, f.min_fps, f.mean_fps, f.server_cpu,
+        f.rss_kib / 1024.0, f.client_cpu);
+      if (!f.error.empty()) p("   error: %s\n", f.error.c_str());
+    }
+    p("\n");
   }
-  p("\n6. Idle (the rooms server after every viewer left): %.2f%% of a core over %.1f s, RSS %.1f MiB\n",
-    r.idle.cpu_percent, r.idle.seconds, r.idle.rss_kib / 1024.0);
-  if (!r.idle.error.empty()) p("   error: %s\n", r.idle.error.c_str());
+  p("6. Idle (the rooms server after every viewer left)");
+  if (r.ran("rooms")) {
+    p(": %.2f%% of a core over %.1f s, RSS %.1f MiB\n", r.idle.cpu_percent, r.idle.seconds,
+      r.idle.rss_kib / 1024.0);
+    if (!r.idle.error.empty()) p("   error: %s\n", r.idle.error.c_str());
+  } else {
+    p("\n   not run (--sections: part of rooms)\n");
+  }
 
   p("\nMemory: peak RSS (VmHWM) of each section's server process\n");
   for (const auto& m : r.memory) p("   %-8s %7.1f MiB  (%s)\n", m.section.c_str(), m.hwm_kib / 1024.0, m.what.c_str());
+  if (!r.ran("e2e") && !r.ran("latency") && !r.ran("fanout") && !r.ran("rooms"))
+    p("   not run (--sections: no server section)\n");
   p("   Frames are per room (a few RGBA buffers + the latest JPEG per room and size), shared by\n"
     "   every viewer (one pending frame each): memory follows rooms x sizes, not viewers or time.\n");
 
   p("\nTargets (issue 6)\n");
-  for (const auto& t : targets(r))
-    p("   [%s] %-46s %s\n", t.met ? "met " : "MISS", t.name.c_str(), t.measured.c_str());
+  for (const auto& t : targets(r)) {
+    const char* mark = t.outcome == Outcome::Met ? "met " : t.outcome == Outcome::Missed ? "MISS" : " -- ";
+    p("   [%s] %-46s %s\n", mark, t.name.c_str(), t.measured.c_str());
+  }
 }
 
 }  // namespace litstream::bench

@@ -2,11 +2,17 @@
 // scenarios.cpp, printed and written as JSON by report.cpp.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
+#include <iterator>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace litstream::bench {
+
+// Every section --sections may name, in the order they run (rooms includes idle).
+inline constexpr std::string_view kSections[] = {"bare", "e2e", "latency", "fanout", "rooms"};
 
 struct Size {
   int width = 0;
@@ -29,7 +35,7 @@ struct BenchOptions {
   std::vector<int> rooms{1, 4, 8, 16};
   std::string server_exe = "/proc/self/exe";
   std::string data_dir;       // holds shaders/ and textures/ for the bare loop
-  std::vector<std::string> sections{"bare", "e2e", "latency", "fanout", "rooms"};  // rooms includes idle
+  std::vector<std::string> sections{std::begin(kSections), std::end(kSections)};  // --sections
 };
 
 struct StageStats {
@@ -97,6 +103,10 @@ struct BenchResult {
   double wall_seconds = 0;
   bool quick = false;
   double seconds = 0;
+  std::vector<std::string> sections;  // those asked for (--sections): the others are not run
+  bool ran(std::string_view section) const {
+    return std::find(sections.begin(), sections.end(), section) != sections.end();
+  }
   std::vector<BareResult> bare;
   std::vector<E2eResult> e2e;
   LatencyResult latency;

@@ -15,6 +15,7 @@
 #include "bench/stats.hpp"
 #include "cli/commands.hpp"
 #include "cli/option_list.hpp"
+#include "cli/read_options.hpp"
 
 namespace litstream::cli {
 
@@ -67,17 +68,10 @@ int run_bench(int argc, char** argv) {
       ("sizes", po::value(&sizes)->multitoken(),
        "sizes of the bare loop and end-to-end runs, e.g. 640x480,1280x720 (default 640x480 1280x720 1920x1080)");
   po::variables_map vm;
-  try {
-    po::store(po::parse_command_line(argc, argv, desc), vm);
-    if (vm.count("help")) {
-      std::cout << desc << "\n";
-      return 0;
-    }
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::cerr << "litstream bench: " << e.what() << "\n" << desc << "\n";
-    return 2;
-  }
+  if (const auto parsed = read_options("bench", desc, vm, [&] {
+        po::store(po::parse_command_line(argc, argv, desc), vm);
+      }))
+    return *parsed;
   if (!sizes.empty() && !parse_sizes(sizes, o.sizes)) {
     std::cerr << "litstream bench: --sizes takes WxH items (64..1920 x 64..1080), e.g. 640x480,1280x720\n";
     return 2;
@@ -98,17 +92,15 @@ int run_bench(int argc, char** argv) {
   if (!sections.empty()) {
     o.sections = split_list(sections);
     for (const auto& s : o.sections)
-      if (s != "bare" && s != "e2e" && s != "latency" && s != "fanout" && s != "rooms") {
+      if (std::ranges::find(bench::kSections, s) == std::ranges::end(bench::kSections)) {
         std::cerr << "litstream bench: unknown section '" << s << "' (bare, e2e, latency, fanout, rooms)\n";
         return 2;
       }
   }
-  const auto wanted = [&](const char* s) {
-    return std::find(o.sections.begin(), o.sections.end(), s) != o.sections.end();
-  };
   o.data_dir = default_data_dir().string();
 
   bench::BenchResult r;
+  r.sections = o.sections;
   r.machine = machine_name();
   if (const char* lp = std::getenv("LP_NUM_THREADS")) r.lp_num_threads = lp;
   r.quick = o.quick;
@@ -125,21 +117,21 @@ int run_bench(int argc, char** argv) {
       std::cerr << "litstream bench: " << name << " failed: " << e.what() << "\n";
     }
   };
-  if (wanted("bare")) section("bare loop", [&] { r.bare = bench::run_bare_loop(o, r.gl_renderer); });
-  if (wanted("e2e")) section("end to end", [&] { r.e2e = bench::run_e2e(o, r.bare, r.memory); });
-  if (wanted("latency")) section("latency", [&] { r.latency = bench::run_latency(o, r.memory); });
-  if (wanted("fanout")) section("fan-out", [&] { r.fanout = bench::run_fanout(o, r.memory); });
-  if (wanted("rooms"))
+  if (r.ran("bare")) section("bare loop", [&] { r.bare = bench::run_bare_loop(o, r.gl_renderer); });
+  if (r.ran("e2e")) section("end to end", [&] { r.e2e = bench::run_e2e(o, r.bare, r.memory); });
+  if (r.ran("latency")) section("latency", [&] { r.latency = bench::run_latency(o, r.memory); });
+  if (r.ran("fanout")) section("fan-out", [&] { r.fanout = bench::run_fanout(o, r.memory); });
+  if (r.ran("rooms"))
     section("rooms and idle", [&] { r.rooms = bench::run_rooms_and_idle(o, r.idle, r.memory); });
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.load_end = bench::load_average_1m();
 
   // Every section asked for must have produced its figures.
-  if (wanted("bare")) ok = ok && r.bare.size() == o.sizes.size();
-  if (wanted("e2e")) ok = ok && r.e2e.size() == o.sizes.size();
-  if (wanted("latency")) ok = ok && r.latency.error.empty() && r.latency.changes > 0;
-  if (wanted("fanout")) ok = ok && r.fanout.size() == o.fanout.size();
-  if (wanted("rooms")) ok = ok && r.rooms.size() == o.rooms.size() && r.idle.error.empty() && r.idle.seconds > 0;
+  if (r.ran("bare")) ok = ok && r.bare.size() == o.sizes.size();
+  if (r.ran("e2e")) ok = ok && r.e2e.size() == o.sizes.size();
+  if (r.ran("latency")) ok = ok && r.latency.error.empty() && r.latency.changes > 0;
+  if (r.ran("fanout")) ok = ok && r.fanout.size() == o.fanout.size();
+  if (r.ran("rooms")) ok = ok && r.rooms.size() == o.rooms.size() && r.idle.error.empty() && r.idle.seconds > 0;
   for (const auto& e : r.e2e) ok = ok && e.error.empty();
   for (const auto& p : r.fanout) ok = ok && p.error.empty();
   for (const auto& p : r.rooms) ok = ok && p.error.empty();

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "cli/commands.hpp"
+#include "cli/read_options.hpp"
 #include "encode/jpeg_encoder.hpp"
 #include "encode/png_writer.hpp"
 #include "params/param_json.hpp"
@@ -52,17 +53,10 @@ int run_render(int argc, char** argv) {
       ("textures", po::value<std::string>()->default_value((data_dir / "textures").string()),
        "folder with *.jpg textures");
   po::variables_map vm;
-  try {
-    po::store(po::parse_command_line(argc, argv, options), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::cerr << "litstream render: " << e.what() << "\n" << options;
-    return 2;
-  }
-  if (vm.count("help")) {
-    std::cout << options;
-    return 0;
-  }
+  if (const auto parsed = read_options("render", options, vm, [&] {
+        po::store(po::parse_command_line(argc, argv, options), vm);
+      }))
+    return *parsed;
   if (!vm.count("out")) {
     std::cerr << "litstream render: --out FILE.png|FILE.jpg is required\n" << options;
     return 2;

@@ -1,15 +1,23 @@
 // litstream serve: options (command line and LITSTREAM_* environment variables) -> net::serve.
+#include <strings.h>  // explicit_bzero
+#include <unistd.h>   // environ
+
 #include <algorithm>
 #include <boost/program_options.hpp>
 #include <cctype>
+#include <cstdlib>
+#include <cstring>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
 #include "cli/commands.hpp"
 #include "cli/option_list.hpp"
+#include "cli/read_options.hpp"
 #include "net/server.hpp"
 #include "net/server_state.hpp"
 #include "stream/token.hpp"
@@ -18,10 +26,112 @@ namespace litstream::cli {
 
 namespace po = boost::program_options;
 
+namespace {
+
+// Overwrites a secret where it lies; explicit_bzero, unlike std::fill or memset, is not
+// dropped as a dead store when the memory is freed right after.
+void wipe(char* s, std::size_t n) { explicit_bzero(s, n); }
+void wipe(std::string& s) {
+  wipe(s.data(), s.size());
+  s.clear();
+}
+
+constexpr char kTokenVariable[] = "LITSTREAM_ADMIN_TOKEN";
+
+// Takes LITSTREAM_ADMIN_TOKEN out of the environment into `token` (false when it is not set):
+// its bytes in the environment block are overwritten (so /proc/PID/environ no longer shows
+// it) and the variable is unset, before Boost's parse_environment copies every variable.
+// Nothing reads it again and the server starts no child processes. Called while this is the
+// only thread: the environment is not thread-safe.
+bool take_environment_token(std::string& token) {
+  const std::size_t len = std::strlen(kTokenVariable);
+  bool found = false;
+  for (char** e = environ; *e; ++e) {
+    if (std::strncmp(*e, kTokenVariable, len) != 0 || (*e)[len] != '=') continue;
+    char* value = *e + len + 1;
+    const std::size_t n = std::strlen(value);
+    if (!found) token.assign(value, n);  // the first, as getenv would
+    found = true;
+    wipe(value, n);
+  }
+  if (found) unsetenv(kTokenVariable);
+  return found;
+}
+
+// Overwrites the copies of --admin-token's value that the command line parse left: in the
+// parsed options and in argv itself (then /proc/PID/cmdline shows NULs in its place).
+void wipe_command_line_token(po::parsed_options& parsed, int argc, char** argv) {
+  for (auto& o : parsed.options) {
+    if (o.string_key != "admin-token") continue;
+    // "--admin-token=T" or "--admin-token" "T" (an abbreviated name too): the value is in
+    // the last of the option's tokens, after its '=' where it has one.
+    if (!o.original_tokens.empty() && !o.value.empty()) {
+      const std::string& last = o.original_tokens.back();
+      const std::size_t from = last == o.value.front() ? 0 : last.find('=') + 1;
+      for (int i = 1; i < argc; ++i)
+        if (last == argv[i]) wipe(argv[i] + from, last.size() - from);
+    }
+    for (auto& t : o.original_tokens) wipe(t);
+    for (auto& v : o.value) wipe(v);
+  }
+}
+
+// Parses the command line, then the LITSTREAM_* environment (the command line wins), into the
+// variables `desc` binds. The admin token is bound to none: it is hashed into `admin`, and
+// every copy of it (the environment's, argv, the parsed options, the string in the
+// variables_map) is wiped before this returns. Nothing to go on, else the exit code.
+std::optional<int> parse_options(const po::options_description& desc, int argc, char** argv,
+                                 std::optional<stream::TokenHash>& admin) {
+  std::string env_token;
+  const bool token_from_env = take_environment_token(env_token);
+  po::variables_map vm;
+  po::parsed_options command_line(&desc);
+  struct Wiper {
+    std::string& env_token;
+    po::parsed_options& command_line;
+    po::variables_map& vm;
+    int argc;
+    char** argv;
+    ~Wiper() {
+      wipe(env_token);
+      wipe_command_line_token(command_line, argc, argv);
+      if (auto it = vm.find("admin-token"); it != vm.end())
+        if (auto* s = boost::any_cast<std::string>(&it->second.value())) wipe(*s);
+    }
+  } wiper{env_token, command_line, vm, argc, argv};
+  const auto parsed = read_options("serve", desc, vm, [&] {
+    command_line = po::parse_command_line(argc, argv, desc);
+    po::store(command_line, vm);
+    po::store(po::parse_environment(desc, [&desc](const std::string& env) -> std::string {
+                static constexpr std::string_view prefix = "LITSTREAM_";
+                if (!env.starts_with(prefix)) return {};
+                std::string name = env.substr(prefix.size());
+                for (char& c : name) c = c == '_' ? '-' : static_cast<char>(std::tolower(c));
+                if (name == "help") return {};
+                return desc.find_nothrow(name, false) ? name : std::string{};
+              }),
+              vm);
+  });
+  if (parsed) return *parsed;
+  const std::string* token = vm.count("admin-token") ? &vm["admin-token"].as<std::string>()
+                             : token_from_env       ? &env_token
+                                                    : nullptr;
+  if (token) {
+    if (token->empty()) {
+      std::cerr << "litstream serve: --admin-token must not be empty\n";
+      return 2;
+    }
+    admin = stream::hash_token(*token);
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 int run_serve(int argc, char** argv) {
   const auto data = default_data_dir();
   net::ServeConfig cfg;
-  std::string web_root, shaders, textures, admin_token, state_dir;
+  std::string web_root, shaders, textures, state_dir;
   std::vector<std::string> allow_origin;
   int port = 8080;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -43,32 +153,12 @@ int run_serve(int argc, char** argv) {
       ("max-fps", po::value(&cfg.max_fps)->default_value(cfg.max_fps), "highest stream.fps a client may ask for")
       ("max-viewers-per-room", po::value(&cfg.max_viewers_per_room)->default_value(0), "viewers of one room (0: only --max-viewers)")
       ("frame-budget", po::value(&cfg.frame_budget)->default_value(0.0), "rendered frames per second, all rooms together, shared fairly (0: no limit)")
-      ("admin-token", po::value(&admin_token), "admin mode: creating/deleting rooms needs Authorization: Bearer TOKEN, unknown rooms are 404; the admin may change every room (prefer LITSTREAM_ADMIN_TOKEN: a command line is visible to other users)")
+      ("admin-token", po::value<std::string>(), "admin mode: creating/deleting rooms needs Authorization: Bearer TOKEN, unknown rooms are 404; the admin may change every room (prefer LITSTREAM_ADMIN_TOKEN: a command line is visible to other users)")
       ("state-dir", po::value(&state_dir), "save rooms and their parameters in DIR/rooms.json and load them at start (no persistence when unset)")
       ("http-timeout", po::value(&cfg.http_idle_timeout_s)->default_value(cfg.http_idle_timeout_s), "seconds an idle HTTP connection stays open")
       ("allow-origin", po::value(&allow_origin)->composing(), "a web page origin (https://host[:port]) besides the server's own that may change parameters and rooms and open the WebSocket from a browser; repeat it or separate with commas; 'null' for file:// pages, '*' for any page")
       ("patch-rate", po::value(&cfg.patch_rate)->default_value(cfg.patch_rate), "WebSocket messages, or REST changes, one connection may send a second (bursts up to as many); beyond it they are refused (0: no limit)");
-  po::variables_map vm;
-  try {
-    po::store(po::parse_command_line(argc, argv, desc), vm);
-    po::store(po::parse_environment(desc, [&desc](const std::string& env) -> std::string {
-                static constexpr std::string_view prefix = "LITSTREAM_";
-                if (!env.starts_with(prefix)) return {};
-                std::string name = env.substr(prefix.size());
-                for (char& c : name) c = c == '_' ? '-' : static_cast<char>(std::tolower(c));
-                if (name == "help") return {};
-                return desc.find_nothrow(name, false) ? name : std::string{};
-              }),
-              vm);
-    if (vm.count("help")) {
-      std::cout << desc << "\n";
-      return 0;
-    }
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::cerr << "litstream serve: " << e.what() << "\n" << desc << "\n";
-    return 2;
-  }
+  if (auto exit_code = parse_options(desc, argc, argv, cfg.admin_token)) return *exit_code;
   if (port < 0 || port > 65535) {
     std::cerr << "litstream serve: --port must be 0..65535, got " << port << "\n";
     return 2;
@@ -80,14 +170,6 @@ int run_serve(int argc, char** argv) {
   if (cfg.frame_budget < 0.0 || !(cfg.frame_budget < 1e6)) {
     std::cerr << "litstream serve: --frame-budget must be 0 (none) or a positive number of frames per second\n";
     return 2;
-  }
-  if (vm.count("admin-token")) {
-    if (admin_token.empty()) {
-      std::cerr << "litstream serve: --admin-token must not be empty\n";
-      return 2;
-    }
-    cfg.admin_token = stream::hash_token(admin_token);
-    std::fill(admin_token.begin(), admin_token.end(), '\0');
   }
   if (!(cfg.patch_rate >= 0.0 && cfg.patch_rate < 1e6)) {
     std::cerr << "litstream serve: --patch-rate must be 0 (no limit) or a positive number a second\n";

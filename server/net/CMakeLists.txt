@@ -1,10 +1,11 @@
 # Listener, HTTP / WebSocket / MJPEG sessions, routes, static files (Boost.Beast over Asio).
 add_library(litstream_net STATIC routes.cpp static_files.cpp origin_policy.cpp request_guard.cpp
-            client_message.cpp server_state.cpp api.cpp http_session.cpp websocket_session.cpp mjpeg_session.cpp listener.cpp server.cpp stream_probe.cpp)
-target_include_directories(litstream_net PUBLIC ${PROJECT_SOURCE_DIR}/server)
+            responses.cpp client_message.cpp server_state.cpp api.cpp http_session.cpp
+            websocket_session.cpp mjpeg_session.cpp listener.cpp server.cpp stream_probe.cpp)
+litstream_expose(litstream_net net PUBLIC)
 target_compile_definitions(litstream_net PUBLIC BOOST_ASIO_NO_DEPRECATED)
-target_link_libraries(litstream_net PUBLIC litstream_stream litstream_params litstream_common
-                      Boost::boost Threads::Threads)
+target_link_libraries(litstream_net PUBLIC litstream_stream litstream_params litstream_protocol
+                      litstream_common Boost::boost Threads::Threads)
 
 # litstream-probe: fps and change-to-frame latency of a running server (see stream_probe.hpp).
 add_executable(litstream-probe probe_main.cpp)

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "log.hpp"
+#include "net/responses.hpp"
 #include "net/static_files.hpp"
 #include "params/param_json.hpp"
 
@@ -16,17 +17,14 @@ namespace {
 
 using nlohmann::json;
 
-Response base(http::status status, const Request& req, std::string_view content_type) {
-  Response res{status, req.version()};
-  res.set(http::field::server, kServerName);
-  res.set(http::field::content_type, bsv(content_type));
-  res.keep_alive(req.keep_alive());
-  return res;
-}
-
+// The response makers of responses.hpp, for this request.
 Response error(const Request& req, http::status status, std::string_view message,
                std::string_view path = "") {
-  return json_error(status, req.version(), req.keep_alive(), message, path);
+  return json_error(reply_to(req), status, message, path);
+}
+
+Response json_ok(const Request& req, const json& body, http::status status = http::status::ok) {
+  return json_response(reply_to(req), status, body);
 }
 
 Response method_not_allowed(const Request& req, std::string_view allow) {
@@ -52,11 +50,8 @@ std::string media_type(const Request& req) {
 }
 
 Response params_response(const Request& req, const stream::ParamsState& s) {
-  Response res = base(http::status::ok, req, "application/json");
-  res.set(http::field::cache_control, "no-store");
+  Response res = body_response(reply_to(req), http::status::ok, "application/json", s.json);
   res.set("X-Litstream-Version", std::to_string(s.version));
-  res.body() = s.json;
-  res.prepare_payload();
   return res;
 }
 
@@ -138,7 +133,7 @@ Response handle_params(ServerState& state, stream::Room& room, const Request& re
 }
 
 Response handle_healthz(ServerState& state, const Request& req) {
-  const auto& info = state.render.info();
+  const auto info = state.render.info();
   const auto renderer = state.render.health();  // unhealthy: failing long enough to be restarted
   const double uptime =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - state.started).count();
@@ -153,15 +148,11 @@ Response handle_healthz(ServerState& state, const Request& req) {
                              {"failing_seconds", std::round(renderer.failing_seconds * 10.0) / 10.0},
                              {"last_error", renderer.last_error},
                              {"rebuild_attempts", renderer.rebuild_attempts},
-                             {"detects_resets", info.reset_notification},
+                             {"detects_resets", info.detects_resets},
                              {"rooms_failing", state.metrics.rooms_render_failing.load()}}}};
-  Response res = base(state.stopping || renderer.unhealthy ? http::status::service_unavailable
-                                                           : http::status::ok,
-                      req, "application/json");
-  res.set(http::field::cache_control, "no-store");
-  res.body() = body.dump();
-  res.prepare_payload();
-  return res;
+  return json_ok(req, body,
+                 state.stopping || renderer.unhealthy ? http::status::service_unavailable
+                                                      : http::status::ok);
 }
 
 // What anyone may know of a room (never its token).
@@ -173,14 +164,6 @@ json room_json(const stream::Room& r) {
           {"version", r.state()->version},
           {"protected", r.is_protected()},
           {"fps_cap", cap > 0.0 ? json(std::round(cap * 10.0) / 10.0) : json(nullptr)}};
-}
-
-Response json_ok(http::status status, const Request& req, const json& body) {
-  Response res = base(status, req, "application/json");
-  res.set(http::field::cache_control, "no-store");
-  res.body() = body.dump();
-  res.prepare_payload();
-  return res;
 }
 
 // POST /api/rooms {"name": ..., "token": ...?}
@@ -206,7 +189,7 @@ Response create_room(ServerState& state, const Request& req) {
   if (name == doc.end() || !name->is_string() ||
       !stream::valid_room_name(name->get_ref<const std::string&>()))
     return error(req, http::status::bad_request,
-                 "\"name\" is 1 to 32 characters of a-z, 0-9 and '-'", "/name");
+                 "\"name\" is " + std::string(stream::kRoomNameRule), "/name");
   std::optional<stream::TokenHash> token;
   if (const auto t = doc.find("token"); t != doc.end()) {
     if (!t->is_string() || t->get_ref<const std::string&>().empty() ||
@@ -227,7 +210,7 @@ Response create_room(ServerState& state, const Request& req) {
   if (!made.room) return error(req, http::status::bad_request, "bad room name", "/name");
   log::info("api", "room " + room_name + " created" +
                        (made.room->is_protected() ? " (protected by a token)" : ""));
-  Response res = json_ok(http::status::created, req, room_json(*made.room));
+  Response res = json_ok(req, room_json(*made.room), http::status::created);
   res.set(http::field::location, "/api/rooms/" + room_name);
   return res;
 }
@@ -239,8 +222,7 @@ Response handle_rooms(ServerState& state, const Request& req) {
   state.rooms.list(rooms);
   json list = json::array();
   for (const auto& r : rooms) list.push_back(room_json(*r));
-  return json_ok(http::status::ok, req,
-                 json{{"rooms", list},
+  return json_ok(req, json{{"rooms", list},
                       {"max_rooms", state.rooms.max_rooms()},
                       {"admin_mode", state.admin_mode()},
                       {"frame_budget", state.rooms.frame_budget()}});
@@ -253,15 +235,16 @@ Response handle_room_item(ServerState& state, const Route& route, const Request&
   const auto room = state.rooms.find(route.room);
   if (req.method() == http::verb::get) {
     if (!room) return error(req, http::status::not_found, "no room '" + route.room + "'");
-    return json_ok(http::status::ok, req, room_json(*room));
+    return json_ok(req, room_json(*room));
   }
   if (state.admin_mode()) {
     if (auto refused = check_admin(state, req, "deleting a room")) return std::move(*refused);
   } else if (room) {
     if (auto refused = check_write(state, *room, req)) return std::move(*refused);
   }
-  if (route.room == "default")
-    return error(req, http::status::conflict, "the room 'default' always exists and cannot be deleted");
+  if (route.room == stream::kDefaultRoom)
+    return error(req, http::status::conflict,
+                 "the room '" + std::string(stream::kDefaultRoom) + "' always exists and cannot be deleted");
   switch (state.rooms.remove(route.room)) {
     case stream::RoomRegistry::Status::Ok: break;
     case stream::RoomRegistry::Status::NotFound:
@@ -269,11 +252,7 @@ Response handle_room_item(ServerState& state, const Route& route, const Request&
     default: return error(req, http::status::bad_request, "bad room name");
   }
   log::info("api", "room " + route.room + " deleted");
-  Response res{http::status::no_content, req.version()};
-  res.set(http::field::server, kServerName);
-  res.keep_alive(req.keep_alive());
-  res.prepare_payload();
-  return res;
+  return empty_response(reply_to(req), http::status::no_content);
 }
 
 Response handle_static(ServerState& state, const Route& route, const Request& req) {
@@ -286,14 +265,11 @@ Response handle_static(ServerState& state, const Route& route, const Request& re
     return error(req, http::status::not_found, "no such file: " + route.path);
   auto data = read_file(f.file);
   if (!data) return error(req, http::status::not_found, "cannot read: " + route.path);
-  Response res = base(http::status::ok, req, mime_type(f.file));
-  res.set(http::field::cache_control, "no-cache");
-  if (req.method() == http::verb::head) {
-    res.content_length(data->size());
-  } else {
-    res.body() = std::move(*data);
-    res.prepare_payload();
-  }
+  const bool head = req.method() == http::verb::head;
+  const std::size_t size = data->size();
+  Response res = body_response(reply_to(req), http::status::ok, mime_type(f.file),
+                               head ? std::string() : std::move(*data), "no-cache");
+  if (head) res.content_length(size);  // what GET would send, without the body
   return res;
 }
 
@@ -317,24 +293,16 @@ void handle_frame(ServerState& state, std::shared_ptr<stream::Room> room, const 
                         "t must be a finite number of seconds, got '" + *v + "'"));
     t = value;
   }
-  const unsigned version = req.version();
-  const bool keep_alive = req.keep_alive();
-  auto done = [send, version, keep_alive](stream::FramePtr frame, const std::string& why) {
-    if (!frame) {
-      send(json_error(http::status::service_unavailable, version, keep_alive, why));
-      return;
-    }
-    Response res{http::status::ok, version};
-    res.set(http::field::server, kServerName);
-    res.set(http::field::content_type, "image/jpeg");
-    res.set(http::field::cache_control, "no-store");
+  // The frame comes later, on an encoder thread: the answer is made then, and sent.
+  auto done = [send, to = reply_to(req)](stream::FramePtr frame, const std::string& why) {
+    if (!frame) return send(json_error(to, http::status::service_unavailable, why));
+    Response res = body_response(
+        to, http::status::ok, "image/jpeg",
+        std::string(reinterpret_cast<const char*>(frame->jpeg.data()), frame->jpeg.size()));
     res.set("X-Litstream-Version", std::to_string(frame->version));
     char time[32];
     std::snprintf(time, sizeof time, "%.6f", frame->time);
     res.set("X-Litstream-Time", time);
-    res.keep_alive(keep_alive);
-    res.body().assign(reinterpret_cast<const char*>(frame->jpeg.data()), frame->jpeg.size());
-    res.prepare_payload();
     send(std::move(res));
   };
   if (!state.render.snapshot(std::move(room), t, std::move(done))) {
@@ -348,44 +316,11 @@ void handle_frame(ServerState& state, std::shared_ptr<stream::Room> room, const 
 
 }  // namespace
 
-void add_security_headers(Response& res) {
-  res.set("Content-Security-Policy",
-          "default-src 'self'; script-src 'self'; style-src 'self'; img-src 'self' blob: data:; "
-          "connect-src 'self' ws: wss:; worker-src 'self' blob:; frame-ancestors 'none'; "
-          "base-uri 'none'; form-action 'self'");
-  res.set("X-Content-Type-Options", "nosniff");
-  res.set("Referrer-Policy", "no-referrer");
-  res.set(http::field::x_frame_options, "DENY");
-}
-
-Response json_error(http::status status, unsigned version, bool keep_alive,
-                    std::string_view message, std::string_view path) {
-  Response res{status, version};
-  res.set(http::field::server, kServerName);
-  res.set(http::field::content_type, "application/json");
-  res.set(http::field::cache_control, "no-store");
-  res.keep_alive(keep_alive);
-  res.body() = json{{"error", message}, {"path", path}}.dump(
-      -1, ' ', false, json::error_handler_t::replace);
-  res.prepare_payload();
-  return res;
-}
-
-Response json_response(http::status status, unsigned version, bool keep_alive, std::string body) {
-  Response res{status, version};
-  res.set(http::field::server, kServerName);
-  res.set(http::field::content_type, "application/json");
-  res.keep_alive(keep_alive);
-  res.body() = std::move(body);
-  res.prepare_payload();
-  return res;
-}
-
 std::shared_ptr<stream::Room> room_for(ServerState& state, const Route& route, const Request& req,
                                        std::optional<Response>& err) {
   if (route.resource == Resource::BadRoom) {
     err = error(req, http::status::bad_request,
-                "room names are 1 to 32 characters of a-z, 0-9 and '-'");
+                "room names are " + std::string(stream::kRoomNameRule));
     return nullptr;
   }
   const auto found = state.rooms.get_or_create(route.room);
@@ -414,18 +349,11 @@ void handle_request(ServerState& state, const Route& route, Request&& req, Send 
       return send(handle_healthz(state, req));
     case Resource::Metrics: {
       if (req.method() != http::verb::get) return send(method_not_allowed(req, "GET"));
-      Response res = base(http::status::ok, req, "text/plain; version=0.0.4; charset=utf-8");
-      res.set(http::field::cache_control, "no-store");
-      res.body() = state.metrics.prometheus();
-      res.prepare_payload();
-      return send(std::move(res));
+      return send(body_response(reply_to(req), http::status::ok,
+                                "text/plain; version=0.0.4; charset=utf-8", state.metrics.prometheus()));
     }
     case Resource::RoomList: return send(handle_rooms(state, req));
-    case Resource::RoomItem:
-      if (route.room.empty() || !stream::valid_room_name(route.room))
-        return send(error(req, http::status::bad_request,
-                          "room names are 1 to 32 characters of a-z, 0-9 and '-'"));
-      return send(handle_room_item(state, route, req));
+    case Resource::RoomItem: return send(handle_room_item(state, route, req));
     case Resource::Static: return send(handle_static(state, route, req));
     case Resource::NotFound:
       return send(error(req, http::status::not_found, "no such resource: " + route.path));
@@ -445,10 +373,8 @@ void handle_request(ServerState& state, const Route& route, Request&& req, Send 
   if (!room) return send(std::move(*err));
   if (route.resource == Resource::Schema) {
     if (req.method() != http::verb::get) return send(method_not_allowed(req, "GET"));
-    Response res = base(http::status::ok, req, "application/json");
-    res.body() = state.schema_text;
-    res.prepare_payload();
-    return send(std::move(res));
+    return send(body_response(reply_to(req), http::status::ok, "application/json",
+                              state.schema_text, "no-cache"));
   }
   if (route.resource == Resource::Params) return send(handle_params(state, *room, req));
   handle_frame(state, std::move(room), route, req, std::move(send));

@@ -1,46 +1,82 @@
 #include "net/client_message.hpp"
 
+#include <array>
 #include <nlohmann/json.hpp>
 
 #include "params/param_json.hpp"
+#include "protocol/messages.hpp"
 #include "stream/room.hpp"
 
 namespace litstream::net {
+
+namespace {
+
+using nlohmann::json;
+
+struct MessageContext {
+  const params::ParamTable& table;
+  stream::Room& room;
+  ClientAuth* auth;
+};
+
+// {"type":"auth","token":"..."}: asks for write permission; the reply says whether it was given.
+void handle_auth(const json& msg, MessageContext& c) {
+  const auto token = msg.find("token");
+  if (token == msg.end() || !token->is_string())
+    throw params::ParamError("/token", "an auth message needs a string \"token\"");
+  if (!c.auth) throw params::ParamError("/type", "auth is not available on this connection");
+  c.auth->may_write = c.auth->check && c.auth->check(token->get_ref<const std::string&>());
+  c.auth->reply = protocol::wire_text(protocol::AuthReply{c.auth->may_write});
+}
+
+// {"type":"params","patch":{...}}: a merge patch of the room's parameters, all or nothing.
+void handle_params(const json& msg, MessageContext& c) {
+  if (c.room.is_protected() && !(c.auth && c.auth->may_write))
+    throw params::ParamError(
+        "", "room '" + c.room.name() +
+                "' is protected: send {\"type\":\"auth\",\"token\":\"...\"} with its "
+                "token first to change its parameters (watching needs none)");
+  const auto patch = msg.find("patch");
+  if (patch == msg.end())
+    throw params::ParamError("/patch", "a params message needs a \"patch\" (JSON merge patch)");
+  c.room.update([&](const params::Params& current) {
+    return params::apply_merge_patch(c.table, current, *patch);
+  });
+}
+
+// Every message type a client may send, with its handler: one entry each.
+struct Handler {
+  std::string_view type;
+  void (*handle)(const json& msg, MessageContext& c);
+};
+constexpr std::array kHandlers{Handler{protocol::kParamsRequest, handle_params},
+                               Handler{protocol::kAuthRequest, handle_auth}};
+
+std::string known_types() {
+  std::string out;
+  for (const auto& h : kHandlers) out += (out.empty() ? "\"" : ", \"") + std::string(h.type) + "\"";
+  return out;
+}
+
+}  // namespace
 
 std::optional<ClientMessageError> handle_client_text(const params::ParamTable& table,
                                                      stream::Room& room, std::string_view text,
                                                      ClientAuth* auth) {
   try {
-    const nlohmann::json msg = params::parse_json_text(text);
+    const json msg = params::parse_json_text(text);
     if (!msg.is_object()) throw params::ParamError("", "a message is a JSON object with a \"type\"");
     const auto type = msg.find("type");
     if (type == msg.end() || !type->is_string())
       throw params::ParamError("/type", "a message needs a string \"type\"");
-    if (*type == "auth") {
-      const auto token = msg.find("token");
-      if (token == msg.end() || !token->is_string())
-        throw params::ParamError("/token", "an auth message needs a string \"token\"");
-      if (!auth) throw params::ParamError("/type", "auth is not available on this connection");
-      auth->may_write = auth->check && auth->check(token->get_ref<const std::string&>());
-      auth->reply = auth->may_write ? R"({"type":"auth","ok":true})" : R"({"type":"auth","ok":false})";
-      return std::nullopt;
-    }
-    if (*type == "params") {
-      if (room.is_protected() && !(auth && auth->may_write))
-        throw params::ParamError(
-            "", "room '" + room.name() +
-                    "' is protected: send {\"type\":\"auth\",\"token\":\"...\"} with its "
-                    "token first to change its parameters (watching needs none)");
-      const auto patch = msg.find("patch");
-      if (patch == msg.end())
-        throw params::ParamError("/patch", "a params message needs a \"patch\" (JSON merge patch)");
-      room.update([&](const params::Params& current) {
-        return params::apply_merge_patch(table, current, *patch);
-      });
+    MessageContext context{table, room, auth};
+    for (const auto& h : kHandlers) {
+      if (type->get_ref<const std::string&>() != h.type) continue;
+      h.handle(msg, context);
       return std::nullopt;
     }
     throw params::ParamError("/type", "unknown message type '" + type->get<std::string>() +
-                                          "'; known: \"params\", \"auth\"");
+                                          "'; known: " + known_types());
   } catch (const params::ParamError& e) {
     return ClientMessageError{e.what(), e.path()};
   } catch (const std::exception& e) {

@@ -3,9 +3,15 @@
 #include "log.hpp"
 #include "net/mjpeg_session.hpp"
 #include "net/request_guard.hpp"
+#include "net/responses.hpp"
 #include "net/websocket_session.hpp"
 
 namespace litstream::net {
+
+namespace {
+// A request the parser refused: its version and keep-alive are unknown, so HTTP/1.1 and close.
+constexpr ReplyTo kUnreadRequest{11, false};
+}  // namespace
 
 HttpSession::HttpSession(tcp::socket&& socket, ServerState& state)
     : stream_(std::move(socket)),
@@ -43,14 +49,14 @@ void HttpSession::on_read(beast::error_code ec, std::size_t) {
   if (ec) {
     std::optional<Response> res;
     if (ec == http::error::header_limit)
-      res = json_error(http::status::request_header_fields_too_large, 11, false,
+      res = json_error(kUnreadRequest, http::status::request_header_fields_too_large,
                        "request headers over " + std::to_string(state_.config.header_limit) +
                            " bytes");
     else if (ec == http::error::body_limit)
-      res = json_error(http::status::payload_too_large, 11, false,
+      res = json_error(kUnreadRequest, http::status::payload_too_large,
                        "request body over " + std::to_string(state_.config.body_limit) + " bytes");
     else if (ec.category() == http::make_error_code(http::error::bad_target).category())
-      res = json_error(http::status::bad_request, 11, false,
+      res = json_error(kUnreadRequest, http::status::bad_request,
                        "malformed HTTP request: " + ec.message());
     if (!res) {
       if (ec != beast::error::timeout && ec != asio::error::operation_aborted &&
@@ -82,13 +88,13 @@ void HttpSession::dispatch(Request&& req) {
   auto room = room_for(state_, r, req, err);
   if (!room) return write(std::make_shared<Response>(std::move(*err)));
   if (state_.stopping) {
-    return write(std::make_shared<Response>(json_error(http::status::service_unavailable,
-                                                       req.version(), false, "shutting down")));
+    return write(std::make_shared<Response>(
+        json_error(ReplyTo{req.version(), false}, http::status::service_unavailable, "shutting down")));
   }
   if (const auto admit = state_.try_add_viewer(*room); admit != ServerState::Admit::Ok) {
     const bool room_full = admit == ServerState::Admit::RoomFull;
     Response res = json_error(
-        http::status::service_unavailable, req.version(), req.keep_alive(),
+        reply_to(req), http::status::service_unavailable,
         room_full ? "room '" + room->name() + "' has its maximum of " +
                         std::to_string(state_.config.max_viewers_per_room) + " viewers"
                   : "the server has its maximum of " + std::to_string(state_.config.max_viewers) +
@@ -117,7 +123,7 @@ void HttpSession::send(Response&& res) {
 
 void HttpSession::write(std::shared_ptr<Response> res) {
   const bool close = res->need_eof();
-  add_security_headers(*res);  // here, once, so no answer can leave without them
+  set_common_headers(*res);  // here, once, so no answer of this session leaves without them
   writing_ = std::move(res);
   stream_.expires_after(std::chrono::seconds(30));
   http::async_write(stream_, *writing_,

@@ -3,6 +3,7 @@
 #include <array>
 
 #include "log.hpp"
+#include "net/responses.hpp"
 #include "stream/room.hpp"
 
 namespace litstream::net {
@@ -28,14 +29,20 @@ MjpegSession::~MjpegSession() {
 }
 
 void MjpegSession::run(const Request& req) {
-  header_ = "HTTP/1.1 200 OK\r\nServer: " + std::string(kServerName) +
-            "\r\nContent-Type: multipart/x-mixed-replace; boundary=" + std::string(kBoundary) +
-            "\r\nCache-Control: no-cache, no-store, must-revalidate\r\nPragma: no-cache\r\n"
-            "Connection: close\r\n\r\n";
-  (void)req;
+  // The answer's header only: the parts follow for as long as the viewer stays, and the end
+  // of the connection ends the stream (no length, no chunking).
+  header_.result(http::status::ok);
+  header_.version(req.version());
+  header_.set(http::field::content_type,
+              "multipart/x-mixed-replace; boundary=" + std::string(kBoundary));
+  header_.set(http::field::cache_control, "no-cache, no-store, must-revalidate");
+  header_.set(http::field::pragma, "no-cache");
+  header_.keep_alive(false);
+  set_common_headers(header_);
+  header_writer_.emplace(header_);
   stream_.expires_after(kWriteTimeout);
-  asio::async_write(stream_, asio::buffer(header_),
-                    beast::bind_front_handler(&MjpegSession::on_header, shared_from_this()));
+  http::async_write_header(stream_, *header_writer_,
+                           beast::bind_front_handler(&MjpegSession::on_header, shared_from_this()));
 }
 
 void MjpegSession::on_header(beast::error_code ec, std::size_t) {

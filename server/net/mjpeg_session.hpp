@@ -4,6 +4,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <mutex>
 #include <string>
 
@@ -38,7 +39,8 @@ class MjpegSession : public std::enable_shared_from_this<MjpegSession>,
   asio::any_io_executor strand_;
   ServerState& state_;
   std::shared_ptr<stream::Room> room_;
-  std::string header_;
+  http::response<http::empty_body> header_;  // the answer's header, written once
+  std::optional<http::response_serializer<http::empty_body>> header_writer_;
   std::string part_header_;
   std::array<char, 512> discard_{};
   std::string peer_;

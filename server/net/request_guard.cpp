@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "log.hpp"
+#include "net/responses.hpp"
 
 namespace litstream::net {
 
@@ -22,21 +23,18 @@ bool changes_state(const Request& req, const Route& route) {
 }
 
 Response cross_origin_refusal(const Request& req, std::string_view origin) {
-  return json_error(http::status::forbidden, req.version(), req.keep_alive(),
+  return json_error(reply_to(req), http::status::forbidden,
                     "a page from " + std::string(origin) +
                         " may not change this server or open its WebSocket; start the server "
                         "with --allow-origin " + std::string(origin) + " to allow it");
 }
 
 Response preflight_answer(const Request& req, const std::string& origin) {
-  Response res{http::status::no_content, req.version()};
-  res.set(http::field::server, kServerName);
+  Response res = empty_response(reply_to(req), http::status::no_content);
   res.set(http::field::access_control_allow_methods, "GET, HEAD, PATCH, PUT, POST, DELETE");
   res.set(http::field::access_control_allow_headers, "Content-Type, Authorization");
   res.set(http::field::access_control_max_age, "600");
   add_cors_headers(res, origin);
-  res.keep_alive(req.keep_alive());
-  res.prepare_payload();
   return res;
 }
 
@@ -80,7 +78,7 @@ GuardResult guard_request(ServerState& state, const Route& route, const Request&
   if (limited_request && !limiter.try_take(RateLimiter::Clock::now())) {
     state.metrics.refuse(stream::Refusal::RateLimited);
     const auto wait = limiter.retry_after(RateLimiter::Clock::now());
-    Response res = json_error(http::status::too_many_requests, req.version(), req.keep_alive(),
+    Response res = json_error(reply_to(req), http::status::too_many_requests,
                               rate_limit_message(state.config.patch_rate, "changes"));
     const auto seconds = std::max<long long>(1, (wait.count() + 999) / 1000);
     res.set(http::field::retry_after, std::to_string(seconds));

@@ -1,10 +1,12 @@
-// Which resource a request target names: the API paths of DESIGN.md, their room variants,
-// or a static file. Pure string work, no Beast.
+// Which resource a request target names: the API paths of the interface contract (docs/api.md),
+// their room variants, or a static file. Pure string work, no Beast.
 #pragma once
 
 #include <optional>
 #include <string>
 #include <string_view>
+
+#include "stream/room_name.hpp"
 
 namespace litstream::net {
 
@@ -15,7 +17,7 @@ enum class Resource {
 
 struct Route {
   Resource resource = Resource::NotFound;
-  std::string room = "default";  // for room resources (Schema, Params, Frame, Mjpeg, WebSocket)
+  std::string room{stream::kDefaultRoom};  // of room resources (Schema, Params, Frame, Mjpeg, WebSocket)
   std::string path;              // the path part of the target (before '?')
   std::string query;             // after '?', undecoded
 };

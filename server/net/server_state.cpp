@@ -5,7 +5,6 @@
 #include "log.hpp"
 #include "params/param_json.hpp"
 #include "params/param_schema.hpp"
-#include "render/texture_catalog.hpp"
 
 namespace litstream::net {
 
@@ -43,15 +42,15 @@ namespace {
 
 params::TableOptions table_options(const ServeConfig& cfg) {
   params::TableOptions o;
-  o.textures = render::texture_names(cfg.texture_dir);
+  o.textures = stream::RenderService::texture_names(cfg.texture_dir);
   o.max_fps = cfg.max_fps;
   return o;
 }
 
 stream::RenderServiceOptions render_options(const ServeConfig& cfg) {
   stream::RenderServiceOptions o;
-  o.renderer.shader_dir = cfg.shader_dir;
-  o.renderer.texture_dir = cfg.texture_dir;
+  o.shader_dir = cfg.shader_dir;
+  o.texture_dir = cfg.texture_dir;
   o.encoder_threads = cfg.encoder_threads;
   return o;
 }

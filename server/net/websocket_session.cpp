@@ -1,12 +1,12 @@
 #include "net/websocket_session.hpp"
 
 #include <cmath>
-#include <nlohmann/json.hpp>
 
 #include "log.hpp"
 #include "net/client_message.hpp"
 #include "net/request_guard.hpp"
-#include "params/param_json.hpp"
+#include "net/responses.hpp"
+#include "protocol/messages.hpp"
 #include "stream/room.hpp"
 
 namespace litstream::net {
@@ -35,7 +35,7 @@ void WebsocketSession::run(Request req) {
   // The HTTP session already ran on this strand; the handshake continues here.
   ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
   ws_.set_option(websocket::stream_base::decorator(
-      [](websocket::response_type& res) { res.set(http::field::server, kServerName); }));
+      [](websocket::response_type& res) { set_common_headers(res); }));
   ws_.read_message_max(state_.config.ws_message_limit);
   ws_.async_accept(req, beast::bind_front_handler(&WebsocketSession::on_accept, shared_from_this()));
 }
@@ -135,9 +135,9 @@ bool WebsocketSession::admit_message() {
 
 void WebsocketSession::send_error(const std::string& message, const std::string& path,
                                   std::optional<std::chrono::milliseconds> retry_after) {
-  nlohmann::json reply{{"type", "error"}, {"error", message}, {"path", path}};
-  if (retry_after) reply["retry_after_ms"] = retry_after->count();
-  std::string text = reply.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  std::optional<long long> retry_ms;
+  if (retry_after) retry_ms = retry_after->count();
+  std::string text = protocol::wire_text(protocol::ErrorMessage{message, path, retry_ms});
   std::lock_guard lock(mutex_);
   if (pending_text_.size() >= kMaxPendingText) pending_text_.pop_front();
   pending_text_.push_back(std::move(text));
@@ -187,8 +187,7 @@ void WebsocketSession::pump() {
     pending_params_.reset();
     params_version_sent_ = p->version;
     lock.unlock();
-    sending_text_ = "{\"type\":\"params\",\"version\":" + std::to_string(p->version) +
-                    ",\"params\":" + p->json + "}";
+    sending_text_ = p->message;
     return write_text();
   }
   if (pending_frame_) {
@@ -255,16 +254,9 @@ void WebsocketSession::start_stats() {
     self->bytes_window_ = 0;
     self->window_start_ = now;
     std::lock_guard lock(self->mutex_);
-    self->pending_stats_ =
-        nlohmann::json{{"type", "stats"},
-                       {"fps", std::round(fps * 10.0) / 10.0},
-                       {"bytes_per_second", std::llround(bps)},
-                       {"viewers", self->room_->viewers()},
-                       {"room", self->room_->name()},
-                       {"room_fps", std::round(self->room_->fps() * 10.0) / 10.0},
-                       {"frames_sent", self->frames_sent_},
-                       {"frames_dropped", self->frames_dropped_}}
-            .dump();
+    self->pending_stats_ = protocol::wire_text(protocol::StatsMessage{
+        fps, std::llround(bps), self->room_->viewers(), self->room_->name(), self->room_->fps(),
+        self->frames_sent_, self->frames_dropped_});
     self->kick();
     self->start_stats();
   });

@@ -1,5 +1,6 @@
 #include "params/param_json.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -25,8 +26,7 @@ std::string format_number(double v) {
   throw ParamError(pointer, pointer + ": " + what);
 }
 
-double read_number(const ParamDef& def, const json& value, const std::string& pointer,
-                   double lo, double hi) {
+double read_number(const json& value, const std::string& pointer, double lo, double hi) {
   if (!value.is_number()) fail(pointer, describe(value) + " is not a number");
   const double v = value.get<double>();
   if (!std::isfinite(v)) fail(pointer, describe(value) + " is not a finite number");
@@ -34,7 +34,6 @@ double read_number(const ParamDef& def, const json& value, const std::string& po
     fail(pointer, describe(value) + " is out of range [" + format_number(lo) + ", " +
                       format_number(hi) + "]");
   }
-  (void)def;
   return v;
 }
 
@@ -43,7 +42,7 @@ void read_leaf(const ParamDef& def, const json& value, Params& out) {
   switch (def.kind) {
     case Kind::Number:
       std::get<ParamDef::NumberRef>(def.ref)(out) =
-          read_number(def, value, pointer, def.minimum, def.maximum);
+          read_number(value, pointer, def.minimum, def.maximum);
       return;
     case Kind::Integer: {
       if (!value.is_number_integer() &&
@@ -51,7 +50,7 @@ void read_leaf(const ParamDef& def, const json& value, Params& out) {
             std::floor(value.get<double>()) == value.get<double>())) {
         fail(pointer, describe(value) + " is not an integer");
       }
-      const double v = read_number(def, value, pointer, def.minimum, def.maximum);
+      const double v = read_number(value, pointer, def.minimum, def.maximum);
       if (!def.allowed.empty()) {
         bool ok = false;
         std::string list;
@@ -89,8 +88,7 @@ void read_leaf(const ParamDef& def, const json& value, Params& out) {
       }
       Vec3 v{};
       for (std::size_t i = 0; i < 3; ++i) {
-        v[i] = read_number(def, value[i], pointer + "/" + std::to_string(i), def.minimum,
-                           def.maximum);
+        v[i] = read_number(value[i], pointer + "/" + std::to_string(i), def.minimum, def.maximum);
       }
       std::get<ParamDef::Vec3Ref>(def.ref)(out) = v;
       return;
@@ -146,9 +144,7 @@ const json* lookup(const json& doc, const std::string& path) {
 }  // namespace
 
 json parse_json_text(std::string_view text) {
-  int deepest = 0;
-  json::parser_callback_t limit_depth = [&deepest](int depth, json::parse_event_t, json&) {
-    deepest = std::max(deepest, depth);
+  json::parser_callback_t limit_depth = [](int depth, json::parse_event_t, json&) {
     if (depth > kMaxJsonDepth) throw ParamError("", "JSON nested deeper than " +
                                                         std::to_string(kMaxJsonDepth) + " levels");
     return true;

@@ -1,6 +1,8 @@
-# Rooms, the frame loop (render thread + encoder pool) and fan-out to subscribers.
+# Rooms, the frame loop (render thread + encoder pool) and fan-out to subscribers. The
+# renderer and the encoder stay behind it: nothing above this layer sees them.
 add_library(litstream_stream STATIC metrics.cpp room.cpp room_registry.cpp render_service.cpp
-            token.cpp room_store.cpp render_recovery.cpp repeat_log_limiter.cpp fault_injection.cpp)
-target_include_directories(litstream_stream PUBLIC ${PROJECT_SOURCE_DIR}/server)
-target_link_libraries(litstream_stream PUBLIC litstream_render litstream_encode
-                      litstream_params litstream_common Threads::Threads)
+            frame_pool.cpp token.cpp room_store.cpp render_recovery.cpp repeat_log_limiter.cpp
+            fault_injection.cpp)
+litstream_expose(litstream_stream stream PUBLIC)
+target_link_libraries(litstream_stream PUBLIC litstream_params litstream_protocol litstream_common Threads::Threads
+                      PRIVATE litstream_render litstream_encode)

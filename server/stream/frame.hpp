@@ -19,7 +19,7 @@ struct Frame {
   int height = 0;
   std::chrono::steady_clock::time_point render_start;
   std::chrono::steady_clock::time_point encoded_at;
-  // {"type":"frame","seq":..,"version":..,"time":..,"width":..,"height":..}, built once.
+  // The "frame" message announcing it (protocol::FrameMessage), built once for every viewer.
   std::string meta_json;
 };
 

@@ -1,12 +1,15 @@
 #include "stream/render_service.hpp"
 
-#include <cinttypes>
 #include <cstdio>
 #include <cstdlib>
 
 #include "encode/jpeg_encoder.hpp"
 #include "log.hpp"
+#include "protocol/messages.hpp"
 #include "render/render_errors.hpp"
+#include "render/renderer.hpp"
+#include "render/texture_catalog.hpp"
+#include "stream/frame_pool.hpp"
 #include "stream/metrics.hpp"
 
 namespace litstream::stream {
@@ -20,14 +23,22 @@ std::string seconds_text(std::chrono::steady_clock::duration d, int decimals = 1
   return buf;
 }
 
+render::RendererOptions renderer_options(const RenderServiceOptions& o) {
+  return {o.shader_dir, o.texture_dir};
+}
+
+RendererInfo renderer_info(const render::Renderer& r) {
+  const auto& i = r.info();
+  return {i.egl_path, i.gl_renderer, i.gl_version, i.reset_notification};
+}
+
 }  // namespace
 
 RenderService::RenderService(RenderServiceOptions options, Metrics& metrics)
-    : options_(std::move(options)), metrics_(metrics) {
-  const int n = std::max(2, options_.rgba_buffers);
-  buffers_.resize(static_cast<std::size_t>(n));
-  for (int i = n - 1; i >= 0; --i) free_buffers_.push_back(i);
-}
+    : options_(std::move(options)),
+      metrics_(metrics),
+      probe_frame_(std::make_unique<render::RgbaFrame>()),
+      frames_(std::make_unique<FramePool>(std::max(2, options_.rgba_buffers))) {}
 
 RenderService::~RenderService() { stop(); }
 
@@ -53,9 +64,13 @@ void RenderService::start(RoomRegistry& rooms, GiveUp give_up) {
   started_ = true;
 }
 
-render::ContextInfo RenderService::info() const {
+RendererInfo RenderService::info() const {
   std::lock_guard lock(health_mutex_);
   return info_;
+}
+
+std::vector<std::string> RenderService::texture_names(const std::filesystem::path& texture_dir) {
+  return render::texture_names(texture_dir);
 }
 
 RendererHealth RenderService::health() const {
@@ -128,131 +143,136 @@ std::future<FramePtr> RenderService::snapshot(std::shared_ptr<Room> room, std::o
 }
 
 void RenderService::render_loop(std::promise<void>& ready) {
-  try {
-    renderer_.emplace(options_.renderer);
-    std::lock_guard health(health_mutex_);
-    info_ = renderer_->info();
-  } catch (...) {
-    ready.set_exception(std::current_exception());
-    return;
-  }
-  ready.set_value();
-
-  std::vector<std::shared_ptr<Room>> rooms;
-  std::size_t rr = 0;           // round robin start among rooms due at the same time
-  bool last_was_snapshot = false;
+  if (!create_first_renderer(ready)) return;
   std::unique_lock lock(mutex_);
   while (!stopping_) {
-    if (!renderer_) {  // being rebuilt, or given up: nothing can be drawn
-      refuse_snapshots(lock, gave_up_at_ ? "render failed: the renderer could not be rebuilt; the server is exiting"
-                                         : "render failed: the renderer is being rebuilt after: " + last_error_);
-      if (stopping_) break;
-      if (gave_up_at_) {
-        // The owner stops us (stopping_); should that hang, the process ends anyway.
-        if (!give_up_) {
-          cv_.wait(lock);
-        } else if (Clock::now() - *gave_up_at_ < kGiveUpGrace) {
-          cv_.wait_until(lock, *gave_up_at_ + kGiveUpGrace);
-        } else {
-          log::error("render", "the server did not stop within " + std::to_string(kGiveUpGrace.count()) +
-                                   " s of giving up; exiting now");
-          std::_Exit(kExitRendererGaveUp);
-        }
-        continue;
-      }
-      if (Clock::now() < recovery_.next_attempt()) {
-        cv_.wait_until(lock, recovery_.next_attempt());
-        continue;
-      }
-      lock.unlock();
-      rebuild_renderer();
-      lock.lock();
+    if (!renderer_) {
+      wait_for_renderer(lock);
       continue;
     }
-    if (free_buffers_.empty()) {
+    if (!frames_->available()) {  // every buffer is being encoded: an encoder will wake us
       cv_.wait(lock);
       continue;
     }
     const std::uint64_t gen = wake_gen_;
     const bool have_snapshot = !snapshots_.empty();
     lock.unlock();
-
-    rooms_->list(rooms);
-    const auto now = Clock::now();
-    log_summaries(now);
-    std::shared_ptr<Room> best;
-    std::optional<Clock::time_point> best_due;
-    std::size_t best_index = 0;
-    for (std::size_t i = 0; i < rooms.size(); ++i) {
-      const std::size_t k = (rr + i) % rooms.size();
-      const auto due = rooms[k]->next_due(now);
-      if (due && (!best_due || *due < *best_due)) {
-        best_due = due;
-        best = rooms[k];
-        best_index = k;
-      }
-    }
-    const bool live_due = best && *best_due <= now;
-
+    DueRoom due = pick_due_room(Clock::now());
     lock.lock();
     if (stopping_) break;
-    // Snapshots and live frames alternate when both wait, so neither starves the other.
-    if (have_snapshot && !snapshots_.empty() && (!live_due || !last_was_snapshot)) {
-      Snapshot s = std::move(snapshots_.front());
-      snapshots_.pop_front();
-      const int buffer = free_buffers_.back();
-      free_buffers_.pop_back();
-      lock.unlock();
-      last_was_snapshot = true;
-      RenderJob job = s.room->snapshot_job(s.t);
-      render_one(buffer, std::move(s.room), std::move(job), std::move(s.done));
-      lock.lock();
-      continue;
-    }
-    if (live_due) {
-      const int buffer = free_buffers_.back();
-      free_buffers_.pop_back();
-      lock.unlock();
-      last_was_snapshot = false;
-      if (auto job = best->begin_render(Clock::now())) {
-        rr = best_index + 1;
-        render_one(buffer, best, std::move(*job), nullptr);
-      } else {
-        release_buffer(buffer);
-      }
-      lock.lock();
-      continue;
-    }
-    rooms.clear();  // hold no room alive while waiting
-    best.reset();
+    if (draw_next(lock, due, have_snapshot)) continue;
+    const auto next = due.due;
+    due.room.reset();                // hold no room alive while waiting
     if (wake_gen_ != gen) continue;  // something changed while we looked
-    if (recovery_.state() == RenderRecovery::State::Failing) {
-      // Frames failed and none is due to tell whether the renderer works: ask a probe frame
-      // rather than leave the renderer marked as failing (and /healthz unhealthy).
-      lock.unlock();
-      act(RenderRecovery::Action::Probe);
-      lock.lock();
-      continue;
-    }
-    std::optional<Clock::time_point> until = best_due;
-    if (const auto summary = log_limiter_.next_due(); summary && (!until || *summary < *until))
-      until = summary;
-    if (until)
-      cv_.wait_until(lock, *until);
-    else
-      cv_.wait(lock);
+    wait_for_work(lock, next);
   }
   lock.unlock();
   renderer_.reset();  // the GL context ends on the thread that made it
 }
 
-void RenderService::render_one(int buffer, std::shared_ptr<Room> room, RenderJob job,
-                               SnapshotDone done) {
+bool RenderService::create_first_renderer(std::promise<void>& ready) {
+  try {
+    renderer_ = std::make_unique<render::Renderer>(renderer_options(options_));
+    std::lock_guard health(health_mutex_);
+    info_ = renderer_info(*renderer_);
+  } catch (...) {
+    ready.set_exception(std::current_exception());
+    return false;
+  }
+  ready.set_value();
+  return true;
+}
+
+void RenderService::wait_for_renderer(std::unique_lock<std::mutex>& lock) {
+  refuse_snapshots(lock, gave_up_at_ ? "render failed: the renderer could not be rebuilt; the server is exiting"
+                                     : "render failed: the renderer is being rebuilt after: " + last_error_);
+  if (stopping_) return;
+  if (gave_up_at_) {
+    // The owner stops us (stopping_); should that hang, the process ends anyway.
+    if (!give_up_) {
+      cv_.wait(lock);
+    } else if (Clock::now() - *gave_up_at_ < kGiveUpGrace) {
+      cv_.wait_until(lock, *gave_up_at_ + kGiveUpGrace);
+    } else {
+      log::error("render", "the server did not stop within " + std::to_string(kGiveUpGrace.count()) +
+                               " s of giving up; exiting now");
+      std::_Exit(kExitRendererGaveUp);
+    }
+    return;
+  }
+  if (Clock::now() < recovery_.next_attempt()) {
+    cv_.wait_until(lock, recovery_.next_attempt());
+    return;
+  }
+  lock.unlock();
+  rebuild_renderer();
+  lock.lock();
+}
+
+RenderService::DueRoom RenderService::pick_due_room(Clock::time_point now) {
+  rooms_->list(room_list_);
+  log_summaries(now);
+  DueRoom best;
+  for (std::size_t i = 0; i < room_list_.size(); ++i) {
+    const std::size_t k = (round_robin_ + i) % room_list_.size();
+    const auto due = room_list_[k]->next_due(now);
+    if (due && (!best.due || *due < *best.due)) best = {room_list_[k], due, k};
+  }
+  room_list_.clear();  // the rooms stay alive only through `best`
+  return best;
+}
+
+bool RenderService::draw_next(std::unique_lock<std::mutex>& lock, const DueRoom& due,
+                              bool have_snapshot) {
+  const bool live_due = due.room && *due.due <= Clock::now();
+  // Snapshots and live frames alternate when both wait, so neither starves the other.
+  const bool take_snapshot = have_snapshot && !snapshots_.empty() && (!live_due || !last_was_snapshot_);
+  if (!take_snapshot && !live_due) return false;
+  const int buffer = *frames_->acquire();  // the loop checked that one is free
+  if (take_snapshot) {
+    Snapshot s = std::move(snapshots_.front());
+    snapshots_.pop_front();
+    lock.unlock();
+    last_was_snapshot_ = true;
+    RenderJob job = s.room->snapshot_job(s.t);
+    draw(buffer, std::move(s.room), std::move(job), std::move(s.done));
+  } else {
+    lock.unlock();
+    last_was_snapshot_ = false;
+    if (auto job = due.room->begin_render(Clock::now())) {
+      round_robin_ = due.index + 1;
+      draw(buffer, due.room, std::move(*job), nullptr);
+    } else {
+      release_buffer(buffer);
+    }
+  }
+  lock.lock();
+  return true;
+}
+
+void RenderService::wait_for_work(std::unique_lock<std::mutex>& lock,
+                                  std::optional<Clock::time_point> due) {
+  if (recovery_.state() == RenderRecovery::State::Failing) {
+    // Frames failed and none is due to tell whether the renderer works: ask a probe frame
+    // rather than leave the renderer marked as failing (and /healthz unhealthy).
+    lock.unlock();
+    act(RenderRecovery::Action::Probe);
+    lock.lock();
+    return;
+  }
+  if (const auto summary = log_limiter_.next_due(); summary && (!due || *summary < *due)) due = summary;
+  if (due)
+    cv_.wait_until(lock, *due);
+  else
+    cv_.wait(lock);
+}
+
+void RenderService::draw(int buffer, std::shared_ptr<Room> room, RenderJob job, SnapshotDone done) {
   const auto start = Clock::now();
   std::optional<FrameFailure> failure;
   std::string error;
   try {
-    renderer_->render(job.state->params, job.time, buffers_[static_cast<std::size_t>(buffer)]);
+    renderer_->render(job.state->params, job.time, frames_->at(buffer));
     if (faults_.lose_context_now())  // test only: handled exactly as a real loss
       throw render::ContextLostError(std::string("GL context lost (injected by ") + kFaultInjectEnv + ")");
   } catch (const render::FrameInputError& e) {
@@ -283,9 +303,13 @@ void RenderService::render_one(int buffer, std::shared_ptr<Room> room, RenderJob
                             std::to_string(ended->frames) + " failed frames in " +
                             seconds_text(Clock::now() - ended->since) + " s");
   }
+  hand_to_encoders(EncodeJob{std::move(room), std::move(done), std::move(job), buffer, start});
+}
+
+void RenderService::hand_to_encoders(EncodeJob job) {
   {
     std::lock_guard lock(encode_mutex_);
-    encode_jobs_.push_back(EncodeJob{std::move(room), std::move(done), std::move(job), buffer, start});
+    encode_jobs_.push_back(std::move(job));
   }
   encode_cv_.notify_one();
 }
@@ -335,7 +359,7 @@ bool RenderService::probe(RenderRecovery::Action& next) {
   std::string error = "no renderer";
   if (renderer_) {
     try {
-      renderer_->render(p, 0.0, probe_frame_);
+      renderer_->render(p, 0.0, *probe_frame_);
       works = true;
     } catch (const std::exception& e) {
       error = e.what();
@@ -353,7 +377,7 @@ void RenderService::rebuild_renderer() {
   try {
     if (faults_.fail_recreate_now())  // test only
       throw std::runtime_error(std::string("cannot create the renderer (injected by ") + kFaultInjectEnv + ")");
-    renderer_.emplace(options_.renderer);
+    renderer_ = std::make_unique<render::Renderer>(renderer_options(options_));
   } catch (const std::exception& e) {
     renderer_.reset();
     metrics_.render_recreate_failures.fetch_add(1, std::memory_order_relaxed);
@@ -374,7 +398,7 @@ void RenderService::rebuild_renderer() {
   {
     std::lock_guard health(health_mutex_);
     recovery_.recreated();
-    info_ = renderer_->info();
+    info_ = renderer_info(*renderer_);
     attempts = recovery_.attempts();
     const auto now = Clock::now();
     took = seconds_text(now - recovery_.failing_since().value_or(now));
@@ -438,7 +462,7 @@ void RenderService::log_summaries(Clock::time_point now) {
 void RenderService::release_buffer(int buffer) {
   {
     std::lock_guard lock(mutex_);
-    free_buffers_.push_back(buffer);
+    frames_->release(buffer);
   }
   cv_.notify_all();
 }
@@ -446,52 +470,51 @@ void RenderService::release_buffer(int buffer) {
 void RenderService::encode_loop() {
   encode::JpegEncoder encoder;
   std::vector<std::uint8_t> scratch;  // worst-case size, reused: the frame gets an exact copy
-  for (;;) {
-    EncodeJob job;
-    {
-      std::unique_lock lock(encode_mutex_);
-      encode_cv_.wait(lock, [&] { return encode_stopping_ || !encode_jobs_.empty(); });
-      if (encode_jobs_.empty()) return;
-      job = std::move(encode_jobs_.front());
-      encode_jobs_.pop_front();
-    }
-    const auto& rgba = buffers_[static_cast<std::size_t>(job.buffer)];
-    const auto& p = job.job.state->params;
-    auto frame = std::make_shared<Frame>();
-    const auto start = Clock::now();
-    try {
-      encoder.encode(rgba.pixels.data(), rgba.width, rgba.height, p.stream.quality, true, scratch);
-    } catch (const std::exception& e) {
-      release_buffer(job.buffer);
-      metrics_.drop(DropReason::Error);
-      log::error("encode", e.what());
-      if (job.done) job.done(nullptr, std::string("encode failed: ") + e.what());
-      continue;
-    }
-    frame->width = rgba.width;
-    frame->height = rgba.height;
+  while (auto job = next_encode_job()) encode(*job, encoder, scratch);
+}
+
+std::optional<RenderService::EncodeJob> RenderService::next_encode_job() {
+  std::unique_lock lock(encode_mutex_);
+  encode_cv_.wait(lock, [&] { return encode_stopping_ || !encode_jobs_.empty(); });
+  if (encode_jobs_.empty()) return std::nullopt;
+  EncodeJob job = std::move(encode_jobs_.front());
+  encode_jobs_.pop_front();
+  return job;
+}
+
+void RenderService::encode(EncodeJob& job, encode::JpegEncoder& encoder,
+                           std::vector<std::uint8_t>& scratch) {
+  const auto& rgba = frames_->at(job.buffer);  // this encoder holds the buffer now
+  auto frame = std::make_shared<Frame>();
+  const auto start = Clock::now();
+  try {
+    encoder.encode(rgba.pixels.data(), rgba.width, rgba.height, job.job.state->params.stream.quality,
+                   true, scratch);
+  } catch (const std::exception& e) {
     release_buffer(job.buffer);
-    frame->jpeg.assign(scratch.begin(), scratch.end());
-    frame->encoded_at = Clock::now();
-    metrics_.encode_seconds.observe(std::chrono::duration<double>(frame->encoded_at - start).count());
-    metrics_.frames_encoded.fetch_add(1, std::memory_order_relaxed);
-    frame->seq = job.job.seq;
-    frame->version = job.job.state->version;
-    frame->time = job.job.time;
-    frame->render_start = job.render_start;
-    char meta[192];
-    const int n = std::snprintf(meta, sizeof meta,
-                                "{\"type\":\"frame\",\"seq\":%" PRIu64 ",\"version\":%" PRIu64
-                                ",\"time\":%.6f,\"width\":%d,\"height\":%d,\"bytes\":%zu}",
-                                frame->seq, frame->version, frame->time, frame->width,
-                                frame->height, frame->jpeg.size());
-    frame->meta_json.assign(meta, static_cast<std::size_t>(std::max(0, n)));
-    if (job.done) {
-      metrics_.snapshots.fetch_add(1, std::memory_order_relaxed);
-      job.done(std::move(frame), {});
-    } else if (job.room) {
-      job.room->publish(std::move(frame));
-    }
+    metrics_.drop(DropReason::Error);
+    log::error("encode", e.what());
+    if (job.done) job.done(nullptr, std::string("encode failed: ") + e.what());
+    return;
+  }
+  frame->width = rgba.width;
+  frame->height = rgba.height;
+  release_buffer(job.buffer);
+  frame->jpeg.assign(scratch.begin(), scratch.end());
+  frame->encoded_at = Clock::now();
+  metrics_.encode_seconds.observe(std::chrono::duration<double>(frame->encoded_at - start).count());
+  metrics_.frames_encoded.fetch_add(1, std::memory_order_relaxed);
+  frame->seq = job.job.seq;
+  frame->version = job.job.state->version;
+  frame->time = job.job.time;
+  frame->render_start = job.render_start;
+  frame->meta_json = protocol::wire_text(protocol::FrameMessage{
+      frame->seq, frame->version, frame->time, frame->width, frame->height, frame->jpeg.size()});
+  if (job.done) {
+    metrics_.snapshots.fetch_add(1, std::memory_order_relaxed);
+    job.done(std::move(frame), {});
+  } else if (job.room) {
+    job.room->publish(std::move(frame));
   }
 }
 

@@ -10,6 +10,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <filesystem>
 #include <functional>
 #include <future>
 #include <memory>
@@ -19,15 +20,23 @@
 #include <thread>
 #include <vector>
 
-#include "render/renderer.hpp"
 #include "stream/fault_injection.hpp"
 #include "stream/frame.hpp"
 #include "stream/render_recovery.hpp"
 #include "stream/repeat_log_limiter.hpp"
 #include "stream/room_registry.hpp"
 
+namespace litstream::render {
+class Renderer;
+struct RgbaFrame;
+}
+namespace litstream::encode {
+class JpegEncoder;
+}
+
 namespace litstream::stream {
 
+class FramePool;
 struct Metrics;
 
 // The exit status of a server whose renderer could not be rebuilt (for its supervisor).
@@ -42,8 +51,17 @@ struct RendererHealth {
   bool unhealthy = false;        // failing long enough for /healthz to answer 503
 };
 
+// Which EGL path the renderer took and what GL reports, for logs and /healthz.
+struct RendererInfo {
+  std::string egl_path;  // e.g. "EGL_EXT_platform_device #1 (NVIDIA)", "EGL_MESA_platform_surfaceless"
+  std::string gl_renderer;
+  std::string gl_version;
+  bool detects_resets = false;  // the context reports GPU resets (GL_KHR_robustness)
+};
+
 struct RenderServiceOptions {
-  render::RendererOptions renderer;
+  std::filesystem::path shader_dir;   // GLSL ES 3.00 sources
+  std::filesystem::path texture_dir;  // *.jpg textures; may be missing (built-ins only)
   int encoder_threads = 2;
   int rgba_buffers = 3;          // frames in flight between render and encode
   std::size_t max_snapshots = 16;  // queued one-off frames before refusing
@@ -78,7 +96,9 @@ class RenderService {
   bool snapshot(std::shared_ptr<Room> room, std::optional<double> t, SnapshotDone done);
   std::future<FramePtr> snapshot(std::shared_ptr<Room> room, std::optional<double> t);
 
-  render::ContextInfo info() const;  // of the current renderer (it may have been rebuilt)
+  RendererInfo info() const;  // of the current renderer (it may have been rebuilt)
+  // The textures a renderer can show with textures from `texture_dir`: built-in, then files.
+  static std::vector<std::string> texture_names(const std::filesystem::path& texture_dir);
   RendererHealth health() const;
 
  private:
@@ -96,9 +116,33 @@ class RenderService {
     std::chrono::steady_clock::time_point render_start;
   };
 
+  // The live room due first, for the render loop.
+  struct DueRoom {
+    std::shared_ptr<Room> room;
+    std::optional<Clock::time_point> due;  // nullopt: no room wants a frame
+    std::size_t index = 0;                 // in the room list, for the round robin
+  };
+
+  // --- the render loop (render thread), one named step each ---
   void render_loop(std::promise<void>& ready);
-  void render_one(int buffer, std::shared_ptr<Room> room, RenderJob job, SnapshotDone done);
+  bool create_first_renderer(std::promise<void>& ready);
+  // No renderer: answer snapshots, wait out the backoff, rebuild (or wait to be stopped).
+  void wait_for_renderer(std::unique_lock<std::mutex>& lock);
+  // The room whose live frame is due first (round robin among equals). mutex_ not held.
+  DueRoom pick_due_room(Clock::time_point now);
+  // Draws a snapshot or the due room's frame if either waits; false when neither does.
+  bool draw_next(std::unique_lock<std::mutex>& lock, const DueRoom& due, bool have_snapshot);
+  // Nothing to draw: sleep until the next frame or log summary is due, or until woken.
+  void wait_for_work(std::unique_lock<std::mutex>& lock, std::optional<Clock::time_point> due);
+  // Draws into `buffer` (the caller's, from the pool) and hands it to the encoders, or
+  // counts the failure and gives the buffer back.
+  void draw(int buffer, std::shared_ptr<Room> room, RenderJob job, SnapshotDone done);
+  void hand_to_encoders(EncodeJob job);
+
+  // --- the encoders ---
   void encode_loop();
+  std::optional<EncodeJob> next_encode_job();  // nullopt: stopping
+  void encode(EncodeJob& job, encode::JpegEncoder& encoder, std::vector<std::uint8_t>& scratch);
   void release_buffer(int buffer);
 
   // --- failures and recovery (render thread) ---
@@ -115,29 +159,43 @@ class RenderService {
   void log_summaries(Clock::time_point now);
   void publish_health();  // health_mutex_ held: the renderer_failing gauge
 
+  // Lock order: no two of mutex_, encode_mutex_ and health_mutex_ are ever held at once, and
+  // none is held while calling into a Room, the registry or a SnapshotDone.
+
   RenderServiceOptions options_;
   Metrics& metrics_;
   RoomRegistry* rooms_ = nullptr;
-  std::optional<render::Renderer> renderer_;  // lives on the render thread only; empty while rebuilding
   GiveUp give_up_;
-  FaultInjection faults_;            // render thread only
-  RepeatLogLimiter log_limiter_;     // render thread only
-  render::RgbaFrame probe_frame_;    // render thread only
-  std::optional<Clock::time_point> gave_up_at_;  // render thread only
 
-  mutable std::mutex health_mutex_;  // written by the render thread, read by /healthz
-  render::ContextInfo info_;
+  // Render thread only: no lock.
+  std::unique_ptr<render::Renderer> renderer_;  // null while being rebuilt, or given up
+  FaultInjection faults_;
+  RepeatLogLimiter log_limiter_;
+  std::unique_ptr<render::RgbaFrame> probe_frame_;
+  std::optional<Clock::time_point> gave_up_at_;
+  std::vector<std::shared_ptr<Room>> room_list_;  // scratch of pick_due_room
+  std::size_t round_robin_ = 0;    // where pick_due_room starts among rooms due at once
+  bool last_was_snapshot_ = false;  // snapshots and live frames alternate when both wait
+
+  // health_mutex_ guards info_, recovery_ and last_error_: the render thread writes them,
+  // /healthz and info() read them. The render thread, their only writer, reads without it.
+  mutable std::mutex health_mutex_;
+  RendererInfo info_;
   RenderRecovery recovery_;
   std::string last_error_;
 
-  std::mutex mutex_;  // the schedule: buffers, snapshots, wake generation
+  // mutex_ guards the schedule: stopping_, wake_gen_, snapshots_ and which buffers of
+  // frames_ are free (acquire/release). A buffer's pixels need no lock: a buffer acquired
+  // from the pool belongs to its holder alone (the render thread while it draws, then the
+  // encoder that took its job) until that holder releases it.
+  std::mutex mutex_;
   std::condition_variable cv_;
   bool stopping_ = false;
-  std::uint64_t wake_gen_ = 0;
-  std::vector<render::RgbaFrame> buffers_;
-  std::vector<int> free_buffers_;
+  std::uint64_t wake_gen_ = 0;  // bumped by every wake(): the loop re-evaluates
+  std::unique_ptr<FramePool> frames_;
   std::deque<Snapshot> snapshots_;
 
+  // encode_mutex_ guards encode_stopping_ and encode_jobs_ (render thread → encoders).
   std::mutex encode_mutex_;
   std::condition_variable encode_cv_;
   bool encode_stopping_ = false;

@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "params/param_json.hpp"
+#include "protocol/messages.hpp"
 #include "stream/metrics.hpp"
 
 namespace litstream::stream {
@@ -29,11 +30,31 @@ Room::~Room() {
   if (failure_) metrics_.rooms_render_failing.fetch_sub(1, std::memory_order_relaxed);
 }
 
+void Room::live_viewers_locked(std::vector<std::shared_ptr<Subscriber>>& out) const {
+  for (const auto& w : viewers_)
+    if (auto s = w.lock()) out.push_back(std::move(s));
+}
+
+bool Room::watched_locked() const {
+  return std::any_of(viewers_.begin(), viewers_.end(), [](const auto& w) { return !w.expired(); });
+}
+
+void Room::mark_dirty_locked(Clock::time_point now) {
+  if (!dirty_) dirty_since_ = now;
+  dirty_ = true;
+}
+
+double Room::tokens_at(Clock::time_point now, double fps) const {
+  return std::min(kBurst, tokens_ + std::chrono::duration<double>(now - tokens_at_).count() * fps);
+}
+
 ParamsStatePtr Room::make_state(std::uint64_t version, const params::Params& p) const {
   auto s = std::make_shared<ParamsState>();
   s->version = version;
   s->params = p;
-  s->json = params::to_json(table_, p).dump();
+  const nlohmann::json doc = params::to_json(table_, p);
+  s->json = doc.dump();
+  s->message = protocol::wire_text(protocol::ParamsMessage{version, protocol::Json(doc)});
   return s;
 }
 
@@ -53,10 +74,8 @@ ParamsStatePtr Room::update(const std::function<params::Params(const params::Par
     if (p.animation.playing != clock_.playing() || p.animation.speed != clock_.speed())
       clock_.set(p.animation.playing, p.animation.speed, now);
     state_ = next;
-    if (!dirty_) dirty_since_ = now;
-    dirty_ = true;
-    for (const auto& w : viewers_)
-      if (auto s = w.lock()) targets.push_back(std::move(s));
+    mark_dirty_locked(now);
+    live_viewers_locked(targets);
   }
   metrics_.params_changes.fetch_add(1, std::memory_order_relaxed);
   for (const auto& s : targets) s->on_params(next);
@@ -84,8 +103,7 @@ void Room::close() {
   {
     std::lock_guard lock(mutex_);
     closed_ = true;
-    for (const auto& w : viewers_)
-      if (auto s = w.lock()) targets.push_back(std::move(s));
+    live_viewers_locked(targets);
   }
   for (const auto& s : targets) s->on_room_closed();
   if (wake_) wake_();
@@ -98,8 +116,7 @@ bool Room::closed() const {
 
 double Room::demand_fps() const {
   std::lock_guard lock(mutex_);
-  const bool watched = std::any_of(viewers_.begin(), viewers_.end(),
-                                   [](const auto& w) { return !w.expired(); });
+  const bool watched = watched_locked();
   if (!watched) return 0.0;
   return clock_.playing() ? std::max(1, state_->params.stream.fps) : 1.0;
 }
@@ -126,8 +143,7 @@ void Room::subscribe(const std::shared_ptr<Subscriber>& viewer) {
     if (last_frame_ && last_frame_->version == state_->version) {
       current = last_frame_;
     } else {
-      if (!dirty_) dirty_since_ = Clock::now();
-      dirty_ = true;
+      mark_dirty_locked(Clock::now());
     }
     if (failure_) render_error = failure_->error;
     }
@@ -163,7 +179,8 @@ double Room::animation_time(Clock::time_point now) const {
 
 double Room::fps() const {
   std::lock_guard lock(mutex_);
-  // A room that stopped publishing shows 0 after a second, not its last rate.
+  // A room that stopped publishing shows 0 after two seconds (one full window missed), not
+  // its last rate.
   if (Clock::now() - fps_window_start_ > std::chrono::seconds(2)) return 0.0;
   return fps_;
 }
@@ -174,12 +191,11 @@ FramePtr Room::last_frame() const {
 }
 
 std::optional<Room::Clock::time_point> Room::due_locked(Clock::time_point now) const {
-  const bool watched = std::any_of(viewers_.begin(), viewers_.end(),
-                                   [](const auto& w) { return !w.expired(); });
+  const bool watched = watched_locked();
   if (!watched) return std::nullopt;
   const double fps = rate_locked();
   const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / fps));
-  const double tokens = std::min(kBurst, tokens_ + std::chrono::duration<double>(now - tokens_at_).count() * fps);
+  const double tokens = tokens_at(now, fps);
   // When the bucket holds `need` tokens. A change (dirty) may borrow one token, so it is drawn
   // at once even right after an animation frame; animation frames wait for a whole token, so
   // while changes come they give way, and the room still never exceeds its rate for long.
@@ -203,8 +219,7 @@ std::optional<RenderJob> Room::begin_render(Clock::time_point now) {
   const auto due = due_locked(now);
   if (!due || *due > now) return std::nullopt;
   const double fps = rate_locked();
-  tokens_ = std::min(kBurst, tokens_ + std::chrono::duration<double>(now - tokens_at_).count() * fps);
-  tokens_ = std::max(-1.0, tokens_ - 1.0);
+  tokens_ = std::max(-1.0, tokens_at(now, fps) - 1.0);
   tokens_at_ = now;
   // Animation frames keep their cadence from when they were due (a late wake-up does not push
   // every later frame back); a change restarts it from now.
@@ -238,8 +253,7 @@ void Room::publish(FramePtr frame) {
       fps_window_count_ = 0;
       fps_window_start_ = now;
     }
-    for (const auto& w : viewers_)
-      if (auto s = w.lock()) targets.push_back(std::move(s));
+    live_viewers_locked(targets);
   }
   for (const auto& s : targets) s->on_frame(frame);
   targets.clear();
@@ -248,8 +262,7 @@ void Room::publish(FramePtr frame) {
 void Room::redraw() {
   {
     std::lock_guard lock(mutex_);
-    if (!dirty_) dirty_since_ = Clock::now();
-    dirty_ = true;
+    mark_dirty_locked(Clock::now());
   }
   if (wake_) wake_();
 }
@@ -265,8 +278,7 @@ bool Room::render_failed(const std::string& error) {
     }
     failure_ = RenderFailure{error, Clock::now(), 1};
     metrics_.rooms_render_failing.fetch_add(1, std::memory_order_relaxed);
-    for (const auto& w : viewers_)
-      if (auto s = w.lock()) targets.push_back(std::move(s));
+    live_viewers_locked(targets);
   }
   for (const auto& s : targets) s->on_render_error("render failed: " + error);
   return true;

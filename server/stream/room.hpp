@@ -111,6 +111,11 @@ class Room {
 
  private:
   std::optional<Clock::time_point> due_locked(Clock::time_point now) const;
+  // The viewers still alive, appended to `out`: called under the lock, told outside it.
+  void live_viewers_locked(std::vector<std::shared_ptr<Subscriber>>& out) const;
+  bool watched_locked() const;  // any viewer alive
+  void mark_dirty_locked(Clock::time_point now);  // the picture must be drawn again
+  double tokens_at(Clock::time_point now, double fps) const;  // the bucket refilled up to now
   ParamsStatePtr make_state(std::uint64_t version, const params::Params& p) const;
   double rate_locked() const;  // stream.fps, capped by the frame budget
 

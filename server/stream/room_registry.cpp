@@ -17,8 +17,8 @@ RoomRegistry::RoomRegistry(const params::ParamTable& table, Metrics& metrics,
                            std::size_t max_rooms, Room::Wake wake, RegistryOptions options)
     : table_(table), metrics_(metrics), max_rooms_(std::max<std::size_t>(1, max_rooms)),
       wake_(std::move(wake)), options_(std::move(options)) {
-  default_ = make_room("default", {}, {});
-  rooms_.emplace("default", default_);
+  default_ = make_room(std::string(kDefaultRoom), {}, {});
+  rooms_.emplace(kDefaultRoom, default_);
   metrics_.rooms.store(1);
   metrics_.frame_budget.store(static_cast<std::int64_t>(options_.frame_budget));
 }
@@ -64,7 +64,7 @@ RoomRegistry::Lookup RoomRegistry::create(std::string_view name, std::optional<T
 
 RoomRegistry::Status RoomRegistry::remove(std::string_view name) {
   if (!valid_room_name(name)) return Status::BadName;
-  if (name == "default") return Status::IsDefault;
+  if (name == kDefaultRoom) return Status::IsDefault;
   std::shared_ptr<Room> room;
   {
     std::lock_guard lock(mutex_);
@@ -87,7 +87,7 @@ void RoomRegistry::restore(const std::string& name, const params::Params& params
   init.token = std::move(token);
   auto room = make_room(name, params, std::move(init));
   std::lock_guard lock(mutex_);
-  if (name == "default") default_ = room;
+  if (name == kDefaultRoom) default_ = room;
   rooms_[name] = std::move(room);
   metrics_.rooms.store(static_cast<std::int64_t>(rooms_.size()));
 }

@@ -13,10 +13,10 @@
 #include <vector>
 
 #include "stream/room.hpp"
+#include "stream/room_name.hpp"
 
 namespace litstream::stream {
 
-bool valid_room_name(std::string_view name);
 
 struct RegistryOptions {
   bool auto_create = true;        // false: an unknown room is NotFound

@@ -15,7 +15,8 @@ namespace litstream::stream {
 struct ParamsState {
   std::uint64_t version = 0;
   params::Params params;
-  std::string json;  // the parameter document as JSON text
+  std::string json;     // the parameter document as JSON text
+  std::string message;  // the "params" message of it (protocol::ParamsMessage), built once
 };
 using ParamsStatePtr = std::shared_ptr<const ParamsState>;
 

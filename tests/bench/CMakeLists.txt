@@ -6,3 +6,11 @@ add_test(NAME bench_quick
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_quick.json
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bench_json.cmake)
 set_tests_properties(bench_quick PROPERTIES LABELS "bench" TIMEOUT 240 RUN_SERIAL TRUE)
+
+# `--sections bare`: the other sections are reported as not run, not as missed targets
+# (check_bench_sections.cmake). A few seconds.
+add_test(NAME bench_sections
+         COMMAND ${CMAKE_COMMAND} -DLITSTREAM=$<TARGET_FILE:litstream>
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_sections.json
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bench_sections.cmake)
+set_tests_properties(bench_sections PROPERTIES LABELS "bench" TIMEOUT 150 RUN_SERIAL TRUE)

@@ -1,16 +1,7 @@
 # Runs `litstream bench --quick --json OUT` and checks that every section of the JSON holds
 # measured figures. cmake -DLITSTREAM=... -DOUT=... -P check_bench_json.cmake
-file(REMOVE "${OUT}")
-execute_process(COMMAND "${LITSTREAM}" bench --quick --json "${OUT}"
-                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 200)
-message("${out}")
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "litstream bench --quick exited with ${rc}\n${err}")
-endif()
-if(NOT EXISTS "${OUT}")
-  message(FATAL_ERROR "litstream bench wrote no ${OUT}")
-endif()
-file(READ "${OUT}" doc)
+include(${CMAKE_CURRENT_LIST_DIR}/run_bench.cmake)
+run_bench(200 --quick)
 
 function(need_positive label value)
   if(NOT value GREATER 0)

@@ -35,8 +35,15 @@ bool run_until(asio::io_context& ioc, const bool& done, std::chrono::steady_cloc
 HttpResult read_response(asio::io_context& ioc, beast::tcp_stream& stream, beast::flat_buffer& buffer,
                          std::chrono::steady_clock::time_point deadline, bool head);
 
+// What of the response is read: all of it, no body (the answer to HEAD), or the header only
+// (a stream whose body never ends).
+enum class Read { Whole, NoBody, HeaderOnly };
+
+HttpResult read_response(asio::io_context& ioc, beast::tcp_stream& stream, beast::flat_buffer& buffer,
+                         std::chrono::steady_clock::time_point deadline, Read read);
+
 HttpResult exchange(std::uint16_t port, const std::function<void(beast::tcp_stream&, std::function<void()>)>& send,
-                    std::chrono::milliseconds timeout, bool head = false) {
+                    std::chrono::milliseconds timeout, Read read = Read::Whole) {
   asio::io_context ioc;
   beast::tcp_stream stream(ioc);
   HttpResult result;
@@ -50,7 +57,7 @@ HttpResult exchange(std::uint16_t port, const std::function<void(beast::tcp_stre
   send(stream, [&] { written = true; });
   run_until(ioc, written, deadline);  // a write refused midway (413, 431) still gets read
   beast::flat_buffer buffer;
-  return read_response(ioc, stream, buffer, deadline, head);
+  return read_response(ioc, stream, buffer, deadline, read);
 }
 
 using RequestPtr = std::shared_ptr<bhttp::request<bhttp::string_body>>;
@@ -69,17 +76,21 @@ RequestPtr make_request(const std::string& method, const std::string& target, co
 }
 
 HttpResult read_response(asio::io_context& ioc, beast::tcp_stream& stream, beast::flat_buffer& buffer,
-                         std::chrono::steady_clock::time_point deadline, bool head) {
+                         std::chrono::steady_clock::time_point deadline, Read read) {
   HttpResult result;
   beast::error_code ec;
   bhttp::response_parser<bhttp::string_body> parser;
   parser.body_limit(64u << 20);
-  parser.skip(head);  // a reply to HEAD has no body whatever its Content-Length says
+  parser.skip(read == Read::NoBody);  // a reply to HEAD has no body whatever its Content-Length says
   bool read_done = false;
-  bhttp::async_read(stream, buffer, parser, [&](beast::error_code e, std::size_t) {
+  const auto on_read = [&](beast::error_code e, std::size_t) {
     ec = e;
     read_done = true;
-  });
+  };
+  if (read == Read::HeaderOnly)
+    bhttp::async_read_header(stream, buffer, parser, on_read);
+  else
+    bhttp::async_read(stream, buffer, parser, on_read);
   if (!run_until(ioc, read_done, deadline) || (ec && !parser.is_header_done())) {
     beast::error_code ignored;
     stream.socket().close(ignored);
@@ -105,7 +116,15 @@ HttpResult http(std::uint16_t port, const std::string& method, const std::string
   auto req = make_request(method, target, body, headers);
   return exchange(port, [req](beast::tcp_stream& s, std::function<void()> done) {
     bhttp::async_write(s, *req, [req, done](beast::error_code, std::size_t) { done(); });
-  }, timeout, method == "HEAD");
+  }, timeout, method == "HEAD" ? Read::NoBody : Read::Whole);
+}
+
+HttpResult http_header(std::uint16_t port, const std::string& target,
+                       const std::vector<std::pair<std::string, std::string>>& headers) {
+  auto req = make_request("GET", target, "", headers);
+  return exchange(port, [req](beast::tcp_stream& s, std::function<void()> done) {
+    bhttp::async_write(s, *req, [req, done](beast::error_code, std::size_t) { done(); });
+  }, 10s, Read::HeaderOnly);
 }
 
 struct HttpConnection::Impl {
@@ -138,7 +157,8 @@ HttpResult HttpConnection::request(const std::string& method, const std::string&
   beast::error_code ec;
   bhttp::async_write(impl_->stream, *req, [&](beast::error_code e, std::size_t) { ec = e; written = true; });
   if (!run_until(impl_->ioc, written, deadline) || ec) return {};
-  return read_response(impl_->ioc, impl_->stream, impl_->buffer, deadline, method == "HEAD");
+  return read_response(impl_->ioc, impl_->stream, impl_->buffer, deadline,
+                       method == "HEAD" ? Read::NoBody : Read::Whole);
 }
 
 HttpResult http_raw(std::uint16_t port, const std::string& request, std::chrono::milliseconds timeout) {

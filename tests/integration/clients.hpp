@@ -32,6 +32,11 @@ HttpResult http(std::uint16_t port, const std::string& method, const std::string
                 const std::vector<std::pair<std::string, std::string>>& headers = {},
                 std::chrono::milliseconds timeout = 10s);
 
+// A GET whose response header alone is read (status and headers; body empty): for a stream
+// such as MJPEG, or a WebSocket upgrade (101).
+HttpResult http_header(std::uint16_t port, const std::string& target,
+                       const std::vector<std::pair<std::string, std::string>>& headers = {});
+
 // One keep-alive connection: requests one after another on the same socket (what the
 // per-connection limits see).
 class HttpConnection {

@@ -1,7 +1,7 @@
 // The hostile-input table: one row per input a client may send, each a test on a real server.
 // Every row asserts the status (HTTP) or the reply / close code (WebSocket), that the
 // parameters are unchanged (GET /api/params: same version) and that the server still serves
-// (GET /healthz is 200 afterwards). The README's reliability table is this table.
+// (GET /healthz is 200 afterwards). docs/reliability.md's hostile-input table is this table.
 #include <gtest/gtest.h>
 
 #include <memory>

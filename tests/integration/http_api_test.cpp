@@ -219,6 +219,25 @@ TEST(ServerHttp, StaticFilesAreServedSafely) {
     EXPECT_EQ(r.header("x-content-type-options"), "nosniff");
     EXPECT_EQ(r.header("referrer-policy"), "no-referrer");
     EXPECT_EQ(http(server.port(), "GET", "/nope").header("x-content-type-options"), "nosniff");
+    // Every answer, also those not made by the request handlers: a streamed MJPEG answer,
+    // a WebSocket handshake, a refusal of the parser.
+    const std::vector<std::pair<std::string, std::string>> upgrade{
+        {"Upgrade", "websocket"}, {"Connection", "Upgrade"}, {"Sec-WebSocket-Version", "13"},
+        {"Sec-WebSocket-Key", "dGhlIHNhbXBsZSBub25jZQ=="}};
+    const HttpResult answers[] = {http_header(server.port(), "/stream.mjpg"),
+                                  http_header(server.port(), "/ws", upgrade),
+                                  http(server.port(), "GET", "/", "", {{"X-Big", std::string(9000, 'a')}})};
+    const int statuses[] = {200, 101, 431};
+    for (std::size_t i = 0; i < std::size(answers); ++i) {
+      const auto& a = answers[i];
+      EXPECT_EQ(a.status, statuses[i]);
+      EXPECT_EQ(a.header("server").rfind("litstream/", 0), 0u) << statuses[i];
+      EXPECT_NE(a.header("content-security-policy").find("default-src 'self'"), std::string::npos) << statuses[i];
+      EXPECT_EQ(a.header("x-content-type-options"), "nosniff") << statuses[i];
+      EXPECT_EQ(a.header("referrer-policy"), "no-referrer") << statuses[i];
+      EXPECT_EQ(a.header("x-frame-options"), "DENY") << statuses[i];
+    }
+    EXPECT_EQ(answers[0].header("content-type").rfind("multipart/x-mixed-replace", 0), 0u);
     r = http(server.port(), "GET", "/js/app.js");
     ASSERT_EQ(r.status, 200);
     EXPECT_EQ(r.header("content-type").rfind("text/javascript", 0), 0u);

@@ -2,3 +2,4 @@ litstream_test(params_test SOURCES params_test.cpp LIBS litstream_params LABELS 
 add_subdirectory(render)
 add_subdirectory(stream)
 add_subdirectory(net)
+litstream_test(protocol_test SOURCES protocol_test.cpp LIBS litstream_protocol LABELS unit)

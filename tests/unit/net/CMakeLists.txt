@@ -1,2 +1,8 @@
-litstream_test(net_unit_test SOURCES origin_policy_test.cpp rate_limiter_test.cpp
+litstream_test(net_unit_test SOURCES origin_policy_test.cpp rate_limiter_test.cpp net_paths_test.cpp
                LIBS litstream_net LABELS unit)
+# The binary's command line (--version, serve's admin token): starts the real server, with the
+# integration tests' ServerProcess and HTTP client.
+litstream_test(cli_test SOURCES cli_test.cpp LIBS litstream_itest_support LABELS unit)
+target_include_directories(cli_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)
+target_compile_definitions(cli_test PRIVATE LITSTREAM_EXPECTED_VERSION="${PROJECT_VERSION}")
+add_dependencies(cli_test litstream)

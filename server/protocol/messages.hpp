@@ -1,0 +1,100 @@
+// Every WebSocket message of the protocol, defined once (docs/api.md describes the same):
+// a struct per message with nlohmann's to_json, so every sender builds it the same way.
+// Keys keep the order written here ("type" first), which readers may rely on.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include <nlohmann/json.hpp>
+
+namespace litstream::protocol {
+
+using Json = nlohmann::ordered_json;
+
+// --- server → client ---
+
+// Announces the binary message that follows it: one complete JPEG.
+struct FrameMessage {
+  std::uint64_t seq = 0;      // per room, increasing in render order
+  std::uint64_t version = 0;  // the params version the frame was rendered with
+  double time = 0.0;          // animation time, seconds
+  int width = 0;
+  int height = 0;
+  std::size_t bytes = 0;      // size of the JPEG
+};
+
+// The room's whole parameter document: on connect and after every change.
+struct ParamsMessage {
+  std::uint64_t version = 0;
+  Json params;
+};
+
+// Once a second, for this viewer.
+struct StatsMessage {
+  double fps = 0.0;
+  long long bytes_per_second = 0;
+  std::size_t viewers = 0;
+  std::string room;
+  double room_fps = 0.0;
+  std::uint64_t frames_sent = 0;
+  std::uint64_t frames_dropped = 0;
+};
+
+// A message refused (path: JSON pointer of the culprit, "" for the whole message) or a room
+// whose frames fail to render; the connection stays open.
+struct ErrorMessage {
+  std::string error;
+  std::string path;
+  std::optional<long long> retry_after_ms;  // over the message rate limit
+};
+
+// The answer to an auth request.
+struct AuthReply {
+  bool ok = false;
+};
+
+// --- client → server ---
+// {"type":"params","patch":{...}}: a JSON merge patch of the room's parameters.
+// {"type":"auth","token":"..."}: write permission for a protected room.
+inline constexpr std::string_view kParamsRequest = "params";
+inline constexpr std::string_view kAuthRequest = "auth";
+
+// One decimal: what people read in fps figures.
+inline double tenths(double v) { return std::round(v * 10.0) / 10.0; }
+
+inline void to_json(Json& j, const FrameMessage& m) {
+  j = Json{{"type", "frame"}, {"seq", m.seq},       {"version", m.version}, {"time", m.time},
+           {"width", m.width}, {"height", m.height}, {"bytes", m.bytes}};
+}
+
+inline void to_json(Json& j, const ParamsMessage& m) {
+  j = Json{{"type", "params"}, {"version", m.version}, {"params", m.params}};
+}
+
+inline void to_json(Json& j, const StatsMessage& m) {
+  j = Json{{"type", "stats"},         {"fps", tenths(m.fps)},
+           {"bytes_per_second", m.bytes_per_second}, {"viewers", m.viewers},
+           {"room", m.room},          {"room_fps", tenths(m.room_fps)},
+           {"frames_sent", m.frames_sent}, {"frames_dropped", m.frames_dropped}};
+}
+
+inline void to_json(Json& j, const ErrorMessage& m) {
+  j = Json{{"type", "error"}, {"error", m.error}, {"path", m.path}};
+  if (m.retry_after_ms) j["retry_after_ms"] = *m.retry_after_ms;
+}
+
+inline void to_json(Json& j, const AuthReply& m) { j = Json{{"type", "auth"}, {"ok", m.ok}}; }
+
+// The text of a message as it goes on the wire. Invalid UTF-8 in a string (an error quoting
+// client input) is replaced, never thrown.
+template <typename Message>
+std::string wire_text(const Message& m) {
+  return Json(m).dump(-1, ' ', false, Json::error_handler_t::replace);
+}
+
+}  // namespace litstream::protocol

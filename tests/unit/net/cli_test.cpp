@@ -1,0 +1,75 @@
+// The litstream binary's command line: `--version`, and how `serve` takes the admin token: it
+// still works, and neither /proc/PID/cmdline nor /proc/PID/environ shows it once the server
+// listens (the command line wins over LITSTREAM_ADMIN_TOKEN).
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "clients.hpp"
+#include "server_process.hpp"
+
+namespace litstream::itest {
+namespace {
+
+using Headers = std::vector<std::pair<std::string, std::string>>;
+
+std::string proc_file(const ServerProcess& server, const char* name) {
+  return file_text("/proc/" + std::to_string(server.pid()) + "/" + name);
+}
+
+// POST /api/rooms as the admin with `token`: 201 when it is the admin token.
+int create_room(const ServerProcess& server, const std::string& name, const std::string& token) {
+  const Headers headers{{"Content-Type", "application/json"}, {"Authorization", "Bearer " + token}};
+  return http(server.port(), "POST", "/api/rooms", nlohmann::json{{"name", name}}.dump(), headers).status;
+}
+
+TEST(CommandLine, VersionIsTheProjectVersion) {
+  const std::string expected = "litstream " LITSTREAM_EXPECTED_VERSION "\n";
+  EXPECT_EQ(run_command({LITSTREAM_BINARY, "--version"}), std::make_pair(0, expected));
+  EXPECT_EQ(run_command({LITSTREAM_BINARY, "version"}), std::make_pair(0, expected));
+  const auto [status, help] = run_command({LITSTREAM_BINARY, "--help"});
+  EXPECT_EQ(status, 0);
+  EXPECT_NE(help.find("--version"), std::string::npos) << help;
+}
+
+TEST(ServeAdminToken, CommandLineTokenWinsAndLeavesNoCopyInCmdlineOrEnviron) {
+  const std::string cli = "cli-Token-7f3a9c-0123456789abcdef";
+  const std::string env = "env-Token-51b2e8-fedcba9876543210";
+  ServerProcess server({"--admin-token", cli}, {{"LITSTREAM_ADMIN_TOKEN", env}});
+  const std::string cmdline = proc_file(server, "cmdline");
+  const std::string environ_text = proc_file(server, "environ");
+  ASSERT_NE(cmdline.find("--admin-token"), std::string::npos) << "cmdline was read";
+  EXPECT_EQ(cmdline.find(cli), std::string::npos);
+  ASSERT_NE(environ_text.find("LITSTREAM_ADMIN_TOKEN="), std::string::npos) << "environ was read";
+  EXPECT_EQ(environ_text.find(env), std::string::npos);
+  EXPECT_EQ(create_room(server, "with-env", env), 403);
+  EXPECT_EQ(create_room(server, "with-cli", cli), 201);
+}
+
+TEST(ServeAdminToken, EqualsFormIsWipedToo) {
+  const std::string cli = "short-Tok9";  // fits std::string's inline buffer
+  ServerProcess server({"--admin-token=" + cli});
+  const std::string cmdline = proc_file(server, "cmdline");
+  ASSERT_NE(cmdline.find("--admin-token="), std::string::npos) << "cmdline was read";
+  EXPECT_EQ(cmdline.find(cli), std::string::npos);
+  EXPECT_EQ(create_room(server, "teacher", cli), 201);
+}
+
+TEST(ServeAdminToken, FromTheEnvironment) {
+  const std::string env = "env-only-Token-3c3c3c3c3c3c3c3c";
+  ServerProcess server({}, {{"LITSTREAM_ADMIN_TOKEN", env}});
+  EXPECT_EQ(proc_file(server, "environ").find(env), std::string::npos);
+  EXPECT_EQ(create_room(server, "teacher", "wrong"), 403);
+  EXPECT_EQ(create_room(server, "teacher", env), 201);
+}
+
+TEST(ServeAdminToken, EmptyTokenIsRefused) {
+  const auto [status, out] = run_command({LITSTREAM_BINARY, "serve", "--port", "0", "--admin-token="});
+  EXPECT_EQ(status, 2) << out;
+}
+
+}  // namespace
+}  // namespace litstream::itest

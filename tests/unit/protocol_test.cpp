@@ -1,0 +1,79 @@
+// The WebSocket messages: each has its "type" first and the keys the documentation lists, in
+// the same order. docs/api.md shows every message as its key skeleton, so the two cannot drift.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "protocol/messages.hpp"
+
+namespace litstream::protocol {
+namespace {
+
+// {"type":"frame","seq":…,"version":…}: the message's keys with "…" for every value but type.
+template <typename Message>
+std::string skeleton(const Message& m) {
+  const Json j = m;
+  std::string out = "{";
+  for (const auto& [key, value] : j.items()) {
+    if (out.size() > 1) out += ",";
+    out += "\"" + key + "\":" + (key == "type" ? value.dump() : "…");
+  }
+  return out + "}";
+}
+
+std::string api_doc() {
+  std::ifstream in(std::filesystem::path(LITSTREAM_SOURCE_DIR) / "docs" / "api.md");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(Protocol, EveryMessageStartsWithItsType) {
+  EXPECT_TRUE(wire_text(FrameMessage{}).starts_with(R"({"type":"frame",)"));
+  EXPECT_TRUE(wire_text(ParamsMessage{}).starts_with(R"({"type":"params",)"));
+  EXPECT_TRUE(wire_text(StatsMessage{}).starts_with(R"({"type":"stats",)"));
+  EXPECT_TRUE(wire_text(ErrorMessage{}).starts_with(R"({"type":"error",)"));
+  EXPECT_TRUE(wire_text(AuthReply{}).starts_with(R"({"type":"auth",)"));
+}
+
+TEST(Protocol, ValuesAreThoseGiven) {
+  const Json frame = Json::parse(wire_text(FrameMessage{7, 3, 1.25, 640, 480, 35000}));
+  EXPECT_EQ(frame["seq"], 7);
+  EXPECT_EQ(frame["version"], 3);
+  EXPECT_EQ(frame["time"], 1.25);
+  EXPECT_EQ(frame["width"], 640);
+  EXPECT_EQ(frame["height"], 480);
+  EXPECT_EQ(frame["bytes"], 35000);
+  const Json stats = Json::parse(wire_text(StatsMessage{29.96, 1000, 2, "r", 30.04, 5, 1}));
+  EXPECT_EQ(stats["fps"], 30.0);  // one decimal
+  EXPECT_EQ(stats["room_fps"], 30.0);
+  EXPECT_EQ(stats["room"], "r");
+  const Json params = Json::parse(wire_text(ParamsMessage{4, Json{{"shading", "vertex"}}}));
+  EXPECT_EQ(params["params"]["shading"], "vertex");
+}
+
+TEST(Protocol, ErrorsQuoteInvalidUtf8WithoutThrowing) {
+  const std::string text = wire_text(ErrorMessage{"bad \xff byte", "/x", std::nullopt});
+  EXPECT_NE(text.find("bad"), std::string::npos);
+  EXPECT_EQ(Json::parse(text)["path"], "/x");
+  EXPECT_FALSE(Json::parse(text).contains("retry_after_ms"));
+  EXPECT_EQ(Json::parse(wire_text(ErrorMessage{"slow", "", 250}))["retry_after_ms"], 250);
+}
+
+TEST(Protocol, TheApiDocumentShowsEveryMessageAsItIs) {
+  const std::string doc = api_doc();
+  ASSERT_FALSE(doc.empty()) << "docs/api.md is missing";
+  for (const std::string& s :
+       {skeleton(FrameMessage{}), skeleton(ParamsMessage{}), skeleton(StatsMessage{}),
+        skeleton(ErrorMessage{}), skeleton(ErrorMessage{"", "", 1}), skeleton(AuthReply{})}) {
+    EXPECT_NE(doc.find(s), std::string::npos) << "docs/api.md does not show " << s;
+  }
+  for (const auto type : {kParamsRequest, kAuthRequest})
+    EXPECT_NE(doc.find("{\"type\":\"" + std::string(type) + "\""), std::string::npos) << type;
+}
+
+}  // namespace
+}  // namespace litstream::protocol
