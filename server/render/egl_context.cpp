@@ -5,6 +5,7 @@
 #include <GLES3/gl3.h>
 #include <GLES2/gl2ext.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <optional>
@@ -16,17 +17,6 @@
 
 namespace litstream::render {
 
-namespace {
-
-bool has_extension(const char* list, const char* name) {
-  if (!list) return false;
-  const std::size_t len = std::strlen(name);
-  for (const char* p = list; (p = std::strstr(p, name)) != nullptr; p += len) {
-    if ((p == list || p[-1] == ' ') && (p[len] == ' ' || p[len] == '\0')) return true;
-  }
-  return false;
-}
-
 std::string egl_error_name(EGLint e) {
   switch (e) {
     case EGL_SUCCESS: return "EGL_SUCCESS";
@@ -36,14 +26,91 @@ std::string egl_error_name(EGLint e) {
     case EGL_BAD_ATTRIBUTE: return "EGL_BAD_ATTRIBUTE";
     case EGL_BAD_CONFIG: return "EGL_BAD_CONFIG";
     case EGL_BAD_CONTEXT: return "EGL_BAD_CONTEXT";
+    case EGL_BAD_CURRENT_SURFACE: return "EGL_BAD_CURRENT_SURFACE";
     case EGL_BAD_DISPLAY: return "EGL_BAD_DISPLAY";
     case EGL_BAD_MATCH: return "EGL_BAD_MATCH";
+    case EGL_BAD_NATIVE_PIXMAP: return "EGL_BAD_NATIVE_PIXMAP";
+    case EGL_BAD_NATIVE_WINDOW: return "EGL_BAD_NATIVE_WINDOW";
     case EGL_BAD_PARAMETER: return "EGL_BAD_PARAMETER";
     case EGL_BAD_SURFACE: return "EGL_BAD_SURFACE";
     case EGL_CONTEXT_LOST: return "EGL_CONTEXT_LOST";
-    default: return "EGL error 0x" + std::to_string(e);
+    // Not EGL 1.5 core: from EGL_EXT_device_base, which the device path uses.
+    case EGL_BAD_DEVICE_EXT: return "EGL_BAD_DEVICE_EXT";
+    default: {
+      char hex[32];
+      std::snprintf(hex, sizeof hex, "EGL error 0x%x", static_cast<unsigned>(e));
+      return hex;
+    }
   }
 }
+
+namespace {
+
+// True when the space-separated extension list `list` names `name` (whole words only:
+// "EGL_KHR_surfaceless_context" is not found in "EGL_KHR_surfaceless_context_foo"). Used only
+// to fill the flag structs below, once per string.
+bool has_extension(const char* list, const char* name) {
+  if (!list) return false;
+  const std::size_t len = std::strlen(name);
+  for (const char* p = list; (p = std::strstr(p, name)) != nullptr; p += len) {
+    if ((p == list || p[-1] == ' ') && (p[len] == ' ' || p[len] == '\0')) return true;
+  }
+  return false;
+}
+
+// The extensions this file acts on, read once from each extension string (as Filament's
+// PlatformEGL does): client extensions (eglQueryString(EGL_NO_DISPLAY)), those of one EGL
+// device, of one initialized display, and of the current GL context.
+struct ClientExtensions {
+  bool EXT_platform_device = false;
+  bool EXT_device_enumeration = false;
+  bool MESA_platform_surfaceless = false;
+
+  static ClientExtensions query() {
+    const char* list = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+    ClientExtensions e;
+    e.EXT_platform_device = has_extension(list, "EGL_EXT_platform_device");
+    e.EXT_device_enumeration = has_extension(list, "EGL_EXT_device_enumeration");
+    e.MESA_platform_surfaceless = has_extension(list, "EGL_MESA_platform_surfaceless");
+    return e;
+  }
+};
+
+struct DeviceExtensions {
+  bool MESA_device_software = false;
+
+  static DeviceExtensions from(const char* list) {
+    DeviceExtensions e;
+    e.MESA_device_software = has_extension(list, "EGL_MESA_device_software");
+    return e;
+  }
+};
+
+struct DisplayExtensions {
+  bool KHR_surfaceless_context = false;
+  bool EXT_create_context_robustness = false;
+
+  static DisplayExtensions query(EGLDisplay display) {  // after eglInitialize
+    const char* list = eglQueryString(display, EGL_EXTENSIONS);
+    DisplayExtensions e;
+    e.KHR_surfaceless_context = has_extension(list, "EGL_KHR_surfaceless_context");
+    e.EXT_create_context_robustness = has_extension(list, "EGL_EXT_create_context_robustness");
+    return e;
+  }
+};
+
+struct GlExtensions {
+  bool KHR_robustness = false;
+  bool EXT_robustness = false;
+
+  static GlExtensions query() {  // with a current context
+    const auto* list = reinterpret_cast<const char*>(glGetString(GL_EXTENSIONS));
+    GlExtensions e;
+    e.KHR_robustness = has_extension(list, "GL_KHR_robustness");
+    e.EXT_robustness = has_extension(list, "GL_EXT_robustness");
+    return e;
+  }
+};
 
 // One candidate display: how to get it and what to call it in the log.
 struct Candidate {
@@ -70,10 +137,10 @@ DeviceFns load_device_fns() {
 
 // EGL devices in preference order: hardware before Mesa's software device, or only the
 // device LITSTREAM_EGL_DEVICE names. Appends to `failures` when the path is unusable.
-std::vector<Candidate> device_candidates(const char* client_ext, std::vector<std::string>& failures) {
+std::vector<Candidate> device_candidates(const ClientExtensions& client,
+                                         std::vector<std::string>& failures) {
   std::vector<Candidate> out;
-  if (!has_extension(client_ext, "EGL_EXT_platform_device") ||
-      !has_extension(client_ext, "EGL_EXT_device_enumeration")) {
+  if (!client.EXT_platform_device || !client.EXT_device_enumeration) {
     failures.push_back("EGL_EXT_platform_device: not supported by the EGL client library");
     return out;
   }
@@ -88,6 +155,8 @@ std::vector<Candidate> device_candidates(const char* client_ext, std::vector<std
     return out;
   }
   std::vector<EGLDeviceEXT> devices(static_cast<std::size_t>(count));
+  // Mesa rescans its devices on every call, so the list can change between the two calls:
+  // count becomes the number actually filled in.
   f.query_devices(count, devices.data(), &count);
 
   std::optional<int> forced;
@@ -105,10 +174,14 @@ std::vector<Candidate> device_candidates(const char* client_ext, std::vector<std
   std::vector<Candidate> software;
   for (int i = 0; i < count; ++i) {
     if (forced && *forced != i) continue;
-    const char* ext = f.query_device_string
-                          ? f.query_device_string(devices[std::size_t(i)], EGL_EXTENSIONS)
-                          : nullptr;
-    const bool is_software = has_extension(ext, "EGL_MESA_device_software");
+    // eglQueryDeviceStringEXT (EGL_EXT_device_query) may be missing: the device then counts
+    // as hardware. libglvnd lists each vendor library's devices in turn, so Mesa's software
+    // (llvmpipe) device can come before another vendor's GPU: devices marked
+    // EGL_MESA_device_software are moved behind every other one.
+    const DeviceExtensions ext = DeviceExtensions::from(
+        f.query_device_string ? f.query_device_string(devices[std::size_t(i)], EGL_EXTENSIONS)
+                              : nullptr);
+    const bool is_software = ext.MESA_device_software;
     Candidate c;
     c.name = "EGL_EXT_platform_device #" + std::to_string(i) + (is_software ? " (software)" : "");
     c.display = f.get_platform_display(EGL_PLATFORM_DEVICE_EXT, devices[std::size_t(i)], nullptr);
@@ -125,9 +198,10 @@ std::vector<Candidate> device_candidates(const char* client_ext, std::vector<std
 
 // An ES 3.0 context that reports GPU resets where the display can (the application must then
 // make a new one: GL_KHR_robustness), else a plain one.
-EGLContext create_es3_context(EGLDisplay display, EGLConfig config, bool& reports_resets) {
+EGLContext create_es3_context(EGLDisplay display, const DisplayExtensions& ext, EGLConfig config,
+                              bool& reports_resets) {
   reports_resets = false;
-  if (has_extension(eglQueryString(display, EGL_EXTENSIONS), "EGL_EXT_create_context_robustness")) {
+  if (ext.EXT_create_context_robustness) {
     // Reset notification only: robust buffer access would add bounds checks to every draw.
     const EGLint robust[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 0,
                              EGL_CONTEXT_OPENGL_RESET_NOTIFICATION_STRATEGY_EXT,
@@ -136,6 +210,8 @@ EGLContext create_es3_context(EGLDisplay display, EGLConfig config, bool& report
       reports_resets = true;
       return ctx;
     }
+    // A display may list the extension and still refuse the attribute for this config (the
+    // driver cannot report resets): fall back to a plain context rather than fail the path.
     log::debug("render", "no context with reset notification: " + egl_error_name(eglGetError()));
   }
   const EGLint plain[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 0, EGL_NONE};
@@ -145,11 +221,13 @@ EGLContext create_es3_context(EGLDisplay display, EGLConfig config, bool& report
 // glGetGraphicsResetStatus of the current context, when it has one and is set to report
 // resets (GL_LOSE_CONTEXT_ON_RESET); null otherwise.
 unsigned int (*reset_status_function())() {
-  const auto* ext = reinterpret_cast<const char*>(glGetString(GL_EXTENSIONS));
-  const char* name = has_extension(ext, "GL_KHR_robustness")   ? "glGetGraphicsResetStatusKHR"
-                     : has_extension(ext, "GL_EXT_robustness") ? "glGetGraphicsResetStatusEXT"
-                                                               : nullptr;
+  const GlExtensions ext = GlExtensions::query();
+  const char* name = ext.KHR_robustness   ? "glGetGraphicsResetStatusKHR"
+                     : ext.EXT_robustness ? "glGetGraphicsResetStatusEXT"
+                                          : nullptr;
   if (!name) return nullptr;
+  // The EGL attribute was accepted, but whether the GL context really loses itself on reset
+  // is only known from GL: ask it, and take a GL error (the enum unknown) as "no".
   GLint strategy = 0;
   glGetIntegerv(GL_RESET_NOTIFICATION_STRATEGY_KHR, &strategy);
   if (glGetError() != GL_NO_ERROR || strategy != GL_LOSE_CONTEXT_ON_RESET_KHR) return nullptr;
@@ -160,9 +238,11 @@ unsigned int (*reset_status_function())() {
 
 EglContext::EglContext() {
   std::vector<std::string> failures;
-  const char* client_ext = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
-  std::vector<Candidate> candidates = device_candidates(client_ext, failures);
-  if (has_extension(client_ext, "EGL_MESA_platform_surfaceless")) {
+  // Without EGL_EXT_client_extensions the client string is NULL: no flag is set, and only the
+  // default display is tried.
+  const ClientExtensions client = ClientExtensions::query();
+  std::vector<Candidate> candidates = device_candidates(client, failures);
+  if (client.MESA_platform_surfaceless) {
     const DeviceFns f = load_device_fns();
     EGLDisplay d = f.get_platform_display
                        ? f.get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr)
@@ -199,8 +279,10 @@ EglContext::EglContext() {
       give_up("eglBindAPI(EGL_OPENGL_ES_API) failed");
       continue;
     }
-    const bool surfaceless =
-        has_extension(eglQueryString(c.display, EGL_EXTENSIONS), "EGL_KHR_surfaceless_context");
+    const DisplayExtensions ext = DisplayExtensions::query(c.display);
+    const bool surfaceless = ext.KHR_surfaceless_context;
+    // EGL_SURFACE_TYPE defaults to EGL_WINDOW_BIT, and device and surfaceless displays have no
+    // window configs: ask for no surface type at all when no surface will be made.
     const EGLint config_attribs[] = {EGL_SURFACE_TYPE, surfaceless ? 0 : EGL_PBUFFER_BIT,
                                      EGL_RENDERABLE_TYPE, EGL_OPENGL_ES3_BIT,
                                      EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8,
@@ -212,13 +294,13 @@ EglContext::EglContext() {
       continue;
     }
     bool reports_resets = false;
-    EGLContext ctx = create_es3_context(c.display, config, reports_resets);
+    EGLContext ctx = create_es3_context(c.display, ext, config, reports_resets);
     if (ctx == EGL_NO_CONTEXT) {
       give_up("eglCreateContext (ES 3.0) failed");
       continue;
     }
     EGLSurface surface = EGL_NO_SURFACE;
-    if (!surfaceless) {
+    if (!surfaceless) {  // without EGL_KHR_surfaceless_context, current needs a surface
       const EGLint pbuffer_attribs[] = {EGL_WIDTH, 1, EGL_HEIGHT, 1, EGL_NONE};
       surface = eglCreatePbufferSurface(c.display, config, pbuffer_attribs);
       if (surface == EGL_NO_SURFACE) {

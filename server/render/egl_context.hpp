@@ -39,4 +39,8 @@ class EglContext {
   unsigned int (*reset_status_)() = nullptr;  // glGetGraphicsResetStatusKHR/EXT, if it works
 };
 
+// The name of an EGL error code (eglGetError), e.g. "EGL_BAD_NATIVE_WINDOW"; an unknown code
+// as "EGL error 0x" and its hex value, e.g. "EGL error 0x1234".
+std::string egl_error_name(EGLint error);
+
 }  // namespace litstream::render

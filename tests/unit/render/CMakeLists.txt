@@ -10,3 +10,4 @@ litstream_test(render_behaviour_test SOURCES render_behaviour_test.cpp texture_i
 litstream_test(render_cli_test SOURCES render_cli_test.cpp LIBS libjpeg-turbo::turbojpeg PNG::PNG
                LABELS unit)
 add_dependencies(render_cli_test litstream)
+litstream_test(render_egl_test SOURCES egl_error_name_test.cpp LIBS litstream_render LABELS unit)
