@@ -1,9 +1,11 @@
 // The web client's DOM-free modules, in Node: colour conversion, sliders, merge patches, the
-// patch coalescer, the numbers, the backoff, the room paths, the presets.
+// patch coalescer, the numbers, the backoff, the room paths, the presets, the room token, the
+// REST calls, the params store, the server link (WebSocket ↔ MJPEG fallback), the status
+// texts, the keys and the snapshot's name.
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFile } from 'node:fs/promises';
+import { readFile, readdir } from 'node:fs/promises';
 import { fileURLToPath } from 'node:url';
 
 const web = new URL('../../../web_client/js/', import.meta.url);
@@ -211,7 +213,9 @@ test('rooms: bare paths for default, /api/rooms/NAME/... otherwise', () => {
 
 test('the page loads nothing from another site', async () => {
   const root = fileURLToPath(new URL('../../../web_client/', import.meta.url));
-  for (const file of ['index.html', 'style.css', 'js/main.js', 'js/controls.js', 'js/frame-view.js']) {
+  const scripts = (await readdir(root + 'js', { recursive: true })).filter((f) => f.endsWith('.js')).map((f) => `js/${f}`);
+  assert.ok(scripts.includes('js/main.js'));
+  for (const file of ['index.html', 'style.css', ...scripts]) {
     const body = await readFile(root + file, 'utf8');
     const external = body.match(/(src|href)\s*=\s*["']?(https?:)?\/\/[^"'\s>]+/gi) ?? [];
     const cssUrls = (body.match(/url\(\s*["']?(https?:)?\/\//gi) ?? []);
@@ -239,4 +243,269 @@ test('presets follow the schema defaults and skip what the schema lacks', async 
   assert.deepEqual(byId.defaults.patch, { light: { ambient: [0.2, 0.2, 0.2], diffuse: [0.8, 0.8, 0.8], specular: [1, 1, 1] }, material: { shininess: 32 } });
   assert.ok(presetActive(byId.defaults, { light: { ambient: [0.2, 0.2, 0.2], diffuse: [0.8, 0.8, 0.8], specular: [1, 1, 1] }, material: { shininess: 32 } }));
   assert.ok(!presetActive(byId.specular, { light: { ambient: [0.2, 0.2, 0.2], diffuse: [0, 0, 0], specular: [1, 1, 1] } }));
+});
+
+test('each module keeps its state inside it: no module-level let or var', async () => {
+  const root = fileURLToPath(web);
+  // controls.js: one counter for element ids, unique on the page across panels.
+  const allowed = new Set(['controls.js:let uid = 0;']);
+  const found = [];
+  for (const file of (await readdir(root, { recursive: true })).filter((f) => f.endsWith('.js'))) {
+    const body = await readFile(root + file, 'utf8');
+    for (const line of body.split('\n')) {
+      if (/^(let|var)\s/.test(line) && !allowed.has(`${file}:${line.trim()}`)) found.push(`${file}: ${line}`);
+    }
+  }
+  assert.deepEqual(found, []);
+  const main = await readFile(root + 'main.js', 'utf8');
+  assert.ok(main.split('\n').length < 120, 'main.js stays a short wiring module');
+});
+
+function memoryStorage(initial = {}) {
+  const items = new Map(Object.entries(initial));
+  return { getItem: (k) => (items.has(k) ? items.get(k) : null), setItem: (k, v) => items.set(k, String(v)), items };
+}
+
+test('room token: per room, trimmed, empty when none or when storage throws', async () => {
+  const { createRoomToken } = await load('room-token.js');
+  const storage = memoryStorage();
+  const lab = createRoomToken(storage, 'lab1');
+  assert.equal(lab.get(), '');
+  lab.set('  s3cret \n');
+  assert.equal(lab.get(), 's3cret');
+  assert.equal(storage.items.get('litstream.token.lab1'), 's3cret');
+  assert.equal(createRoomToken(storage, 'default').get(), '', 'another room has its own token');
+  const broken = { getItem: () => { throw new Error('denied'); }, setItem: () => { throw new Error('denied'); } };
+  const t = createRoomToken(broken, 'lab1');
+  t.set('x');
+  assert.equal(t.get(), '');
+});
+
+/** A fetch that answers from `routes` ("METHOD url" → {status, body, headers}) and records calls. */
+function fakeFetch(routes) {
+  const calls = [];
+  const fetch = async (url, init = {}) => {
+    const method = init.method ?? 'GET';
+    calls.push({ url, method, headers: init.headers ?? {}, body: init.body });
+    const route = routes[`${method} ${url}`];
+    if (!route) throw new TypeError('Failed to fetch');
+    const headers = new Map(Object.entries(route.headers ?? {}).map(([k, v]) => [k.toLowerCase(), String(v)]));
+    return {
+      ok: route.status >= 200 && route.status < 300,
+      status: route.status,
+      headers: { get: (k) => headers.get(k.toLowerCase()) ?? null },
+      json: async () => (typeof route.body === 'string' ? JSON.parse(route.body) : route.body),
+      blob: async () => route.body,
+    };
+  };
+  return { fetch, calls };
+}
+
+test('REST calls: schema, params with version, merge patches with the token, frame', async () => {
+  const { RestApi } = await load('rest-api.js');
+  const ep = endpoints({ href: 'http://h/', search: '' }, 'default');
+  const schema = { type: 'object', properties: { shading: { type: 'string' } } };
+  const { fetch, calls } = fakeFetch({
+    [`GET ${ep.schema}`]: { status: 200, body: schema },
+    [`GET ${ep.params}`]: { status: 200, body: { shading: 'vertex' }, headers: { 'X-Litstream-Version': 7 } },
+    [`PATCH ${ep.params}`]: { status: 200, body: { shading: 'fragment' }, headers: { 'X-Litstream-Version': 8 } },
+    [`GET ${ep.frame}`]: { status: 503, body: null },
+  });
+  let token = '';
+  const api = new RestApi(ep, { token: () => token, fetch });
+  assert.deepEqual(await api.schema(), schema);
+  assert.deepEqual(await api.params(), { doc: { shading: 'vertex' }, version: 7 });
+  assert.deepEqual(await api.patch({ shading: 'fragment' }), { outcome: 'applied', doc: { shading: 'fragment' }, version: 8 });
+  const sent = calls.at(-1);
+  assert.equal(sent.headers['Content-Type'], 'application/merge-patch+json');
+  assert.equal(sent.headers.Authorization, undefined, 'no token: no header');
+  assert.equal(sent.body, '{"shading":"fragment"}');
+  token = 'abc';
+  await api.patch({ shading: 'vertex' });
+  assert.equal(calls.at(-1).headers.Authorization, 'Bearer abc');
+  await assert.rejects(api.frame(), /HTTP 503/);
+
+  const down = new RestApi(ep, { fetch: fakeFetch({ [`GET ${ep.schema}`]: { status: 200, body: { type: 'object' } } }).fetch });
+  await assert.rejects(down.schema(), /not a schema/);
+  assert.equal(await down.params(), null, 'unreachable: null');
+  await assert.rejects(down.patch({}), TypeError, 'unreachable: throws');
+});
+
+test('REST calls: a refused patch names the error and path; the rate limit names the wait', async () => {
+  const { RestApi } = await load('rest-api.js');
+  const ep = endpoints({ href: 'http://h/', search: '' }, 'default');
+  const answer = (route) => new RestApi(ep, { fetch: fakeFetch({ [`PATCH ${ep.params}`]: route }).fetch }).patch({});
+  assert.deepEqual(await answer({ status: 422, body: { error: 'out of range', path: 'material.shininess' } }),
+    { outcome: 'refused', error: 'out of range', path: 'material.shininess' });
+  assert.deepEqual(await answer({ status: 500, body: 'not json {' }), { outcome: 'refused', error: 'HTTP 500', path: undefined });
+  assert.deepEqual(await answer({ status: 429, body: {}, headers: { 'Retry-After': 3 } }), { outcome: 'rate-limited', retryAfterMs: 3000 });
+  assert.deepEqual(await answer({ status: 429, body: {} }), { outcome: 'rate-limited', retryAfterMs: 1000 });
+});
+
+test('params store: takes documents, keeps a known version, tells its listeners', async () => {
+  const { ParamsStore } = await load('params-store.js');
+  const store = new ParamsStore();
+  let told = 0;
+  store.onChange(() => { told += 1; });
+  assert.equal(store.set(null, 3), false);
+  assert.equal(store.set('x', 3), false);
+  assert.equal(told, 0);
+  assert.equal(store.params, null);
+  assert.ok(Number.isNaN(store.version));
+  store.set({ a: 1 }, 4);
+  store.set({ a: 2 }, NaN);
+  assert.deepEqual([store.params, store.version, told], [{ a: 2 }, 4, 2]);
+});
+
+/** A ServerLink with a fake socket, REST calls, views and handlers, all recorded. */
+async function fakeLink({ supported = true, http = true } = {}) {
+  const { ServerLink } = await load('server-link.js');
+  const { ParamsStore } = await load('params-store.js');
+  const log = [];
+  const socket = new EventTarget();
+  Object.assign(socket, {
+    supported,
+    state: 'idle',
+    sent: [],
+    start() { log.push('socket.start'); },
+    send(message) { if (this.state !== 'open') return false; this.sent.push(message); return true; },
+    retryNow() { log.push('socket.retryNow'); },
+    emit(type, detail) {
+      if (type === 'state') this.state = detail.state;
+      this.dispatchEvent(Object.assign(new Event(type), { detail }));
+    },
+  });
+  const api = {
+    patches: [],
+    answer: { outcome: 'applied', doc: { material: { shininess: 64 } }, version: 12 },
+    async params() { return http ? { doc: { material: { shininess: 32 } }, version: 10 } : null; },
+    async patch(patch) { this.patches.push(patch); return this.answer; },
+  };
+  const view = {
+    shown: true, pushed: [], resets: 0, last: { blob: 'jpeg', meta: { version: 9 } },
+    push(blob, meta) { this.pushed.push({ blob, meta }); }, reset() { this.resets += 1; }, show(on) { this.shown = on; },
+  };
+  const mjpeg = {
+    running: false, handlers: null,
+    start(handlers) { this.running = true; this.handlers = handlers; }, stop() { this.running = false; },
+  };
+  const store = new ParamsStore();
+  const statuses = [];
+  const errors = [];
+  const acks = [];
+  const link = new ServerLink({
+    connection: socket, api, store, token: () => 'tok', view, mjpeg,
+    onStatus: (conn) => statuses.push(conn),
+    onOpen: () => log.push('open'),
+    onError: (message, path) => errors.push([message, path]),
+    onAcknowledged: (version) => acks.push(version),
+    senderOptions: { schedule: (fn) => fn() },
+  });
+  const settle = () => new Promise((resolve) => setTimeout(resolve, 0));
+  return { link, socket, api, view, mjpeg, store, statuses, errors, acks, log, settle };
+}
+
+test('server link: over the WebSocket, auth goes first, then patches; broadcasts answer them', async () => {
+  const f = await fakeLink();
+  f.link.start();
+  assert.deepEqual(f.statuses, ['connecting']);
+  f.link.edit({ material: { shininess: 50 } });
+  assert.equal(f.socket.sent.length, 0, 'not connected: the edit waits');
+  f.socket.emit('state', { state: 'open' });
+  assert.deepEqual(f.socket.sent, [{ type: 'auth', token: 'tok' }, { type: 'params', patch: { material: { shininess: 50 } } }]);
+  assert.equal(f.statuses.at(-1), 'live');
+  assert.ok(f.link.live);
+  assert.equal(f.view.resets, 1, 'a new connection forgets the waiting frame');
+  f.socket.emit('message', { type: 'params', version: 11, params: { material: { shininess: 50 } } });
+  assert.deepEqual([f.store.params, f.store.version, f.acks], [{ material: { shininess: 50 } }, 11, [11]]);
+  f.socket.emit('frame', { blob: 'b', meta: { seq: 1 } });
+  assert.deepEqual(f.view.pushed, [{ blob: 'b', meta: { seq: 1 } }]);
+  assert.deepEqual(f.link.latestFrame(), { blob: 'jpeg', version: 9 });
+  f.socket.emit('message', { type: 'error', retry_after_ms: 100 });
+  assert.deepEqual(f.errors, [], 'the rate limit is not shown as an error');
+  f.socket.emit('message', { type: 'error', error: 'out of range', path: 'material.shininess' });
+  assert.deepEqual(f.errors, [['out of range', 'material.shininess']]);
+  // Dropped after being live: "reconnecting", never MJPEG.
+  f.socket.emit('state', { state: 'waiting', retryAt: 0, failedOpens: 5, everOpened: true });
+  f.socket.emit('state', { state: 'connecting' });
+  await f.settle();
+  assert.deepEqual(f.statuses.slice(-2), ['waiting', 'reconnecting']);
+  assert.equal(f.mjpeg.running, false);
+});
+
+test('server link: WebSockets that never open while HTTP answers fall back to MJPEG and REST', async () => {
+  const f = await fakeLink();
+  f.link.start();
+  f.socket.emit('state', { state: 'waiting', retryAt: 0, failedOpens: 1, everOpened: false });
+  await f.settle();
+  assert.equal(f.mjpeg.running, false, 'one failed open is not enough');
+  f.socket.emit('state', { state: 'waiting', retryAt: 0, failedOpens: 2, everOpened: false });
+  await f.settle();
+  assert.ok(f.mjpeg.running, 'the MJPEG stream shows');
+  assert.equal(f.view.shown, false, 'in place of the WebSocket view');
+  assert.equal(f.statuses.at(-1), 'mjpeg');
+  assert.equal(f.link.live, false);
+  assert.deepEqual(f.store.params, { material: { shininess: 32 } }, 'params read over REST');
+  assert.equal(f.link.latestFrame().blob, null, 'snapshots fetch the server frame');
+  f.link.edit({ material: { shininess: 64 } });
+  await f.settle();
+  assert.deepEqual(f.api.patches, [{ material: { shininess: 64 } }], 'the patch goes over REST');
+  assert.deepEqual([f.store.params, f.store.version, f.acks], [{ material: { shininess: 64 } }, 12, [12]]);
+  f.mjpeg.handlers.failed();
+  assert.equal(f.statuses.at(-1), 'offline');
+  // The socket gets through after all: back to it.
+  f.socket.emit('state', { state: 'open' });
+  assert.equal(f.mjpeg.running, false);
+  assert.equal(f.view.shown, true);
+  assert.equal(f.link.mode, 'ws');
+});
+
+test('server link: without WebSockets it starts on MJPEG; polled params never overwrite a broadcast', async () => {
+  const none = await fakeLink({ supported: false });
+  none.link.start();
+  await none.settle();
+  assert.ok(none.mjpeg.running);
+  assert.ok(!none.log.includes('socket.start'));
+  none.socket.emit('state', { state: 'open' });  // ends the poll timer
+
+  const f = await fakeLink({ http: false });
+  f.link.start();
+  f.socket.emit('state', { state: 'waiting', retryAt: 0, failedOpens: 3, everOpened: false });
+  await f.settle();
+  assert.equal(f.mjpeg.running, false, 'HTTP does not answer either: keep retrying the socket');
+  const g = await fakeLink();
+  g.store.set({ material: { shininess: 99 } }, 20);
+  assert.equal(await g.link.fetchParams(), true);
+  assert.deepEqual(g.store.params, { material: { shininess: 99 } }, 'on the WebSocket, a poll does not replace params');
+});
+
+test('status texts, keys and snapshot names', async () => {
+  const { pillKey, overlayKey, secondsUntil } = await load('stream-status.js');
+  assert.equal(pillKey('waiting'), 'state.retry');
+  assert.equal(pillKey('mjpeg'), 'state.mjpeg');
+  assert.equal(pillKey('nonsense'), 'state.connecting');
+  assert.equal(overlayKey('live', false), 'view.waiting');
+  assert.equal(overlayKey('live', true), null);
+  assert.equal(overlayKey('mjpeg', true), null);
+  assert.equal(overlayKey('reconnecting', true), 'state.reconnecting');
+  assert.equal(overlayKey('waiting', false), 'state.reconnecting');
+  assert.equal(overlayKey('offline', true), 'state.offline');
+  assert.equal(secondsUntil(10_500, 10_000), 1);
+  assert.equal(secondsUntil(12_001, 10_000), 3);
+  assert.equal(secondsUntil(0, 10_000), 1, 'never 0 s');
+
+  const { shortcutFor } = await load('shortcuts.js');
+  const free = { typing: false, onView: false };
+  assert.equal(shortcutFor({ key: 'F' }, free), 'fullscreen');
+  assert.equal(shortcutFor({ key: 's' }, free), 'snapshot');
+  assert.equal(shortcutFor({ key: ' ' }, free), null, 'Space off the view keeps its usual meaning');
+  assert.equal(shortcutFor({ key: ' ' }, { typing: false, onView: true }), 'play');
+  assert.equal(shortcutFor({ key: 's', ctrlKey: true }, free), null);
+  assert.equal(shortcutFor({ key: 'f' }, { typing: true, onView: true }), null);
+  assert.equal(shortcutFor({ key: 'f', defaultPrevented: true }, free), null);
+
+  const { snapshotName } = await load('snapshot.js');
+  const at = new Date('2024-05-06T07:08:09.123Z');
+  assert.equal(snapshotName('default', at, 42), 'litstream-default-20240506-070809-v42.jpg');
+  assert.equal(snapshotName('lab-2', at, undefined), 'litstream-lab-2-20240506-070809.jpg');
 });

@@ -1,0 +1,188 @@
+// The page's link to its room on the server: the WebSocket (frames, params, stats, patches)
+// while it gets through, else the MJPEG stream with params polled and patched over REST.
+// DOM-free: the socket, the REST calls and both views come in from outside.
+
+import { PatchSender } from './patch-sender.js';
+
+const POLL_MS = 2000;  // how often params are read over REST while on MJPEG
+
+export class ServerLink {
+  /**
+   * @param {object} o
+   * @param {import('./connection.js').Connection} o.connection  the room's WebSocket
+   * @param {import('./rest-api.js').RestApi} o.api
+   * @param {import('./params-store.js').ParamsStore} o.store  where received params go
+   * @param {() => string} o.token  the room's token, sent as the "auth" message
+   * @param {{push(blob, meta), reset(), show(on: boolean), last: {blob, meta}}} o.view  shows the
+   *        WebSocket frames
+   * @param {{start(handlers), stop()}} o.mjpeg  shows the MJPEG stream
+   * @param {(conn: string, retryAt: number) => void} o.onStatus  'connecting' | 'live' |
+   *        'reconnecting' | 'waiting' (retryAt: when the next attempt starts) | 'mjpeg' | 'offline'
+   * @param {() => void} [o.onOpen]  the WebSocket (re)opened
+   * @param {(width: number, height: number) => void} [o.onPicture]  an MJPEG picture showed
+   * @param {(stats: object) => void} [o.onServerStats]
+   * @param {(message: string, path?: string) => void} [o.onError]  the server refused a change
+   * @param {() => void} [o.onAuthRefused]
+   * @param {(version: number, sentAt: number) => void} [o.onAcknowledged]  a patch took effect
+   * @param {object} [o.senderOptions]  passed to PatchSender (tests: schedule, now)
+   */
+  constructor({
+    connection, api, store, token, view, mjpeg, onStatus, onOpen = () => {}, onPicture = () => {},
+    onServerStats = () => {}, onError = () => {}, onAuthRefused = () => {}, onAcknowledged = () => {},
+    senderOptions = {},
+  }) {
+    Object.assign(this, { connection, api, store, token, view, mjpeg });
+    this.on = { status: onStatus, open: onOpen, picture: onPicture, serverStats: onServerStats, error: onError, authRefused: onAuthRefused };
+    this.mode = 'ws';          // 'ws' | 'mjpeg'
+    this.conn = 'connecting';  // what was last reported to onStatus
+    this.pollTimer = 0;
+    this.sender = new PatchSender({
+      ...senderOptions,
+      send: (patch) => this.sendPatch(patch),
+      current: () => this.store.params,
+      onAcknowledged: (version, sentAt) => { if (Number.isFinite(version)) onAcknowledged(version, sentAt); },
+    });
+    connection.addEventListener('state', (event) => this.onSocketState(event.detail));
+    connection.addEventListener('message', (event) => this.onSocketMessage(event.detail));
+    connection.addEventListener('frame', (event) => this.view.push(event.detail.blob, event.detail.meta));
+  }
+
+  /** True while the WebSocket is open and frames arrive on it (the page's own numbers apply). */
+  get live() {
+    return this.mode === 'ws' && this.conn === 'live';
+  }
+
+  /** The picture on screen for a snapshot: the last WebSocket frame, none while on MJPEG. */
+  latestFrame() {
+    const { blob, meta } = this.view.last;
+    return { blob: this.mode === 'ws' ? blob : null, version: meta?.version };
+  }
+
+  start() {
+    this.setConn('connecting');
+    if (this.connection.supported) this.connection.start();
+    else this.fetchParams().then(() => this.startMjpeg());
+  }
+
+  /** Queues a change to the room's params; coalesced, sent when the link allows. */
+  edit(patch) {
+    this.sender.queue(patch);
+  }
+
+  /** Paths with a local value the server has not confirmed yet. */
+  unconfirmedPaths() {
+    return this.sender.unconfirmedPaths();
+  }
+
+  /** Sends the room's token (if any); before any patch, since messages arrive in order. */
+  sendAuth() {
+    const token = this.token();
+    if (token) this.connection.send({ type: 'auth', token });
+  }
+
+  /** Stops waiting for the next reconnect attempt (e.g. the tab became visible again). */
+  retryNow() {
+    this.connection.retryNow();
+  }
+
+  /** Reads the params over REST; true when the server answered. */
+  async fetchParams() {
+    const answer = await this.api.params();
+    if (!answer) return false;
+    // A WebSocket broadcast is newer than (or as new as) anything polled over HTTP.
+    if (this.mode === 'mjpeg' || !this.store.params) this.store.set(answer.doc, answer.version);
+    return true;
+  }
+
+  setConn(conn, retryAt = 0) {
+    this.conn = conn;
+    this.on.status(conn, retryAt);
+  }
+
+  async onSocketState({ state, retryAt, failedOpens, everOpened }) {
+    if (state === 'open') {
+      this.stopMjpeg();
+      this.view.reset();
+      this.on.open();
+      this.setConn('live');
+      this.sendAuth();
+      this.sender.flush();
+    } else if (state === 'connecting') {
+      if (this.mode !== 'mjpeg') this.setConn(this.conn === 'live' || this.conn === 'waiting' ? 'reconnecting' : 'connecting');
+    } else if (state === 'waiting') {
+      this.sender.onDisconnect();
+      if (this.mode === 'mjpeg') return;
+      this.setConn('waiting', retryAt);
+      // WebSockets that never open while HTTP answers (a proxy that drops upgrades): MJPEG.
+      if (!everOpened && failedOpens >= 2 && await this.fetchParams()) this.startMjpeg();
+    }
+  }
+
+  onSocketMessage(msg) {
+    if (!msg || typeof msg !== 'object') return;
+    if (msg.type === 'params') {
+      const version = Number(msg.version);
+      if (!msg.params || typeof msg.params !== 'object') return;
+      // The sender first: a broadcast that answers its patch frees those controls to follow.
+      this.sender.onParams(version, msg.params);
+      this.store.set(msg.params, version);
+    } else if (msg.type === 'stats') {
+      this.on.serverStats(msg);
+    } else if (msg.type === 'auth') {
+      if (!msg.ok) this.on.authRefused();
+    } else if (msg.type === 'error' && msg.retry_after_ms !== undefined) {
+      this.sender.onRateLimited(msg.retry_after_ms);  // not the user's mistake: no message, a retry
+    } else if (msg.type === 'error') {
+      this.on.error(msg.error, msg.path);
+      this.sender.onError();
+    }
+  }
+
+  sendPatch(patch) {
+    if (this.connection.state === 'open') return this.connection.send({ type: 'params', patch });
+    if (this.mode !== 'mjpeg') return false;
+    this.restPatch(patch);
+    return true;
+  }
+
+  async restPatch(patch) {
+    let answer;
+    try {
+      answer = await this.api.patch(patch);
+    } catch {
+      this.sender.onError();
+      return;
+    }
+    if (answer.outcome === 'rate-limited') {  // sent again when the server allows
+      this.sender.onRateLimited(answer.retryAfterMs);
+    } else if (answer.outcome === 'refused') {
+      this.on.error(answer.error, answer.path);
+      this.sender.onError();
+    } else {
+      this.store.set(answer.doc, answer.version);
+      this.sender.onParams(answer.version, answer.doc);
+    }
+  }
+
+  startMjpeg() {
+    if (this.mode === 'mjpeg') return;
+    this.mode = 'mjpeg';
+    this.mjpeg.start({
+      shown: (width, height) => { this.on.picture(width, height); this.setConn('mjpeg'); },
+      failed: () => this.setConn('offline'),
+    });
+    this.view.show(false);
+    this.setConn('mjpeg');
+    clearInterval(this.pollTimer);
+    this.pollTimer = setInterval(() => this.fetchParams(), POLL_MS);
+    this.sender.flush();
+  }
+
+  stopMjpeg() {
+    if (this.mode !== 'mjpeg') return;
+    this.mode = 'ws';
+    clearInterval(this.pollTimer);
+    this.mjpeg.stop();
+    this.view.show(true);
+  }
+}
