@@ -62,6 +62,11 @@ ENV NVIDIA_VISIBLE_DEVICES=all \
     NVIDIA_DRIVER_CAPABILITIES=graphics,utility
 
 COPY --from=build /opt/litstream /opt/litstream
+# litstream's licence beside the Debian packages' (/usr/share/doc/*/copyright; docs/licenses.md),
+# and the notices of the header-only libraries compiled into the binary.
+COPY LICENSE /usr/share/doc/litstream/LICENSE
+COPY --from=build /usr/share/doc/nlohmann-json3-dev/copyright /usr/share/doc/litstream/third-party/nlohmann-json.copyright
+COPY --from=build /usr/share/doc/libglm-dev/copyright /usr/share/doc/litstream/third-party/glm.copyright
 COPY docker/healthcheck.sh /usr/local/bin/litstream-healthcheck
 # A missing shared library fails the build here, not at the first request.
 RUN if ldd /opt/litstream/bin/litstream | grep 'not found'; then exit 1; fi

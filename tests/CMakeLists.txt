@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# A unit test binary: litstream_unit_test(NAME SOURCES ... LIBS ...)
+# A GoogleTest binary, its tests discovered by ctest: litstream_test(NAME SOURCES ... LIBS ... LABELS ...)
 function(litstream_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
@@ -19,6 +19,7 @@ add_subdirectory(unit)
 add_subdirectory(integration)
 add_subdirectory(e2e)
 add_subdirectory(container)
+add_subdirectory(install)
 add_subdirectory(bench)
 
 # `litstream_tests`: the server and every C++ test binary, nothing else (no probe, fuzzers):

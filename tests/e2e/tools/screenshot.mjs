@@ -1,4 +1,4 @@
-// Takes the README's screenshot of the web client against the real server:
+// Takes the web client's screenshot (docs/web-client.md) against the real server:
 //   LITSTREAM_BINARY=build/litstream node tests/e2e/tools/screenshot.mjs docs/web_client.png [1280x800] [lang]
 // Japanese labels need a Japanese font on the machine (e.g. Debian's fonts-ipafont-gothic).
 
