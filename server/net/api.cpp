@@ -255,10 +255,12 @@ Response handle_room_item(ServerState& state, const Route& route, const Request&
   return empty_response(reply_to(req), http::status::no_content);
 }
 
-Response handle_static(ServerState& state, const Route& route, const Request& req) {
+// A file under `root` (the page, or the shaders at /shaders/...), for GET and HEAD.
+Response handle_file(const std::filesystem::path& root, std::string_view path, const Route& route,
+                     const Request& req) {
   if (req.method() != http::verb::get && req.method() != http::verb::head)
     return method_not_allowed(req, "GET, HEAD");
-  const StaticFile f = resolve_static(state.config.web_root, route.path);
+  const StaticFile f = resolve_static(root, path);
   if (f.status == StaticStatus::BadRequest)
     return error(req, http::status::bad_request, "the path is not allowed: " + route.path);
   if (f.status != StaticStatus::Ok)
@@ -281,8 +283,11 @@ bool parse_time(const std::string& text, double& t) {
   return ec == std::errc() && ptr == last && std::isfinite(t) && std::abs(t) <= 1e9;
 }
 
+// frame.jpg or frame.png (lossless) of `room`, now or at ?t=.
 void handle_frame(ServerState& state, std::shared_ptr<stream::Room> room, const Route& route,
                   const Request& req, Send send) {
+  const auto encoding =
+      route.resource == Resource::FramePng ? stream::ImageEncoding::Png : stream::ImageEncoding::Jpeg;
   if (req.method() != http::verb::get) return send(method_not_allowed(req, "GET"));
   std::optional<double> t;
   if (auto v = query_value(route.query, "t")) {
@@ -297,15 +302,15 @@ void handle_frame(ServerState& state, std::shared_ptr<stream::Room> room, const 
   auto done = [send, to = reply_to(req)](stream::FramePtr frame, const std::string& why) {
     if (!frame) return send(json_error(to, http::status::service_unavailable, why));
     Response res = body_response(
-        to, http::status::ok, "image/jpeg",
-        std::string(reinterpret_cast<const char*>(frame->jpeg.data()), frame->jpeg.size()));
+        to, http::status::ok, frame->encoding == stream::ImageEncoding::Png ? "image/png" : "image/jpeg",
+        std::string(reinterpret_cast<const char*>(frame->image.data()), frame->image.size()));
     res.set("X-Litstream-Version", std::to_string(frame->version));
     char time[32];
     std::snprintf(time, sizeof time, "%.6f", frame->time);
     res.set("X-Litstream-Time", time);
     send(std::move(res));
   };
-  if (!state.render.snapshot(std::move(room), t, std::move(done))) {
+  if (!state.render.snapshot(std::move(room), t, std::move(done), encoding)) {
     state.metrics.refuse(stream::Refusal::Busy);
     Response res = error(req, http::status::service_unavailable,
                          "too many frames requested at once; retry shortly");
@@ -354,7 +359,11 @@ void handle_request(ServerState& state, const Route& route, Request&& req, Send 
     }
     case Resource::RoomList: return send(handle_rooms(state, req));
     case Resource::RoomItem: return send(handle_room_item(state, route, req));
-    case Resource::Static: return send(handle_static(state, route, req));
+    case Resource::Static: return send(handle_file(state.config.web_root, route.path, route, req));
+    case Resource::Shader:
+      return send(handle_file(state.config.shader_dir,
+                              std::string_view(route.path).substr(std::string_view("/shaders").size()),
+                              route, req));
     case Resource::NotFound:
       return send(error(req, http::status::not_found, "no such resource: " + route.path));
     case Resource::WebSocket:
@@ -366,6 +375,7 @@ void handle_request(ServerState& state, const Route& route, Request&& req, Send 
     case Resource::Schema:
     case Resource::Params:
     case Resource::Frame:
+    case Resource::FramePng:
     case Resource::BadRoom: break;
   }
   std::optional<Response> err;

@@ -101,12 +101,12 @@ void MjpegSession::pump() {
   }
   part_header_ = "--" + std::string(kBoundary) +
                  "\r\nContent-Type: image/jpeg\r\nContent-Length: " +
-                 std::to_string(sending_->jpeg.size()) +
+                 std::to_string(sending_->image.size()) +
                  "\r\nX-Litstream-Seq: " + std::to_string(sending_->seq) +
                  "\r\nX-Litstream-Version: " + std::to_string(sending_->version) + "\r\n\r\n";
   static constexpr std::string_view crlf = "\r\n";
   const std::array<asio::const_buffer, 3> buffers{asio::buffer(part_header_),
-                                                  asio::buffer(sending_->jpeg),
+                                                  asio::buffer(sending_->image),
                                                   asio::buffer(crlf.data(), crlf.size())};
   stream_.expires_after(kWriteTimeout);
   asio::async_write(stream_, buffers,
@@ -119,7 +119,7 @@ void MjpegSession::on_write(beast::error_code ec, std::size_t) {
     return finish();
   }
   state_.metrics.frames_sent_mjpeg.fetch_add(1, std::memory_order_relaxed);
-  state_.metrics.bytes_sent.fetch_add(sending_->jpeg.size(), std::memory_order_relaxed);
+  state_.metrics.bytes_sent.fetch_add(sending_->image.size(), std::memory_order_relaxed);
   sending_.reset();
   pump();
 }

@@ -9,6 +9,7 @@ namespace {
 Resource room_resource(std::string_view rest) {
   if (rest == "params") return Resource::Params;
   if (rest == "frame.jpg") return Resource::Frame;
+  if (rest == "frame.png") return Resource::FramePng;
   if (rest == "stream.mjpg") return Resource::Mjpeg;
   if (rest == "ws") return Resource::WebSocket;
   if (rest == "schema") return Resource::Schema;
@@ -29,6 +30,7 @@ Route route(std::string_view target) {
   else if (p == "/api/schema") r.resource = Resource::Schema;
   else if (p == "/api/params") r.resource = Resource::Params;
   else if (p == "/api/frame.jpg") r.resource = Resource::Frame;
+  else if (p == "/api/frame.png") r.resource = Resource::FramePng;
   else if (p == "/stream.mjpg") r.resource = Resource::Mjpeg;
   else if (p == "/ws") r.resource = Resource::WebSocket;
   else if (p == "/api/rooms" || p == "/api/rooms/") r.resource = Resource::RoomList;
@@ -47,6 +49,8 @@ Route route(std::string_view target) {
       r.resource = res;
       r.room = std::string(name);
     }
+  } else if (p.starts_with("/shaders/")) {
+    r.resource = Resource::Shader;
   } else if (p == "/api" || p.starts_with("/api/")) {
     r.resource = Resource::NotFound;
   } else {

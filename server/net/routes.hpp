@@ -11,13 +11,15 @@
 namespace litstream::net {
 
 enum class Resource {
-  Healthz, Metrics, Schema, Params, Frame, Mjpeg, WebSocket, RoomList, Static, NotFound, BadRoom,
-  RoomItem  // /api/rooms/{room}: GET, DELETE
+  Healthz, Metrics, Schema, Params, Frame, FramePng, Mjpeg, WebSocket, RoomList, Static, NotFound,
+  BadRoom,
+  RoomItem,  // /api/rooms/{room}: GET, DELETE
+  Shader     // /shaders/{file}: the GLSL sources the renderer compiles, as they are
 };
 
 struct Route {
   Resource resource = Resource::NotFound;
-  std::string room{stream::kDefaultRoom};  // of room resources (Schema, Params, Frame, Mjpeg, WebSocket)
+  std::string room{stream::kDefaultRoom};  // of room resources (Schema, Params, Frame*, Mjpeg, WebSocket)
   std::string path;              // the path part of the target (before '?')
   std::string query;             // after '?', undecoded
 };

@@ -226,12 +226,12 @@ void WebsocketSession::on_write(beast::error_code ec, std::size_t) {
   if (sending_ == Sending::Meta) {
     sending_ = Sending::Jpeg;
     ws_.binary(true);
-    ws_.async_write(asio::buffer(sending_frame_->jpeg),
+    ws_.async_write(asio::buffer(sending_frame_->image),
                     beast::bind_front_handler(&WebsocketSession::on_write, shared_from_this()));
     return;
   }
   if (sending_ == Sending::Jpeg) {
-    const std::size_t n = sending_frame_->jpeg.size();
+    const std::size_t n = sending_frame_->image.size();
     state_.metrics.frames_sent_ws.fetch_add(1, std::memory_order_relaxed);
     state_.metrics.bytes_sent.fetch_add(n, std::memory_order_relaxed);
     ++frames_window_;

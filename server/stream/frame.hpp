@@ -1,4 +1,4 @@
-// One encoded frame: the JPEG bytes and what it shows. Encoded once, shared read-only by every
+// One encoded frame: the image bytes and what it shows. Encoded once, shared read-only by every
 // viewer of its room (std::shared_ptr<const Frame>).
 #pragma once
 
@@ -10,8 +10,12 @@
 
 namespace litstream::stream {
 
+// How a frame is encoded: JPEG for every viewer; PNG (lossless) for a snapshot asked as PNG.
+enum class ImageEncoding { Jpeg, Png };
+
 struct Frame {
-  std::vector<std::uint8_t> jpeg;
+  std::vector<std::uint8_t> image;  // a complete JPEG (or PNG, see encoding)
+  ImageEncoding encoding = ImageEncoding::Jpeg;
   std::uint64_t seq = 0;      // per room, increasing in render order
   std::uint64_t version = 0;  // params version it was rendered with
   double time = 0.0;          // animation time, seconds

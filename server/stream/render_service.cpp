@@ -4,6 +4,7 @@
 #include <cstdlib>
 
 #include "encode/jpeg_encoder.hpp"
+#include "encode/png_writer.hpp"
 #include "log.hpp"
 #include "protocol/messages.hpp"
 #include "render/render_errors.hpp"
@@ -118,18 +119,19 @@ void RenderService::wake() {
 }
 
 bool RenderService::snapshot(std::shared_ptr<Room> room, std::optional<double> t,
-                             SnapshotDone done) {
+                             SnapshotDone done, ImageEncoding encoding) {
   {
     std::lock_guard lock(mutex_);
     if (stopping_ || snapshots_.size() >= options_.max_snapshots) return false;
-    snapshots_.push_back(Snapshot{std::move(room), t, std::move(done)});
+    snapshots_.push_back(Snapshot{std::move(room), t, std::move(done), encoding});
     ++wake_gen_;
   }
   cv_.notify_all();
   return true;
 }
 
-std::future<FramePtr> RenderService::snapshot(std::shared_ptr<Room> room, std::optional<double> t) {
+std::future<FramePtr> RenderService::snapshot(std::shared_ptr<Room> room, std::optional<double> t,
+                                              ImageEncoding encoding) {
   auto promise = std::make_shared<std::promise<FramePtr>>();
   auto future = promise->get_future();
   const bool queued = snapshot(std::move(room), t, [promise](FramePtr f, const std::string& error) {
@@ -137,7 +139,7 @@ std::future<FramePtr> RenderService::snapshot(std::shared_ptr<Room> room, std::o
       promise->set_value(std::move(f));
     else
       promise->set_exception(std::make_exception_ptr(std::runtime_error(error)));
-  });
+  }, encoding);
   if (!queued) promise->set_exception(std::make_exception_ptr(std::runtime_error("too many snapshots queued")));
   return future;
 }
@@ -235,7 +237,7 @@ bool RenderService::draw_next(std::unique_lock<std::mutex>& lock, const DueRoom&
     lock.unlock();
     last_was_snapshot_ = true;
     RenderJob job = s.room->snapshot_job(s.t);
-    draw(buffer, std::move(s.room), std::move(job), std::move(s.done));
+    draw(buffer, std::move(s.room), std::move(job), std::move(s.done), s.encoding);
   } else {
     lock.unlock();
     last_was_snapshot_ = false;
@@ -267,7 +269,8 @@ void RenderService::wait_for_work(std::unique_lock<std::mutex>& lock,
     cv_.wait(lock);
 }
 
-void RenderService::draw(int buffer, std::shared_ptr<Room> room, RenderJob job, SnapshotDone done) {
+void RenderService::draw(int buffer, std::shared_ptr<Room> room, RenderJob job, SnapshotDone done,
+                         ImageEncoding encoding) {
   const auto start = Clock::now();
   std::optional<FrameFailure> failure;
   std::string error;
@@ -303,7 +306,7 @@ void RenderService::draw(int buffer, std::shared_ptr<Room> room, RenderJob job, 
                             std::to_string(ended->frames) + " failed frames in " +
                             seconds_text(Clock::now() - ended->since) + " s");
   }
-  hand_to_encoders(EncodeJob{std::move(room), std::move(done), std::move(job), buffer, start});
+  hand_to_encoders(EncodeJob{std::move(room), std::move(done), std::move(job), buffer, start, encoding});
 }
 
 void RenderService::hand_to_encoders(EncodeJob job) {
@@ -488,8 +491,13 @@ void RenderService::encode(EncodeJob& job, encode::JpegEncoder& encoder,
   auto frame = std::make_shared<Frame>();
   const auto start = Clock::now();
   try {
-    encoder.encode(rgba.pixels.data(), rgba.width, rgba.height, job.job.state->params.stream.quality,
-                   true, scratch);
+    if (job.encoding == ImageEncoding::Png) {
+      frame->image = encode::encode_png(rgba.pixels.data(), rgba.width, rgba.height, true);
+    } else {
+      encoder.encode(rgba.pixels.data(), rgba.width, rgba.height,
+                     job.job.state->params.stream.quality, true, scratch);
+      frame->image.assign(scratch.begin(), scratch.end());
+    }
   } catch (const std::exception& e) {
     release_buffer(job.buffer);
     metrics_.drop(DropReason::Error);
@@ -500,7 +508,7 @@ void RenderService::encode(EncodeJob& job, encode::JpegEncoder& encoder,
   frame->width = rgba.width;
   frame->height = rgba.height;
   release_buffer(job.buffer);
-  frame->jpeg.assign(scratch.begin(), scratch.end());
+  frame->encoding = job.encoding;
   frame->encoded_at = Clock::now();
   metrics_.encode_seconds.observe(std::chrono::duration<double>(frame->encoded_at - start).count());
   metrics_.frames_encoded.fetch_add(1, std::memory_order_relaxed);
@@ -509,7 +517,7 @@ void RenderService::encode(EncodeJob& job, encode::JpegEncoder& encoder,
   frame->time = job.job.time;
   frame->render_start = job.render_start;
   frame->meta_json = protocol::wire_text(protocol::FrameMessage{
-      frame->seq, frame->version, frame->time, frame->width, frame->height, frame->jpeg.size()});
+      frame->seq, frame->version, frame->time, frame->width, frame->height, frame->image.size()});
   if (job.done) {
     metrics_.snapshots.fetch_add(1, std::memory_order_relaxed);
     job.done(std::move(frame), {});

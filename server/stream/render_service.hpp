@@ -93,8 +93,11 @@ class RenderService {
 
   // One frame of `room` at animation time `t` (now when nullopt), through the render thread.
   // Returns false (and never calls `done`) when too many snapshots are queued.
-  bool snapshot(std::shared_ptr<Room> room, std::optional<double> t, SnapshotDone done);
-  std::future<FramePtr> snapshot(std::shared_ptr<Room> room, std::optional<double> t);
+  // `encoding`: JPEG at the room's stream.quality, or lossless PNG.
+  bool snapshot(std::shared_ptr<Room> room, std::optional<double> t, SnapshotDone done,
+                ImageEncoding encoding = ImageEncoding::Jpeg);
+  std::future<FramePtr> snapshot(std::shared_ptr<Room> room, std::optional<double> t,
+                                 ImageEncoding encoding = ImageEncoding::Jpeg);
 
   RendererInfo info() const;  // of the current renderer (it may have been rebuilt)
   // The textures a renderer can show with textures from `texture_dir`: built-in, then files.
@@ -107,6 +110,7 @@ class RenderService {
     std::shared_ptr<Room> room;
     std::optional<double> t;
     SnapshotDone done;
+    ImageEncoding encoding = ImageEncoding::Jpeg;
   };
   struct EncodeJob {
     std::shared_ptr<Room> room;  // live frame of this room
@@ -114,6 +118,7 @@ class RenderService {
     RenderJob job;
     int buffer = -1;
     std::chrono::steady_clock::time_point render_start;
+    ImageEncoding encoding = ImageEncoding::Jpeg;
   };
 
   // The live room due first, for the render loop.
@@ -136,7 +141,8 @@ class RenderService {
   void wait_for_work(std::unique_lock<std::mutex>& lock, std::optional<Clock::time_point> due);
   // Draws into `buffer` (the caller's, from the pool) and hands it to the encoders, or
   // counts the failure and gives the buffer back.
-  void draw(int buffer, std::shared_ptr<Room> room, RenderJob job, SnapshotDone done);
+  void draw(int buffer, std::shared_ptr<Room> room, RenderJob job, SnapshotDone done,
+            ImageEncoding encoding = ImageEncoding::Jpeg);
   void hand_to_encoders(EncodeJob job);
 
   // --- the encoders ---

@@ -1,5 +1,6 @@
 #include "clients.hpp"
 
+#include <png.h>
 #include <turbojpeg.h>
 
 #include <boost/asio/connect.hpp>
@@ -31,14 +32,11 @@ bool run_until(asio::io_context& ioc, const bool& done, std::chrono::steady_cloc
   return done;
 }
 
-// Reads one response from `stream` (the connection is closed when none comes in time).
-HttpResult read_response(asio::io_context& ioc, beast::tcp_stream& stream, beast::flat_buffer& buffer,
-                         std::chrono::steady_clock::time_point deadline, bool head);
-
 // What of the response is read: all of it, no body (the answer to HEAD), or the header only
 // (a stream whose body never ends).
 enum class Read { Whole, NoBody, HeaderOnly };
 
+// Reads one response from `stream` (the connection is closed when none comes in time).
 HttpResult read_response(asio::io_context& ioc, beast::tcp_stream& stream, beast::flat_buffer& buffer,
                          std::chrono::steady_clock::time_point deadline, Read read);
 
@@ -384,6 +382,19 @@ std::optional<Jpeg> decode_jpeg(const std::string& bytes) {
     }
   }
   tjDestroy(h);
+  return out;
+}
+
+std::optional<Rgba> decode_png(const std::string& bytes) {
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_memory(&image, bytes.data(), bytes.size())) return std::nullopt;
+  image.format = PNG_FORMAT_RGBA;
+  Rgba out{int(image.width), int(image.height), std::vector<unsigned char>(PNG_IMAGE_SIZE(image))};
+  if (!png_image_finish_read(&image, nullptr, out.pixels.data(), 0, nullptr)) {
+    png_image_free(&image);
+    return std::nullopt;
+  }
   return out;
 }
 

@@ -127,6 +127,15 @@ struct Jpeg {
 // Decodes with TurboJPEG; nullopt when the bytes are not a valid JPEG.
 std::optional<Jpeg> decode_jpeg(const std::string& bytes);
 
+// An 8-bit RGBA picture, rows top-down.
+struct Rgba {
+  int width = 0;
+  int height = 0;
+  std::vector<unsigned char> pixels;  // width * height * 4
+};
+// Decodes with libpng; nullopt when the bytes are not a valid PNG.
+std::optional<Rgba> decode_png(const std::string& bytes);
+
 // The value of a metric line "name{labels} value" (labels as written, "" for none).
 double metric(const std::string& text, const std::string& name_and_labels);
 

@@ -144,6 +144,15 @@ const std::vector<Row>& rows() {
       {"BadRoomName", Kind::Http, get_request("/api/rooms/..%2f/params"), 400},
       {"FrameTimeNaN", Kind::Http, get_request("/api/frame.jpg?t=nan"), 400},
       {"FrameTimeHuge", Kind::Http, get_request("/api/frame.jpg?t=1e400"), 400},
+      {"PngTimeNaN", Kind::Http, get_request("/api/frame.png?t=nan"), 400},
+      {"PngBadRoom", Kind::Http, get_request("/api/rooms/NO/frame.png"), 400},
+      {"PngWrongMethod", Kind::Http,
+       "DELETE /api/frame.png HTTP/1.1\r\nHost: a\r\nConnection: close\r\n\r\n", 405},
+      {"ShaderTraversal", Kind::Http, get_request("/shaders/../CMakeLists.txt"), 400},
+      {"ShaderEncodedTraversal", Kind::Http, get_request("/shaders/%2e%2e/server/main.cpp"), 400},
+      {"ShaderMissing", Kind::Http, get_request("/shaders/nothing.glsl"), 404},
+      {"ShaderWrongMethod", Kind::Http,
+       "PUT /shaders/scene.vert HTTP/1.1\r\nHost: a\r\nContent-Length: 0\r\nConnection: close\r\n\r\n", 405},
       // pages of other origins: no changes, no WebSocket (same origin unless --allow-origin)
       {"CrossOriginPatch", Kind::Http, from_origin(patch_request(R"({"shading":"vertex"})"), "http://evil.example"), 403},
       {"CrossOriginPut", Kind::Http, [] {

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <fstream>
+#include <sstream>
 #include <thread>
 
 #include "clients.hpp"
@@ -144,6 +146,49 @@ TEST(ServerStream, SnapshotsAreDeterministicAtAGivenTime) {
   ASSERT_EQ(bad.status, 400);
   EXPECT_TRUE(bad.json().contains("error"));
   EXPECT_EQ(http(server.port(), "GET", "/api/frame.jpg?t=nan").status, 400);
+}
+
+TEST(ServerStream, PngFramesAreTheLosslessPictureOfTheJpegOnes) {
+  ServerProcess server;
+  const auto png = http(server.port(), "GET", "/api/frame.png?t=1.5");
+  ASSERT_EQ(png.status, 200);
+  EXPECT_EQ(png.header("content-type"), "image/png");
+  EXPECT_EQ(png.header("x-litstream-time"), "1.500000");
+  EXPECT_EQ(png.body, http(server.port(), "GET", "/api/frame.png?t=1.5").body);  // deterministic
+  const auto decoded = decode_png(png.body);
+  ASSERT_TRUE(decoded);
+  EXPECT_EQ(decoded->width, 640);
+  EXPECT_EQ(decoded->height, 480);
+  // Same picture as the JPEG of that time: the mean brightness agrees within JPEG's error.
+  double sum = 0.0;
+  for (std::size_t i = 0; i < decoded->pixels.size(); i += 4)
+    sum += decoded->pixels[i] + decoded->pixels[i + 1] + decoded->pixels[i + 2];
+  const double png_mean = sum / (3.0 * decoded->width * decoded->height);
+  const auto jpeg = decode_jpeg(http(server.port(), "GET", "/api/frame.jpg?t=1.5").body);
+  ASSERT_TRUE(jpeg);
+  EXPECT_NEAR(png_mean, jpeg->mean, 1.5);
+  // Top row first: the top of the picture is background, not the scene's lower half.
+  const auto& bg = decoded->pixels;
+  EXPECT_LT(bg[0] + bg[1] + bg[2], 3 * 40);
+  EXPECT_EQ(bg[3], 255);
+  const auto room = http(server.port(), "GET", "/api/rooms/png-room/frame.png");
+  ASSERT_EQ(room.status, 200);
+  EXPECT_TRUE(decode_png(room.body));
+}
+
+TEST(ServerStream, ShadersAreServedAsTheyAre) {
+  ServerProcess server;
+  for (const char* file : {"scene.vert", "scene.frag", "lighting.glsl", "marker.vert", "marker.frag"}) {
+    std::ifstream in(std::string(LITSTREAM_SOURCE_DIR) + "/shaders/" + file, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    const auto r = http(server.port(), "GET", std::string("/shaders/") + file);
+    ASSERT_EQ(r.status, 200) << file;
+    EXPECT_EQ(r.body, text.str()) << file;
+    EXPECT_EQ(r.header("content-type"), "text/plain; charset=utf-8") << file;
+  }
+  EXPECT_EQ(http(server.port(), "GET", "/shaders/none.glsl").status, 404);
+  EXPECT_EQ(http(server.port(), "GET", "/shaders/%2e%2e/CMakeLists.txt").status, 400);
 }
 
 TEST(ServerStream, PausedAndUnchangedIsNotRerendered) {
