@@ -1,6 +1,6 @@
 # Listener, HTTP / WebSocket / MJPEG sessions, routes, static files (Boost.Beast over Asio).
 add_library(litstream_net STATIC routes.cpp static_files.cpp origin_policy.cpp request_guard.cpp
-            responses.cpp client_message.cpp server_state.cpp api.cpp http_session.cpp
+            responses.cpp etag.cpp client_message.cpp server_state.cpp api.cpp http_session.cpp
             websocket_session.cpp mjpeg_session.cpp listener.cpp server.cpp stream_probe.cpp)
 litstream_expose(litstream_net net PUBLIC)
 target_compile_definitions(litstream_net PUBLIC BOOST_ASIO_NO_DEPRECATED)

@@ -7,9 +7,11 @@
 #include <nlohmann/json.hpp>
 
 #include "log.hpp"
+#include "net/etag.hpp"
 #include "net/responses.hpp"
 #include "net/static_files.hpp"
 #include "params/param_json.hpp"
+#include "stream/scene_export.hpp"
 
 namespace litstream::net {
 
@@ -283,6 +285,60 @@ bool parse_time(const std::string& text, double& t) {
   return ec == std::errc() && ptr == last && std::isfinite(t) && std::abs(t) <= 1e9;
 }
 
+// ?t= of a request: false (and a 400 in `err`) when it is there but not a finite number.
+bool time_query(const Route& route, const Request& req, std::optional<double>& t,
+                std::optional<Response>& err) {
+  const auto v = query_value(route.query, "t");
+  if (!v) return true;
+  std::string decoded;
+  double value = 0.0;
+  if (!percent_decode(*v, decoded) || !parse_time(decoded, value)) {
+    err = error(req, http::status::bad_request,
+                "t must be a finite number of seconds, got '" + *v + "'");
+    return false;
+  }
+  t = value;
+  return true;
+}
+
+void set_frame_headers(Response& res, std::uint64_t version, double time) {
+  res.set("X-Litstream-Version", std::to_string(version));
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6f", time);
+  res.set("X-Litstream-Time", text);
+}
+
+// scene.glb of `room` at ?t= (now by default), built on this thread: no GL, no render queue.
+// Strong ETag of the bytes; a matching If-None-Match gets 304.
+Response handle_scene_glb(ServerState& state, stream::Room& room, const Route& route,
+                          const Request& req) {
+  if (req.method() != http::verb::get) return method_not_allowed(req, "GET");
+  std::optional<double> t;
+  std::optional<Response> err;
+  if (!time_query(route, req, t, err)) return std::move(*err);
+  const stream::RenderJob job = room.snapshot_job(t);
+  std::vector<std::uint8_t> glb;
+  try {
+    glb = stream::scene_glb(job.state->params, job.time, state.config.texture_dir);
+  } catch (const std::exception& e) {
+    return error(req, http::status::service_unavailable,
+                 std::string("scene export failed: ") + e.what());
+  }
+  const std::string etag = strong_etag(glb);
+  const auto match = req.find(http::field::if_none_match);
+  const bool unchanged =
+      match != req.end() &&
+      none_match_hits(std::string_view(match->value().data(), match->value().size()), etag);
+  Response res = unchanged
+                     ? empty_response(reply_to(req), http::status::not_modified)
+                     : body_response(reply_to(req), http::status::ok, "model/gltf-binary",
+                                     std::string(glb.begin(), glb.end()), "no-cache");
+  res.set(http::field::etag, etag);
+  res.set(http::field::cache_control, "no-cache");
+  set_frame_headers(res, job.state->version, job.time);
+  return res;
+}
+
 // frame.jpg or frame.png (lossless) of `room`, now or at ?t=.
 void handle_frame(ServerState& state, std::shared_ptr<stream::Room> room, const Route& route,
                   const Request& req, Send send) {
@@ -290,24 +346,15 @@ void handle_frame(ServerState& state, std::shared_ptr<stream::Room> room, const 
       route.resource == Resource::FramePng ? stream::ImageEncoding::Png : stream::ImageEncoding::Jpeg;
   if (req.method() != http::verb::get) return send(method_not_allowed(req, "GET"));
   std::optional<double> t;
-  if (auto v = query_value(route.query, "t")) {
-    std::string decoded;
-    double value = 0.0;
-    if (!percent_decode(*v, decoded) || !parse_time(decoded, value))
-      return send(error(req, http::status::bad_request,
-                        "t must be a finite number of seconds, got '" + *v + "'"));
-    t = value;
-  }
+  std::optional<Response> err;
+  if (!time_query(route, req, t, err)) return send(std::move(*err));
   // The frame comes later, on an encoder thread: the answer is made then, and sent.
   auto done = [send, to = reply_to(req)](stream::FramePtr frame, const std::string& why) {
     if (!frame) return send(json_error(to, http::status::service_unavailable, why));
     Response res = body_response(
         to, http::status::ok, frame->encoding == stream::ImageEncoding::Png ? "image/png" : "image/jpeg",
         std::string(reinterpret_cast<const char*>(frame->image.data()), frame->image.size()));
-    res.set("X-Litstream-Version", std::to_string(frame->version));
-    char time[32];
-    std::snprintf(time, sizeof time, "%.6f", frame->time);
-    res.set("X-Litstream-Time", time);
+    set_frame_headers(res, frame->version, frame->time);
     send(std::move(res));
   };
   if (!state.render.snapshot(std::move(room), t, std::move(done), encoding)) {
@@ -376,6 +423,7 @@ void handle_request(ServerState& state, const Route& route, Request&& req, Send 
     case Resource::Params:
     case Resource::Frame:
     case Resource::FramePng:
+    case Resource::SceneGlb:
     case Resource::BadRoom: break;
   }
   std::optional<Response> err;
@@ -387,6 +435,7 @@ void handle_request(ServerState& state, const Route& route, Request&& req, Send 
                               state.schema_text, "no-cache"));
   }
   if (route.resource == Resource::Params) return send(handle_params(state, *room, req));
+  if (route.resource == Resource::SceneGlb) return send(handle_scene_glb(state, *room, route, req));
   handle_frame(state, std::move(room), route, req, std::move(send));
 }
 

@@ -10,6 +10,7 @@ Resource room_resource(std::string_view rest) {
   if (rest == "params") return Resource::Params;
   if (rest == "frame.jpg") return Resource::Frame;
   if (rest == "frame.png") return Resource::FramePng;
+  if (rest == "scene.glb") return Resource::SceneGlb;
   if (rest == "stream.mjpg") return Resource::Mjpeg;
   if (rest == "ws") return Resource::WebSocket;
   if (rest == "schema") return Resource::Schema;
@@ -31,6 +32,7 @@ Route route(std::string_view target) {
   else if (p == "/api/params") r.resource = Resource::Params;
   else if (p == "/api/frame.jpg") r.resource = Resource::Frame;
   else if (p == "/api/frame.png") r.resource = Resource::FramePng;
+  else if (p == "/api/scene.glb") r.resource = Resource::SceneGlb;
   else if (p == "/stream.mjpg") r.resource = Resource::Mjpeg;
   else if (p == "/ws") r.resource = Resource::WebSocket;
   else if (p == "/api/rooms" || p == "/api/rooms/") r.resource = Resource::RoomList;

@@ -11,7 +11,8 @@
 namespace litstream::net {
 
 enum class Resource {
-  Healthz, Metrics, Schema, Params, Frame, FramePng, Mjpeg, WebSocket, RoomList, Static, NotFound,
+  Healthz, Metrics, Schema, Params, Frame, FramePng, SceneGlb, Mjpeg, WebSocket, RoomList, Static,
+  NotFound,
   BadRoom,
   RoomItem,  // /api/rooms/{room}: GET, DELETE
   Shader     // /shaders/{file}: the GLSL sources the renderer compiles, as they are
@@ -19,7 +20,8 @@ enum class Resource {
 
 struct Route {
   Resource resource = Resource::NotFound;
-  std::string room{stream::kDefaultRoom};  // of room resources (Schema, Params, Frame*, Mjpeg, WebSocket)
+  // Of room resources (Schema, Params, Frame*, SceneGlb, Mjpeg, WebSocket).
+  std::string room{stream::kDefaultRoom};
   std::string path;              // the path part of the target (before '?')
   std::string query;             // after '?', undecoded
 };

@@ -1,8 +1,10 @@
-# The headless renderer: EGL context, shaders, meshes, textures, scene, readback.
+# The headless renderer: EGL context, shaders, meshes, textures, scene, readback; and the
+# scene as glTF (CPU only).
 add_library(litstream_render STATIC
   egl_context.cpp shader_program.cpp scene_program.cpp mesh_data.cpp gpu_mesh.cpp
   texture_image.cpp texture_catalog.cpp texture_cache.cpp render_target.cpp transforms.cpp
-  scene_layout.cpp renderer.cpp)
+  scene_layout.cpp scene_meshes.cpp renderer.cpp glb_writer.cpp gltf_mesh.cpp texture_jpeg.cpp
+  scene_gltf.cpp)
 litstream_expose(litstream_render render PUBLIC)
 target_link_libraries(litstream_render PUBLIC litstream_params glm::glm OpenGL::EGL GLES3::GLES3
-                      litstream_common PRIVATE libjpeg-turbo::turbojpeg)
+                      litstream_common PRIVATE litstream_encode libjpeg-turbo::turbojpeg)

@@ -20,6 +20,7 @@
 #include "render/render_errors.hpp"
 #include "render/render_target.hpp"
 #include "render/scene_layout.hpp"
+#include "render/scene_meshes.hpp"
 #include "render/scene_program.hpp"
 #include "render/texture_cache.hpp"
 #include "render/transforms.hpp"
@@ -31,19 +32,6 @@ namespace {
 std::string gl_string(GLenum name) {
   const auto* s = reinterpret_cast<const char*>(glGetString(name));
   return s ? s : "?";
-}
-
-// Vertex counts matter on a software rasteriser, whose vertex stage is not threaded.
-MeshData mesh_data(MeshKind kind) {
-  switch (kind) {
-    case MeshKind::Sphere: return make_sphere(96, 72);
-    case MeshKind::MediumSphere: return make_sphere(48, 32);
-    case MeshKind::Cube: return make_cube(16);
-    case MeshKind::Torus: return make_torus(1.1f, 0.45f, 96, 48);
-    case MeshKind::SmallSphere: return make_sphere(24, 16);
-    case MeshKind::SmallCube: return make_cube(4);
-  }
-  throw std::logic_error("unknown MeshKind");
 }
 
 // One GPU mesh per MeshKind, at the index of its kind: the order cannot drift from the enum.

@@ -5,20 +5,12 @@
 
 #include "log.hpp"
 #include "render/render_errors.hpp"
+#include "render/texture_catalog.hpp"
 #include "render/texture_image.hpp"
 
 namespace litstream::render {
 
 namespace {
-
-std::filesystem::path texture_file(const std::filesystem::path& dir, std::string_view name) {
-  for (const char* ext : {".jpg", ".jpeg"}) {
-    auto file = dir / (std::string(name) + ext);
-    std::error_code ec;
-    if (std::filesystem::is_regular_file(file, ec)) return file;
-  }
-  return {};
-}
 
 TextureImage load_image(const std::filesystem::path& dir, std::string_view name) {
   if (auto builtin = procedural_texture(name)) return std::move(*builtin);

@@ -5,6 +5,16 @@
 
 namespace litstream::render {
 
+std::filesystem::path texture_file(const std::filesystem::path& texture_dir,
+                                   std::string_view name) {
+  for (const char* ext : {".jpg", ".jpeg"}) {
+    auto file = texture_dir / (std::string(name) + ext);
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(file, ec)) return file;
+  }
+  return {};
+}
+
 std::vector<std::string> builtin_texture_names() { return {"checker", "white", "bricks", "earth"}; }
 
 std::vector<std::string> texture_names(const std::filesystem::path& texture_dir) {

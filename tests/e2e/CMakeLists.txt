@@ -15,7 +15,7 @@ add_test(NAME web_client.modules
          WORKING_DIRECTORY ${e2e_dir})
 set_tests_properties(web_client.modules PROPERTIES LABELS "unit;web" TIMEOUT 60)
 
-foreach(suite view controls recovery fallback)
+foreach(suite view controls recovery fallback scene_glb)
   add_test(NAME e2e.${suite}
            COMMAND ${LITSTREAM_NODE} --test --test-concurrency=1 ${e2e_dir}/${suite}.test.mjs
            WORKING_DIRECTORY ${e2e_dir})

@@ -11,3 +11,4 @@ litstream_test(render_cli_test SOURCES render_cli_test.cpp LIBS libjpeg-turbo::t
                LABELS unit)
 add_dependencies(render_cli_test litstream)
 litstream_test(render_egl_test SOURCES egl_error_name_test.cpp LIBS litstream_render LABELS unit)
+litstream_test(render_gltf_test SOURCES scene_gltf_test.cpp LIBS litstream_render LABELS unit)

@@ -1,0 +1,193 @@
+// Scene → glTF document (see scene_gltf.hpp). Objects are root nodes in world coordinates;
+// the camera node carries the inverse view matrix, and the light (given in eye coordinates)
+// and its marker are children of the camera node, which is what "eye coordinates" means.
+#include "render/scene_gltf.hpp"
+
+#include <array>
+#include <cmath>
+#include <optional>
+#include <string>
+
+#include <glm/gtc/constants.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include "render/glb_writer.hpp"
+#include "render/gltf_mesh.hpp"
+#include "render/scene_layout.hpp"
+#include "render/scene_meshes.hpp"
+#include "render/texture_jpeg.hpp"
+#include "render/transforms.hpp"
+
+namespace litstream::render {
+
+namespace {
+
+using nlohmann::json;
+
+json vec(const params::Vec3& v) { return {v[0], v[1], v[2]}; }
+
+// translation / rotation / scale of a model matrix made of those three (validators reject a
+// "matrix" that is not exactly TRS, and a spiral object may shrink to scale 0).
+json trs(const glm::mat4& m) {
+  const glm::vec3 scale(glm::length(glm::vec3(m[0])), glm::length(glm::vec3(m[1])),
+                        glm::length(glm::vec3(m[2])));
+  glm::quat rotation(1, 0, 0, 0);
+  if (scale.x > 1e-12f && scale.y > 1e-12f && scale.z > 1e-12f) {
+    const glm::mat3 r{glm::vec3(m[0]) / scale.x, glm::vec3(m[1]) / scale.y,
+                      glm::vec3(m[2]) / scale.z};
+    rotation = glm::normalize(glm::quat_cast(r));
+  }
+  return {{"translation", {m[3].x, m[3].y, m[3].z}},
+          {"rotation", {rotation.x, rotation.y, rotation.z, rotation.w}},
+          {"scale", {scale.x, scale.y, scale.z}}};
+}
+
+json phong_extras(const params::Params& p) {
+  return {{"phong",
+           {{"ambient", vec(p.material.ambient)},
+            {"diffuse", vec(p.material.diffuse)},
+            {"specular", vec(p.material.specular)},
+            {"shininess", p.material.shininess},
+            {"specular_model", p.material.specular_model},
+            {"shading", p.shading}}}};
+}
+
+// The textured material every object uses; its Phong terms ride along as extras.
+int add_material(GlbWriter& glb, const params::Params& p,
+                 const std::filesystem::path& texture_dir) {
+  const auto jpeg = texture_jpeg(texture_dir, p.texture);
+  const int view = glb.add_buffer_view(jpeg);
+  const int image =
+      glb.add("images", {{"name", p.texture}, {"bufferView", view}, {"mimeType", "image/jpeg"}});
+  // As the renderer samples it: trilinear, repeating in u, clamped in v.
+  const int sampler =
+      glb.add("samplers",
+              {{"magFilter", 9729}, {"minFilter", 9987}, {"wrapS", 10497}, {"wrapT", 33071}});
+  const int texture = glb.add("textures", {{"sampler", sampler}, {"source", image}});
+  return glb.add("materials", {{"name", "phong"},
+                               {"pbrMetallicRoughness",
+                                {{"baseColorTexture", {{"index", texture}}},
+                                 {"metallicFactor", 0.0},
+                                 {"roughnessFactor", 1.0}}},
+                               {"extras", phong_extras(p)}});
+}
+
+// The light marker: unlit in the renderer, its colour halfway between the light's and white.
+int add_marker_material(GlbWriter& glb, const params::Params& p) {
+  const auto& d = p.light.diffuse;
+  const json colour = {(d[0] + 1) / 2, (d[1] + 1) / 2, (d[2] + 1) / 2};
+  return glb.add("materials",
+                 {{"name", "light_marker"},
+                  {"pbrMetallicRoughness",
+                   {{"baseColorFactor", {0.0, 0.0, 0.0, 1.0}}, {"metallicFactor", 0.0}}},
+                  {"emissiveFactor", colour},
+                  {"extras", {{"marker_colour", colour}}}});
+}
+
+// One glTF mesh per MeshKind the scene uses, added on first use.
+class MeshTable {
+ public:
+  MeshTable(GlbWriter& glb, int material) : glb_(glb), material_(material) {}
+  int get(MeshKind kind) {
+    auto& index = index_[std::size_t(kind)];
+    if (!index) index = add_gltf_mesh(glb_, mesh_data(kind), mesh_name(kind), material_);
+    return *index;
+  }
+  std::optional<int> find(MeshKind kind) const { return index_[std::size_t(kind)]; }
+
+ private:
+  GlbWriter& glb_;
+  int material_;
+  std::array<std::optional<int>, kMeshKinds> index_{};
+};
+
+json light_extension(const params::Params& p) {
+  return {{"lights",
+           {{{"name", "light"},
+             {"type", "point"},
+             {"color", vec(p.light.diffuse)},
+             {"intensity", 1.0},
+             {"extras",
+              {{"ambient", vec(p.light.ambient)},
+               {"diffuse", vec(p.light.diffuse)},
+               {"specular", vec(p.light.specular)},
+               {"eye_position", vec(p.light.position)}}}}}}};
+}
+
+// The camera node (inverse view) with the light, and the marker when shown, as children.
+int add_camera(GlbWriter& glb, const params::Params& p, MeshTable& meshes) {
+  glb.add("cameras", {{"name", "camera"},
+                      {"type", "perspective"},
+                      {"perspective",
+                       {{"yfov", p.camera.fov * glm::pi<double>() / 180.0},
+                        {"aspectRatio", double(p.stream.width) / p.stream.height},
+                        {"znear", kNearPlane},
+                        {"zfar", kFarPlane}}}});
+  const auto& lp = p.light.position;
+  json children = {glb.add("nodes", {{"name", "light"},
+                                     {"translation", vec(lp)},
+                                     {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}})};
+  if (p.light.marker) {
+    const glm::vec3 at{float(lp[0]), float(lp[1]), float(lp[2])};
+    const int material = add_marker_material(glb, p);
+    int mesh = 0;
+    if (const auto shared = meshes.find(MeshKind::SmallSphere)) {  // same accessors, own material
+      json copy = glb.json()["meshes"][*shared];
+      copy["name"] = "light_marker";
+      copy["primitives"][0]["material"] = material;
+      mesh = glb.add("meshes", std::move(copy));
+    } else {
+      mesh = add_gltf_mesh(glb, mesh_data(MeshKind::SmallSphere), "light_marker", material);
+    }
+    json marker = trs(glm::scale(glm::translate(glm::mat4(1.0f), at), glm::vec3(0.08f)));
+    marker["name"] = "light_marker";
+    marker["mesh"] = mesh;
+    children.push_back(glb.add("nodes", std::move(marker)));
+  }
+  json camera = trs(glm::inverse(view_matrix(p.camera)));
+  camera.update({{"name", "camera"}, {"camera", 0}, {"children", children}});
+  return glb.add("nodes", std::move(camera));
+}
+
+// The shader's deformation uniforms and the rest a renderer needs beyond standard glTF.
+json scene_extras(const params::Params& p, double t) {
+  return {{"litstream",
+           {{"time", t},
+            {"phase", p.animation.speed * t},
+            {"deform", p.animation.deform},
+            {"model", p.model},
+            {"shading", p.shading},
+            {"specular_model", p.material.specular_model},
+            {"background", vec(p.render.background)},
+            {"attributes",
+             {{"tangent", kTangentAttribute},
+              {"curvature", kCurvatureAttribute},
+              {"weight", kWeightAttribute}}}}}};
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> scene_glb(const params::Params& params, double t,
+                                    const std::filesystem::path& texture_dir) {
+  GlbWriter glb;
+  glb.json()["asset"] = {{"version", "2.0"}, {"generator", "litstream " LITSTREAM_VERSION}};
+  glb.json()["extensionsUsed"] = {"KHR_lights_punctual"};
+  glb.json()["extensions"] = {{"KHR_lights_punctual", light_extension(params)}};
+  MeshTable meshes(glb, add_material(glb, params, texture_dir));
+  std::vector<DrawItem> draws;
+  layout_scene(params, t, draws);
+  json roots = json::array();
+  for (std::size_t i = 0; i < draws.size(); ++i) {
+    json node = trs(draws[i].model);
+    node.update({{"name", "object_" + std::to_string(i)}, {"mesh", meshes.get(draws[i].mesh)}});
+    roots.push_back(glb.add("nodes", std::move(node)));
+  }
+  roots.push_back(add_camera(glb, params, meshes));
+  glb.json()["scenes"] = {
+      {{"name", params.model}, {"nodes", roots}, {"extras", scene_extras(params, t)}}};
+  glb.json()["scene"] = 0;
+  return glb.finish();
+}
+
+}  // namespace litstream::render

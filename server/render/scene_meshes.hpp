@@ -1,0 +1,15 @@
+// The CPU mesh of each MeshKind and its name: one place, so the renderer's GPU meshes and the
+// glTF export (scene_gltf.hpp) hold the same vertices.
+#pragma once
+
+#include <string_view>
+
+#include "render/mesh_data.hpp"
+#include "render/scene_layout.hpp"
+
+namespace litstream::render {
+
+MeshData mesh_data(MeshKind kind);
+std::string_view mesh_name(MeshKind kind);  // "sphere", "small_cube", ...
+
+}  // namespace litstream::render
