@@ -12,7 +12,8 @@ namespace asio = boost::asio;
 namespace beast = boost::beast;
 namespace http = beast::http;
 
-HttpReply http_get(std::uint16_t port, const std::string& target, std::chrono::milliseconds timeout) {
+HttpReply http_get(std::uint16_t port, const std::string& target,
+                   std::chrono::milliseconds timeout) {
   asio::io_context ioc;
   beast::tcp_stream stream(ioc);
   HttpReply reply;
@@ -26,11 +27,12 @@ HttpReply http_get(std::uint16_t port, const std::string& target, std::chrono::m
                          if (ec) return;
                          http::async_write(stream, req, [&](beast::error_code e, std::size_t) {
                            if (e) return;
-                           http::async_read(stream, buffer, res, [&](beast::error_code e2, std::size_t) {
-                             if (e2) return;
-                             reply.status = int(res.result_int());
-                             reply.body = res.body();
-                           });
+                           http::async_read(stream, buffer, res,
+                                            [&](beast::error_code e2, std::size_t) {
+                                              if (e2) return;
+                                              reply.status = int(res.result_int());
+                                              reply.body = res.body();
+                                            });
                          });
                        });
   ioc.run();

@@ -71,7 +71,8 @@ std::vector<Target> targets(const BenchResult& r) {
     t.push_back(target("100 viewers each >= 29 fps",
                        hundred && hundred->min_fps >= 29 && hundred->connected == 100,
                        hundred ? fmt("lowest %.1f fps", hundred->min_fps) : "not measured"));
-    const double ratio = (one && hundred && one->server_cpu > 0) ? hundred->server_cpu / one->server_cpu : 0;
+    const double ratio =
+        (one && hundred && one->server_cpu > 0) ? hundred->server_cpu / one->server_cpu : 0;
     t.push_back(target("100 viewers: server CPU <= 1.3x one viewer", one && hundred && ratio <= 1.3,
                        one && hundred ? fmt("%.2fx", ratio) : "not measured"));
   } else {
@@ -93,15 +94,21 @@ std::vector<Target> targets(const BenchResult& r) {
   return t;
 }
 
-json stage(const StageStats& s) { return {{"median_ms", s.median_ms}, {"p99_ms", s.p99_ms}, {"mean_ms", s.mean_ms}}; }
+json stage(const StageStats& s) {
+  return {{"median_ms", s.median_ms}, {"p99_ms", s.p99_ms}, {"mean_ms", s.mean_ms}};
+}
 
 json crowd(const std::vector<CrowdPoint>& v, const char* count_name) {
   json a = json::array();
   for (const auto& p : v)
-    a.push_back({{count_name, p.count}, {"connected", p.connected}, {"min_fps", p.min_fps},
-                 {"mean_fps", p.mean_fps}, {"server_cpu_cores", p.server_cpu},
+    a.push_back({{count_name, p.count},
+                 {"connected", p.connected},
+                 {"min_fps", p.min_fps},
+                 {"mean_fps", p.mean_fps},
+                 {"server_cpu_cores", p.server_cpu},
                  {"bench_client_cpu_cores", p.client_cpu},
-                 {"server_rss_kib", p.rss_kib}, {"error", p.error}});
+                 {"server_rss_kib", p.rss_kib},
+                 {"error", p.error}});
   return a;
 }
 
@@ -109,41 +116,59 @@ json crowd(const std::vector<CrowdPoint>& v, const char* count_name) {
 
 json to_json(const BenchResult& r) {
   json j;
-  j["machine"] = {{"cpu", r.machine}, {"gl_renderer", r.gl_renderer},
-                  {"lp_num_threads", r.lp_num_threads}, {"load_1m_start", r.load_start},
-                  {"load_1m_end", r.load_end}, {"wall_seconds", r.wall_seconds},
-                  {"quick", r.quick}, {"window_seconds", r.seconds}};
+  j["machine"] = {{"cpu", r.machine},
+                  {"gl_renderer", r.gl_renderer},
+                  {"lp_num_threads", r.lp_num_threads},
+                  {"load_1m_start", r.load_start},
+                  {"load_1m_end", r.load_end},
+                  {"wall_seconds", r.wall_seconds},
+                  {"quick", r.quick},
+                  {"window_seconds", r.seconds}};
   // Which sections ran; a section not run has no member of its own ("idle" is part of "rooms").
   j["sections"] = json::object();
   for (const auto s : kSections) j["sections"][std::string(s)] = r.ran(s);
   if (r.ran("bare")) {
     j["bare"] = json::array();
     for (const auto& b : r.bare)
-      j["bare"].push_back({{"size", b.size.label()}, {"width", b.size.width}, {"height", b.size.height},
-                           {"frames", b.frames}, {"draw_readback_split", b.split},
+      j["bare"].push_back({{"size", b.size.label()},
+                           {"width", b.size.width},
+                           {"height", b.size.height},
+                           {"frames", b.frames},
+                           {"draw_readback_split", b.split},
                            {b.split ? "draw" : "draw_readback", stage(b.draw)},
                            {"readback", b.split ? stage(b.readback) : json(nullptr)},
-                           {"encode", stage(b.encode)}, {"total", stage(b.total)},
-                           {"jpeg_bytes", b.jpeg_bytes}, {"fps", b.fps}, {"cpu_ms_per_frame", b.cpu_ms}});
+                           {"encode", stage(b.encode)},
+                           {"total", stage(b.total)},
+                           {"jpeg_bytes", b.jpeg_bytes},
+                           {"fps", b.fps},
+                           {"cpu_ms_per_frame", b.cpu_ms}});
   }
   if (r.ran("e2e")) {
     j["e2e"] = json::array();
     for (const auto& e : r.e2e)
-      j["e2e"].push_back({{"size", e.size.label()}, {"stream_fps", e.fps_requested}, {"fps", e.fps},
-                          {"bare_fps", e.bare_fps}, {"ratio", e.ratio}, {"jpeg_bytes", e.jpeg_bytes},
-                          {"server_cpu_cores", e.server_cpu}, {"error", e.error}});
+      j["e2e"].push_back({{"size", e.size.label()},
+                          {"stream_fps", e.fps_requested},
+                          {"fps", e.fps},
+                          {"bare_fps", e.bare_fps},
+                          {"ratio", e.ratio},
+                          {"jpeg_bytes", e.jpeg_bytes},
+                          {"server_cpu_cores", e.server_cpu},
+                          {"error", e.error}});
   }
   if (r.ran("latency")) {
     const auto& l = r.latency;
-    j["latency"] = {{"size", l.size.label()}, {"fps", l.fps}, {"changes", l.changes}, {"lost", l.lost},
-                    {"p50_ms", l.p50}, {"p95_ms", l.p95}, {"p99_ms", l.p99}, {"min_ms", l.min},
-                    {"max_ms", l.max}, {"mean_ms", l.mean}, {"error", l.error}};
+    j["latency"] = {{"size", l.size.label()}, {"fps", l.fps},    {"changes", l.changes},
+                    {"lost", l.lost},         {"p50_ms", l.p50}, {"p95_ms", l.p95},
+                    {"p99_ms", l.p99},        {"min_ms", l.min}, {"max_ms", l.max},
+                    {"mean_ms", l.mean},      {"error", l.error}};
   }
   if (r.ran("fanout")) j["fanout"] = crowd(r.fanout, "viewers");
   if (r.ran("rooms")) {
     j["rooms"] = crowd(r.rooms, "rooms");
-    j["idle"] = {{"seconds", r.idle.seconds}, {"cpu_percent_of_core", r.idle.cpu_percent},
-                 {"server_rss_kib", r.idle.rss_kib}, {"error", r.idle.error}};
+    j["idle"] = {{"seconds", r.idle.seconds},
+                 {"cpu_percent_of_core", r.idle.cpu_percent},
+                 {"server_rss_kib", r.idle.rss_kib},
+                 {"error", r.idle.error}};
   }
   j["memory"] = json::array();
   for (const auto& m : r.memory)
@@ -152,7 +177,8 @@ json to_json(const BenchResult& r) {
   j["targets"] = json::array();
   for (const auto& t : targets(r)) {
     const bool run = t.outcome != Outcome::NotRun;
-    j["targets"].push_back({{"target", t.name}, {"run", run},
+    j["targets"].push_back({{"target", t.name},
+                            {"run", run},
                             {"met", run ? json(t.outcome == Outcome::Met) : json(nullptr)},
                             {"measured", t.measured}});
   }
@@ -181,35 +207,38 @@ void print_table(const BenchResult& r, std::ostream& out) {
   if (!skipped("bare")) {
     const bool split = !r.bare.empty() && r.bare.front().split;
     if (split)
-      p("%-10s %6s %15s %15s %15s %15s %8s %7s %8s\n", "size", "frames", "draw med/p99", "readback med/p99",
-        "encode med/p99", "total med/p99", "JPEG KiB", "fps", "CPU ms");
+      p("%-10s %6s %15s %15s %15s %15s %8s %7s %8s\n", "size", "frames", "draw med/p99",
+        "readback med/p99", "encode med/p99", "total med/p99", "JPEG KiB", "fps", "CPU ms");
     else
-      p("%-10s %6s %19s %15s %15s %8s %7s %8s\n", "size", "frames", "draw+readback m/p99", "encode med/p99",
-        "total med/p99", "JPEG KiB", "fps", "CPU ms");
+      p("%-10s %6s %19s %15s %15s %8s %7s %8s\n", "size", "frames", "draw+readback m/p99",
+        "encode med/p99", "total med/p99", "JPEG KiB", "fps", "CPU ms");
     for (const auto& b : r.bare) {
       if (split)
-        p("%-10s %6d %7.2f/%7.2f %7.2f/%7.2f %7.2f/%7.2f %7.2f/%7.2f %8.1f %7.1f %8.2f\n", b.size.label().c_str(),
-          b.frames, b.draw.median_ms, b.draw.p99_ms, b.readback.median_ms, b.readback.p99_ms,
-          b.encode.median_ms, b.encode.p99_ms, b.total.median_ms, b.total.p99_ms, b.jpeg_bytes / 1024,
-          b.fps, b.cpu_ms);
+        p("%-10s %6d %7.2f/%7.2f %7.2f/%7.2f %7.2f/%7.2f %7.2f/%7.2f %8.1f %7.1f %8.2f\n",
+          b.size.label().c_str(), b.frames, b.draw.median_ms, b.draw.p99_ms, b.readback.median_ms,
+          b.readback.p99_ms, b.encode.median_ms, b.encode.p99_ms, b.total.median_ms, b.total.p99_ms,
+          b.jpeg_bytes / 1024, b.fps, b.cpu_ms);
       else
-        p("%-10s %6d %9.2f/%9.2f %7.2f/%7.2f %7.2f/%7.2f %8.1f %7.1f %8.2f\n", b.size.label().c_str(), b.frames,
-          b.draw.median_ms, b.draw.p99_ms, b.encode.median_ms, b.encode.p99_ms, b.total.median_ms,
-          b.total.p99_ms, b.jpeg_bytes / 1024, b.fps, b.cpu_ms);
+        p("%-10s %6d %9.2f/%9.2f %7.2f/%7.2f %7.2f/%7.2f %8.1f %7.1f %8.2f\n",
+          b.size.label().c_str(), b.frames, b.draw.median_ms, b.draw.p99_ms, b.encode.median_ms,
+          b.encode.p99_ms, b.total.median_ms, b.total.p99_ms, b.jpeg_bytes / 1024, b.fps, b.cpu_ms);
     }
     p("   (CPU ms: process CPU time, llvmpipe threads included, per frame)\n\n");
   }
 
-  p("2. End to end: real server on loopback, one WebSocket viewer, stream.fps at the server maximum\n");
+  p("2. End to end: real server on loopback, one WebSocket viewer, stream.fps at the server "
+    "maximum\n");
   if (!skipped("e2e")) {
-    p("%-10s %8s %8s %9s %7s %9s %11s\n", "size", "stream", "fps", "bare fps", "ratio", "JPEG KiB", "server CPU");
+    p("%-10s %8s %8s %9s %7s %9s %11s\n", "size", "stream", "fps", "bare fps", "ratio", "JPEG KiB",
+      "server CPU");
     for (const auto& e : r.e2e) {
-      p("%-10s %8d %8.1f %9.1f %6.0f%% %9.1f %10.2fc\n", e.size.label().c_str(), e.fps_requested, e.fps,
-        e.bare_fps, e.ratio * 100, e.jpeg_bytes / 1024, e.server_cpu);
+      p("%-10s %8d %8.1f %9.1f %6.0f%% %9.1f %10.2fc\n", e.size.label().c_str(), e.fps_requested,
+        e.fps, e.bare_fps, e.ratio * 100, e.jpeg_bytes / 1024, e.server_cpu);
       if (!e.error.empty()) p("   error: %s\n", e.error.c_str());
     }
     if (!r.ran("bare")) p("   (bare loop not run: no bare fps, no ratio)\n");
-    p("   (server CPU in cores: CPU seconds per second of the server process, from /proc/PID/stat)\n\n");
+    p("   (server CPU in cores: CPU seconds per second of the server process, from "
+      "/proc/PID/stat)\n\n");
   }
 
   const auto& l = r.latency;
@@ -217,7 +246,8 @@ void print_table(const BenchResult& r, std::ostream& out) {
   if (r.ran("latency")) p(", %s / %d fps", l.size.label().c_str(), l.fps);
   p("\n");
   if (!skipped("latency")) {
-    p("   changes %d (lost %d): p50 %.1f ms, p95 %.1f ms, p99 %.1f ms (min %.1f, mean %.1f, max %.1f)\n",
+    p("   changes %d (lost %d): p50 %.1f ms, p95 %.1f ms, p99 %.1f ms (min %.1f, mean %.1f, max "
+      "%.1f)\n",
       l.changes, l.lost, l.p50, l.p95, l.p99, l.min, l.mean, l.max);
     if (!l.error.empty()) p("   error: %s\n", l.error.c_str());
     p("\n");
@@ -226,19 +256,20 @@ void print_table(const BenchResult& r, std::ostream& out) {
   p("4. Fan-out: viewers of one room, 640x480 / 30 fps\n");
   if (!skipped("fanout")) {
     const CrowdPoint* one = find_point(r.fanout, 1);
-    p("%-8s %9s %8s %9s %11s %10s %9s %11s\n", "viewers", "connected", "min fps", "mean fps", "server CPU",
-      "x 1 viewer", "RSS MiB", "bench CPU");
+    p("%-8s %9s %8s %9s %11s %10s %9s %11s\n", "viewers", "connected", "min fps", "mean fps",
+      "server CPU", "x 1 viewer", "RSS MiB", "bench CPU");
     for (const auto& f : r.fanout) {
-      p("%-8d %9d %8.1f %9.1f %10.3fc %9.2fx %9.1f %10.3fc\n", f.count, f.connected, f.min_fps, f.mean_fps,
-        f.server_cpu, one && one->server_cpu > 0 ? f.server_cpu / one->server_cpu : 0.0, f.rss_kib / 1024.0,
-        f.client_cpu);
+      p("%-8d %9d %8.1f %9.1f %10.3fc %9.2fx %9.1f %10.3fc\n", f.count, f.connected, f.min_fps,
+        f.mean_fps, f.server_cpu, one && one->server_cpu > 0 ? f.server_cpu / one->server_cpu : 0.0,
+        f.rss_kib / 1024.0, f.client_cpu);
       if (!f.error.empty()) p("   error: %s\n", f.error.c_str());
     }
     p("\n");
   }
   p("5. Rooms: one viewer each, 640x480 / 30 fps\n");
   if (!skipped("rooms")) {
-    p("%-8s %8s %9s %11s %9s %11s\n", "rooms", "min fps", "mean fps", "server CPU", "RSS MiB", "bench CPU");
+    p("%-8s %8s %9s %11s %9s %11s\n", "rooms", "min fps", "mean fps", "server CPU", "RSS MiB",
+      "bench CPU");
     for (const auto& f : r.rooms) {
       p("%-8d %8.1f %9.1f %10.3fc %9.1f %10.3fc\n", f.count, f.min_fps, f.mean_fps, f.server_cpu,
         f.rss_kib / 1024.0, f.client_cpu);
@@ -256,15 +287,19 @@ void print_table(const BenchResult& r, std::ostream& out) {
   }
 
   p("\nMemory: peak RSS (VmHWM) of each section's server process\n");
-  for (const auto& m : r.memory) p("   %-8s %7.1f MiB  (%s)\n", m.section.c_str(), m.hwm_kib / 1024.0, m.what.c_str());
+  for (const auto& m : r.memory)
+    p("   %-8s %7.1f MiB  (%s)\n", m.section.c_str(), m.hwm_kib / 1024.0, m.what.c_str());
   if (!r.ran("e2e") && !r.ran("latency") && !r.ran("fanout") && !r.ran("rooms"))
     p("   not run (--sections: no server section)\n");
   p("   Frames are per room (a few RGBA buffers + the latest JPEG per room and size), shared by\n"
-    "   every viewer (one pending frame each): memory follows rooms x sizes, not viewers or time.\n");
+    "   every viewer (one pending frame each): memory follows rooms x sizes, not viewers or "
+    "time.\n");
 
   p("\nTargets (issue 6)\n");
   for (const auto& t : targets(r)) {
-    const char* mark = t.outcome == Outcome::Met ? "met " : t.outcome == Outcome::Missed ? "MISS" : " -- ";
+    const char* mark = t.outcome == Outcome::Met      ? "met "
+                       : t.outcome == Outcome::Missed ? "MISS"
+                                                      : " -- ";
     p("   [%s] %-46s %s\n", mark, t.name.c_str(), t.measured.c_str());
   }
 }

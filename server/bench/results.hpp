@@ -29,12 +29,12 @@ struct BenchOptions {
   int latency_changes = 200;
   double idle_seconds = 3.0;
   int quality = 80;
-  int max_fps = 1000;         // the server's --max-fps for the bench
+  int max_fps = 1000;  // the server's --max-fps for the bench
   std::vector<Size> sizes{{640, 480}, {1280, 720}, {1920, 1080}};
   std::vector<int> fanout{1, 10, 50, 100};
   std::vector<int> rooms{1, 4, 8, 16};
   std::string server_exe = "/proc/self/exe";
-  std::string data_dir;       // holds shaders/ and textures/ for the bare loop
+  std::string data_dir;  // holds shaders/ and textures/ for the bare loop
   std::vector<std::string> sections{std::begin(kSections), std::end(kSections)};  // --sections
 };
 
@@ -45,58 +45,58 @@ struct StageStats {
 struct BareResult {
   Size size;
   int frames = 0;
-  bool split = false;        // draw and readback timed apart (else draw = draw + readback)
+  bool split = false;  // draw and readback timed apart (else draw = draw + readback)
   StageStats draw, readback, encode, total;
-  double jpeg_bytes = 0;     // mean
-  double fps = 0;            // frames / wall time of the timed loop (render + readback + encode, serial)
-  double cpu_ms = 0;         // process CPU (all threads) per frame
+  double jpeg_bytes = 0;  // mean
+  double fps = 0;     // frames / wall time of the timed loop (render + readback + encode, serial)
+  double cpu_ms = 0;  // process CPU (all threads) per frame
 };
 
 struct E2eResult {
   Size size;
   int fps_requested = 0;
-  double fps = 0;            // frames received per second by one viewer
+  double fps = 0;  // frames received per second by one viewer
   double bare_fps = 0;
-  double ratio = 0;          // fps / bare_fps
+  double ratio = 0;  // fps / bare_fps
   double jpeg_bytes = 0;
-  double server_cpu = 0;     // server CPU seconds per second (1.0 = one core)
+  double server_cpu = 0;  // server CPU seconds per second (1.0 = one core)
   std::string error;
 };
 
 struct LatencyResult {
   Size size;
   int fps = 0;
-  int changes = 0;           // answered
-  int lost = 0;              // changes whose frame did not come in time
+  int changes = 0;  // answered
+  int lost = 0;     // changes whose frame did not come in time
   double p50 = 0, p95 = 0, p99 = 0, min = 0, max = 0, mean = 0;  // ms
   std::string error;
 };
 
-struct CrowdPoint {            // a fan-out point (viewers of one room) or a rooms point
-  int count = 0;               // viewers (fan-out) or rooms
+struct CrowdPoint {  // a fan-out point (viewers of one room) or a rooms point
+  int count = 0;     // viewers (fan-out) or rooms
   int connected = 0;
   double min_fps = 0, mean_fps = 0;
-  double server_cpu = 0;       // CPU seconds per second
-  double client_cpu = 0;       // the bench process (its viewers), CPU seconds per second
-  std::size_t rss_kib = 0;     // server VmRSS at the end of the window
+  double server_cpu = 0;    // CPU seconds per second
+  double client_cpu = 0;    // the bench process (its viewers), CPU seconds per second
+  std::size_t rss_kib = 0;  // server VmRSS at the end of the window
   std::string error;
 };
 
 struct IdleResult {
   double seconds = 0;
-  double cpu_percent = 0;      // of one core
+  double cpu_percent = 0;  // of one core
   std::size_t rss_kib = 0;
   std::string error;
 };
 
 struct SectionMemory {
   std::string section;
-  std::size_t hwm_kib = 0;     // server VmHWM (peak RSS) of the section's server process
-  std::string what;            // rooms x sizes it held
+  std::size_t hwm_kib = 0;  // server VmHWM (peak RSS) of the section's server process
+  std::string what;         // rooms x sizes it held
 };
 
 struct BenchResult {
-  std::string machine;         // CPU model and count
+  std::string machine;  // CPU model and count
   std::string gl_renderer;
   std::string lp_num_threads;  // LP_NUM_THREADS as seen ("" = Mesa's default)
   double load_start = 0, load_end = 0;

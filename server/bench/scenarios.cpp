@@ -220,8 +220,8 @@ std::vector<CrowdPoint> run_fanout(const BenchOptions& o, std::vector<SectionMem
   }
   pool.close_all(3000ms);
   memory.push_back({"fanout", server.hwm_kib(),
-                    "1 room at 640x480, up to " + std::to_string(o.fanout.empty() ? 0 : o.fanout.back()) +
-                        " viewers"});
+                    "1 room at 640x480, up to " +
+                        std::to_string(o.fanout.empty() ? 0 : o.fanout.back()) + " viewers"});
   return out;
 }
 
@@ -251,8 +251,9 @@ std::vector<CrowdPoint> run_rooms_and_idle(const BenchOptions& o, IdleResult& id
     }
     pool.close_all(3000ms);
   }
-  memory.push_back({"rooms", server.hwm_kib(),
-                    std::to_string(o.rooms.empty() ? 0 : o.rooms.back()) + " rooms at 640x480, 1 viewer each"});
+  memory.push_back(
+      {"rooms", server.hwm_kib(),
+       std::to_string(o.rooms.empty() ? 0 : o.rooms.back()) + " rooms at 640x480, 1 viewer each"});
 
   // Idle: the same server once every viewer has left (nothing may keep rendering).
   try {

@@ -21,9 +21,9 @@ class ServerChild {
 
   std::uint16_t port() const { return port_; }
   pid_t pid() const { return pid_; }
-  double cpu_seconds() const;      // utime + stime from /proc/PID/stat
-  std::size_t rss_kib() const;     // VmRSS
-  std::size_t hwm_kib() const;     // VmHWM: peak resident memory
+  double cpu_seconds() const;   // utime + stime from /proc/PID/stat
+  std::size_t rss_kib() const;  // VmRSS
+  std::size_t hwm_kib() const;  // VmHWM: peak resident memory
   std::string stderr_tail(std::size_t bytes = 2000) const;
   // Stops the server; its exit status (-1 when it had to be killed).
   int stop();

@@ -179,7 +179,7 @@ std::optional<std::uint64_t> Viewer::wait_params_after(std::uint64_t after,
 }
 
 std::optional<Clock::time_point> Viewer::wait_frame_version(std::uint64_t version,
-                                                           Clock::time_point deadline) {
+                                                            Clock::time_point deadline) {
   std::unique_lock lock(mutex_);
   cv_.wait_until(lock, deadline, [&] { return frame_version_ >= version || finished_; });
   if (frame_version_ >= version) return frame_version_first_;

@@ -25,9 +25,9 @@ using Clock = std::chrono::steady_clock;
 class Viewer : public std::enable_shared_from_this<Viewer> {
  public:
   Viewer(boost::asio::io_context& ioc, std::uint16_t port, std::string target);
-  void start();                    // any thread
+  void start();                      // any thread
   void send_text(std::string text);  // any thread; queued, one write at a time
-  void close();                    // any thread
+  void close();                      // any thread
 
   bool wait_open(Clock::time_point deadline);
   // The first params version above `after` the server announced, or nullopt (timeout, error
@@ -35,13 +35,13 @@ class Viewer : public std::enable_shared_from_this<Viewer> {
   std::optional<std::uint64_t> wait_params_after(std::uint64_t after, Clock::time_point deadline);
   // When the first JPEG with params version >= `version` arrived, or nullopt.
   std::optional<Clock::time_point> wait_frame_version(std::uint64_t version,
-                                                     Clock::time_point deadline);
+                                                      Clock::time_point deadline);
   std::uint64_t params_version() const;
   std::size_t frames_between(Clock::time_point a, Clock::time_point b) const;
   double mean_bytes_between(Clock::time_point a, Clock::time_point b) const;
   bool failed() const;
-  bool finished() const;           // closed or failed: no more reads pending
-  std::string error() const;       // why it failed, or the last server "error" message
+  bool finished() const;      // closed or failed: no more reads pending
+  std::string error() const;  // why it failed, or the last server "error" message
 
  private:
   void on_connect(boost::beast::error_code ec);

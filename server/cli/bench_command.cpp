@@ -58,22 +58,24 @@ int run_bench(int argc, char** argv) {
   po::options_description desc(
       "litstream bench: measure render, readback and encode, then the real server on loopback\n"
       "(end to end, change-to-frame latency, fan-out, rooms, idle). Prints a table.\nOptions");
-  desc.add_options()
-      ("help,h", "show this help")
-      ("json", po::value(&o.json_path), "also write the results as JSON to FILE")
-      ("quick", po::bool_switch(&o.quick), "short windows (a smoke run, under a minute)")
-      ("seconds", po::value(&seconds), "measuring window of each server point (default 4, --quick 1)")
-      ("sections", po::value(&sections)->multitoken(),
-       "run only these: bare,e2e,latency,fanout,rooms (rooms includes idle; e2e ratios need bare)")
-      ("sizes", po::value(&sizes)->multitoken(),
-       "sizes of the bare loop and end-to-end runs, e.g. 640x480,1280x720 (default 640x480 1280x720 1920x1080)");
+  desc.add_options()("help,h", "show this help")("json", po::value(&o.json_path),
+                                                 "also write the results as JSON to FILE")(
+      "quick", po::bool_switch(&o.quick), "short windows (a smoke run, under a minute)")(
+      "seconds", po::value(&seconds),
+      "measuring window of each server point (default 4, --quick 1)")(
+      "sections", po::value(&sections)->multitoken(),
+      "run only these: bare,e2e,latency,fanout,rooms (rooms includes idle; e2e ratios need bare)")(
+      "sizes", po::value(&sizes)->multitoken(),
+      "sizes of the bare loop and end-to-end runs, e.g. 640x480,1280x720 (default 640x480 1280x720 "
+      "1920x1080)");
   po::variables_map vm;
   if (const auto parsed = read_options("bench", desc, vm, [&] {
         po::store(po::parse_command_line(argc, argv, desc), vm);
       }))
     return *parsed;
   if (!sizes.empty() && !parse_sizes(sizes, o.sizes)) {
-    std::cerr << "litstream bench: --sizes takes WxH items (64..1920 x 64..1080), e.g. 640x480,1280x720\n";
+    std::cerr << "litstream bench: --sizes takes WxH items (64..1920 x 64..1080), e.g. "
+                 "640x480,1280x720\n";
     return 2;
   }
   if (o.quick) {
@@ -93,7 +95,8 @@ int run_bench(int argc, char** argv) {
     o.sections = split_list(sections);
     for (const auto& s : o.sections)
       if (std::ranges::find(bench::kSections, s) == std::ranges::end(bench::kSections)) {
-        std::cerr << "litstream bench: unknown section '" << s << "' (bare, e2e, latency, fanout, rooms)\n";
+        std::cerr << "litstream bench: unknown section '" << s
+                  << "' (bare, e2e, latency, fanout, rooms)\n";
         return 2;
       }
   }
@@ -131,7 +134,8 @@ int run_bench(int argc, char** argv) {
   if (r.ran("e2e")) ok = ok && r.e2e.size() == o.sizes.size();
   if (r.ran("latency")) ok = ok && r.latency.error.empty() && r.latency.changes > 0;
   if (r.ran("fanout")) ok = ok && r.fanout.size() == o.fanout.size();
-  if (r.ran("rooms")) ok = ok && r.rooms.size() == o.rooms.size() && r.idle.error.empty() && r.idle.seconds > 0;
+  if (r.ran("rooms"))
+    ok = ok && r.rooms.size() == o.rooms.size() && r.idle.error.empty() && r.idle.seconds > 0;
   for (const auto& e : r.e2e) ok = ok && e.error.empty();
   for (const auto& p : r.fanout) ok = ok && p.error.empty();
   for (const auto& p : r.rooms) ok = ok && p.error.empty();

@@ -7,7 +7,7 @@ namespace litstream::cli {
 namespace po = boost::program_options;
 
 std::optional<int> read_options(std::string_view command, const po::options_description& desc,
-                                 po::variables_map& vm, const std::function<void()>& store) {
+                                po::variables_map& vm, const std::function<void()>& store) {
   try {
     store();
     if (vm.count("help")) {

@@ -13,8 +13,8 @@ namespace litstream::cli {
 // nullopt to go on, or the exit status: 0 after printing --help, 2 after a bad option
 // ("litstream COMMAND: what is wrong" and the usage on stderr).
 std::optional<int> read_options(std::string_view command,
-                                 const boost::program_options::options_description& desc,
-                                 boost::program_options::variables_map& vm,
-                                 const std::function<void()>& store);
+                                const boost::program_options::options_description& desc,
+                                boost::program_options::variables_map& vm,
+                                const std::function<void()>& store);
 
 }  // namespace litstream::cli

@@ -25,7 +25,8 @@ enum class Format { Png, Jpeg };
 
 bool ends_with_ci(std::string s, const std::string& suffix) {
   for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 std::string read_text(const std::string& file) {
@@ -41,17 +42,16 @@ std::string read_text(const std::string& file) {
 int run_render(int argc, char** argv) {
   const auto data_dir = default_data_dir();
   po::options_description options("litstream render: write one frame as PNG or JPEG");
-  options.add_options()
-      ("help,h", "show this help")
-      ("out,o", po::value<std::string>(), "output file, *.png or *.jpg / *.jpeg (required)")
-      ("params,p", po::value<std::string>(), "JSON file merged over the default parameters")
-      ("time,t", po::value<double>()->default_value(0.0), "animation time in seconds")
-      ("width,W", po::value<int>(), "frame width (overrides stream.width)")
-      ("height,H", po::value<int>(), "frame height (overrides stream.height)")
-      ("shaders", po::value<std::string>()->default_value((data_dir / "shaders").string()),
-       "folder with the GLSL ES shaders")
-      ("textures", po::value<std::string>()->default_value((data_dir / "textures").string()),
-       "folder with *.jpg textures");
+  options.add_options()("help,h", "show this help")(
+      "out,o", po::value<std::string>(), "output file, *.png or *.jpg / *.jpeg (required)")(
+      "params,p", po::value<std::string>(), "JSON file merged over the default parameters")(
+      "time,t", po::value<double>()->default_value(0.0), "animation time in seconds")(
+      "width,W", po::value<int>(), "frame width (overrides stream.width)")(
+      "height,H", po::value<int>(), "frame height (overrides stream.height)")(
+      "shaders", po::value<std::string>()->default_value((data_dir / "shaders").string()),
+      "folder with the GLSL ES shaders")(
+      "textures", po::value<std::string>()->default_value((data_dir / "textures").string()),
+      "folder with *.jpg textures");
   po::variables_map vm;
   if (const auto parsed = read_options("render", options, vm, [&] {
         po::store(po::parse_command_line(argc, argv, options), vm);
@@ -83,7 +83,8 @@ int run_render(int argc, char** argv) {
   try {
     const params::ParamTable table(params::TableOptions{render::texture_names(texture_dir)});
     nlohmann::json patch = nlohmann::json::object();
-    if (vm.count("params")) patch = params::parse_json_text(read_text(vm["params"].as<std::string>()));
+    if (vm.count("params"))
+      patch = params::parse_json_text(read_text(vm["params"].as<std::string>()));
     if (!patch.is_object()) throw params::ParamError("", "the params file is not a JSON object");
     // --width/--height go through the same validation as the file.
     if (vm.count("width")) patch["stream"]["width"] = vm["width"].as<int>();
@@ -98,7 +99,8 @@ int run_render(int argc, char** argv) {
   }
 
   try {
-    render::Renderer renderer(render::RendererOptions{vm["shaders"].as<std::string>(), texture_dir});
+    render::Renderer renderer(
+        render::RendererOptions{vm["shaders"].as<std::string>(), texture_dir});
     render::RgbaFrame frame;
     renderer.render(p, t, frame);
     if (format == Format::Png) {

@@ -102,20 +102,22 @@ std::optional<int> parse_options(const po::options_description& desc, int argc, 
   const auto parsed = read_options("serve", desc, vm, [&] {
     command_line = po::parse_command_line(argc, argv, desc);
     po::store(command_line, vm);
-    po::store(po::parse_environment(desc, [&desc](const std::string& env) -> std::string {
-                static constexpr std::string_view prefix = "LITSTREAM_";
-                if (!env.starts_with(prefix)) return {};
-                std::string name = env.substr(prefix.size());
-                for (char& c : name) c = c == '_' ? '-' : static_cast<char>(std::tolower(c));
-                if (name == "help") return {};
-                return desc.find_nothrow(name, false) ? name : std::string{};
-              }),
+    po::store(po::parse_environment(desc,
+                                    [&desc](const std::string& env) -> std::string {
+                                      static constexpr std::string_view prefix = "LITSTREAM_";
+                                      if (!env.starts_with(prefix)) return {};
+                                      std::string name = env.substr(prefix.size());
+                                      for (char& c : name)
+                                        c = c == '_' ? '-' : static_cast<char>(std::tolower(c));
+                                      if (name == "help") return {};
+                                      return desc.find_nothrow(name, false) ? name : std::string{};
+                                    }),
               vm);
   });
   if (parsed) return *parsed;
   const std::string* token = vm.count("admin-token") ? &vm["admin-token"].as<std::string>()
-                             : token_from_env       ? &env_token
-                                                    : nullptr;
+                             : token_from_env        ? &env_token
+                                                     : nullptr;
   if (token) {
     if (token->empty()) {
       std::cerr << "litstream serve: --admin-token must not be empty\n";
@@ -139,40 +141,62 @@ int run_serve(int argc, char** argv) {
       "litstream serve: stream the lit, animated scene over HTTP and WebSocket.\n"
       "Every option can also come from an environment variable: --max-rooms from\n"
       "LITSTREAM_MAX_ROOMS, and so on (the command line wins).\nOptions");
-  desc.add_options()
-      ("help,h", "show this help")
-      ("host", po::value(&cfg.host)->default_value("127.0.0.1"), "address to listen on (0.0.0.0 for all)")
-      ("port", po::value(&port)->default_value(8080), "TCP port; 0 picks a free one")
-      ("threads", po::value(&cfg.io_threads)->default_value(std::min(cores, 4)), "I/O threads")
-      ("encoders", po::value(&cfg.encoder_threads)->default_value(std::min(cores, 4)), "JPEG encoder threads")
-      ("web-root", po::value(&web_root)->default_value((data / "web_client").string()), "folder served at /")
-      ("shaders", po::value(&shaders)->default_value((data / "shaders").string()), "GLSL ES 3.00 shader folder")
-      ("textures", po::value(&textures)->default_value((data / "textures").string()), "texture folder (*.jpg)")
-      ("max-rooms", po::value(&cfg.max_rooms)->default_value(cfg.max_rooms), "rooms, \"default\" included")
-      ("max-viewers", po::value(&cfg.max_viewers)->default_value(cfg.max_viewers), "WebSocket + MJPEG viewers, all rooms")
-      ("max-fps", po::value(&cfg.max_fps)->default_value(cfg.max_fps), "highest stream.fps a client may ask for")
-      ("max-viewers-per-room", po::value(&cfg.max_viewers_per_room)->default_value(0), "viewers of one room (0: only --max-viewers)")
-      ("frame-budget", po::value(&cfg.frame_budget)->default_value(0.0), "rendered frames per second, all rooms together, shared fairly (0: no limit)")
-      ("admin-token", po::value<std::string>(), "admin mode: creating/deleting rooms needs Authorization: Bearer TOKEN, unknown rooms are 404; the admin may change every room (prefer LITSTREAM_ADMIN_TOKEN: a command line is visible to other users)")
-      ("state-dir", po::value(&state_dir), "save rooms and their parameters in DIR/rooms.json and load them at start (no persistence when unset)")
-      ("http-timeout", po::value(&cfg.http_idle_timeout_s)->default_value(cfg.http_idle_timeout_s), "seconds an idle HTTP connection stays open")
-      ("allow-origin", po::value(&allow_origin)->composing(), "a web page origin (https://host[:port]) besides the server's own that may change parameters and rooms and open the WebSocket from a browser; repeat it or separate with commas; 'null' for file:// pages, '*' for any page")
-      ("patch-rate", po::value(&cfg.patch_rate)->default_value(cfg.patch_rate), "WebSocket messages, or REST changes, one connection may send a second (bursts up to as many); beyond it they are refused (0: no limit)");
+  desc.add_options()("help,h", "show this help")("host",
+                                                 po::value(&cfg.host)->default_value("127.0.0.1"),
+                                                 "address to listen on (0.0.0.0 for all)")(
+      "port", po::value(&port)->default_value(8080), "TCP port; 0 picks a free one")(
+      "threads", po::value(&cfg.io_threads)->default_value(std::min(cores, 4)),
+      "I/O threads")("encoders", po::value(&cfg.encoder_threads)->default_value(std::min(cores, 4)),
+                     "JPEG encoder threads")(
+      "web-root", po::value(&web_root)->default_value((data / "web_client").string()),
+      "folder served at /")("shaders",
+                            po::value(&shaders)->default_value((data / "shaders").string()),
+                            "GLSL ES 3.00 shader folder")(
+      "textures", po::value(&textures)->default_value((data / "textures").string()),
+      "texture folder (*.jpg)")("max-rooms",
+                                po::value(&cfg.max_rooms)->default_value(cfg.max_rooms),
+                                "rooms, \"default\" included")(
+      "max-viewers", po::value(&cfg.max_viewers)->default_value(cfg.max_viewers),
+      "WebSocket + MJPEG viewers, all rooms")("max-fps",
+                                              po::value(&cfg.max_fps)->default_value(cfg.max_fps),
+                                              "highest stream.fps a client may ask for")(
+      "max-viewers-per-room", po::value(&cfg.max_viewers_per_room)->default_value(0),
+      "viewers of one room (0: only --max-viewers)")(
+      "frame-budget", po::value(&cfg.frame_budget)->default_value(0.0),
+      "rendered frames per second, all rooms together, shared fairly (0: no limit)")(
+      "admin-token", po::value<std::string>(),
+      "admin mode: creating/deleting rooms needs Authorization: Bearer TOKEN, unknown rooms are "
+      "404; the admin may change every room (prefer LITSTREAM_ADMIN_TOKEN: a command line is "
+      "visible to other users)")("state-dir", po::value(&state_dir),
+                                 "save rooms and their parameters in DIR/rooms.json and load them "
+                                 "at start (no persistence when unset)")(
+      "http-timeout", po::value(&cfg.http_idle_timeout_s)->default_value(cfg.http_idle_timeout_s),
+      "seconds an idle HTTP connection stays open")(
+      "allow-origin", po::value(&allow_origin)->composing(),
+      "a web page origin (https://host[:port]) besides the server's own that may change parameters "
+      "and rooms and open the WebSocket from a browser; repeat it or separate with commas; 'null' "
+      "for file:// pages, '*' for any page")(
+      "patch-rate", po::value(&cfg.patch_rate)->default_value(cfg.patch_rate),
+      "WebSocket messages, or REST changes, one connection may send a second (bursts up to as "
+      "many); beyond it they are refused (0: no limit)");
   if (auto exit_code = parse_options(desc, argc, argv, cfg.admin_token)) return *exit_code;
   if (port < 0 || port > 65535) {
     std::cerr << "litstream serve: --port must be 0..65535, got " << port << "\n";
     return 2;
   }
   if (cfg.io_threads < 1 || cfg.encoder_threads < 1 || cfg.max_rooms < 1 || cfg.max_fps < 1) {
-    std::cerr << "litstream serve: --threads, --encoders, --max-rooms and --max-fps must be at least 1\n";
+    std::cerr
+        << "litstream serve: --threads, --encoders, --max-rooms and --max-fps must be at least 1\n";
     return 2;
   }
   if (cfg.frame_budget < 0.0 || !(cfg.frame_budget < 1e6)) {
-    std::cerr << "litstream serve: --frame-budget must be 0 (none) or a positive number of frames per second\n";
+    std::cerr << "litstream serve: --frame-budget must be 0 (none) or a positive number of frames "
+                 "per second\n";
     return 2;
   }
   if (!(cfg.patch_rate >= 0.0 && cfg.patch_rate < 1e6)) {
-    std::cerr << "litstream serve: --patch-rate must be 0 (no limit) or a positive number a second\n";
+    std::cerr
+        << "litstream serve: --patch-rate must be 0 (no limit) or a positive number a second\n";
     return 2;
   }
   try {

@@ -36,7 +36,8 @@ void append_bytes(png_structp png, png_bytep data, png_size_t length) {
 
 }  // namespace
 
-std::vector<std::uint8_t> encode_png(const std::uint8_t* rgba, int width, int height, bool bottom_up) {
+std::vector<std::uint8_t> encode_png(const std::uint8_t* rgba, int width, int height,
+                                     bool bottom_up) {
   std::vector<png_const_bytep> rows(static_cast<std::size_t>(height));
   for (int y = 0; y < height; ++y) {
     const int src = bottom_up ? height - 1 - y : y;

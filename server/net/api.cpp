@@ -31,8 +31,8 @@ Response json_ok(const Request& req, const json& body, http::status status = htt
 
 Response method_not_allowed(const Request& req, std::string_view allow) {
   Response res = error(req, http::status::method_not_allowed,
-                       std::string(req.method_string()) + " is not allowed here; allowed: " +
-                           std::string(allow));
+                       std::string(req.method_string()) +
+                           " is not allowed here; allowed: " + std::string(allow));
   res.set(http::field::allow, bsv(allow));
   return res;
 }
@@ -71,7 +71,8 @@ std::optional<std::string> bearer_token(const Request& req) {
 }
 
 // 401 (no token) or 403 (a wrong one); the token itself is never part of the answer.
-Response auth_error(ServerState& state, const Request& req, bool no_token, const std::string& what) {
+Response auth_error(ServerState& state, const Request& req, bool no_token,
+                    const std::string& what) {
   state.metrics.refuse(no_token ? stream::Refusal::Unauthorized : stream::Refusal::Forbidden);
   Response res = error(req, no_token ? http::status::unauthorized : http::status::forbidden,
                        no_token ? what + " needs Authorization: Bearer <token>"
@@ -95,7 +96,8 @@ std::optional<Response> check_write(ServerState& state, const stream::Room& room
 }
 
 // Creating or deleting rooms in admin mode: nullopt when allowed, else the 401/403 answer.
-std::optional<Response> check_admin(ServerState& state, const Request& req, const std::string& what) {
+std::optional<Response> check_admin(ServerState& state, const Request& req,
+                                    const std::string& what) {
   if (!state.admin_mode()) return std::nullopt;
   const auto token = bearer_token(req);
   if (!token) return auth_error(state, req, true, what);
@@ -111,7 +113,8 @@ Response handle_params(ServerState& state, stream::Room& room, const Request& re
   if (auto refused = check_write(state, room, req)) return std::move(*refused);
   const std::string type = media_type(req);
   const bool patch = method == http::verb::patch;
-  const bool type_ok = type == "application/json" || (patch && type == "application/merge-patch+json");
+  const bool type_ok =
+      type == "application/json" || (patch && type == "application/merge-patch+json");
   if (!type_ok) {
     return error(req, http::status::unsupported_media_type,
                  std::string(patch ? "PATCH needs Content-Type application/merge-patch+json or "
@@ -139,19 +142,22 @@ Response handle_healthz(ServerState& state, const Request& req) {
   const auto renderer = state.render.health();  // unhealthy: failing long enough to be restarted
   const double uptime =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - state.started).count();
-  json body = {{"status", state.stopping ? "stopping" : renderer.unhealthy ? "renderer_failing" : "ok"},
+  json body = {{"status", state.stopping       ? "stopping"
+                          : renderer.unhealthy ? "renderer_failing"
+                                               : "ok"},
                {"gl_renderer", info.gl_renderer},
                {"gl_version", info.gl_version},
                {"egl_path", info.egl_path},
                {"uptime_seconds", std::round(uptime * 1000.0) / 1000.0},
                {"rooms", state.metrics.rooms.load()},
                {"viewers", state.metrics.viewers_ws.load() + state.metrics.viewers_mjpeg.load()},
-               {"renderer", {{"state", stream::state_name(renderer.state)},
-                             {"failing_seconds", std::round(renderer.failing_seconds * 10.0) / 10.0},
-                             {"last_error", renderer.last_error},
-                             {"rebuild_attempts", renderer.rebuild_attempts},
-                             {"detects_resets", info.detects_resets},
-                             {"rooms_failing", state.metrics.rooms_render_failing.load()}}}};
+               {"renderer",
+                {{"state", stream::state_name(renderer.state)},
+                 {"failing_seconds", std::round(renderer.failing_seconds * 10.0) / 10.0},
+                 {"last_error", renderer.last_error},
+                 {"rebuild_attempts", renderer.rebuild_attempts},
+                 {"detects_resets", info.detects_resets},
+                 {"rooms_failing", state.metrics.rooms_render_failing.load()}}}};
   return json_ok(req, body,
                  state.stopping || renderer.unhealthy ? http::status::service_unavailable
                                                       : http::status::ok);
@@ -181,7 +187,8 @@ Response create_room(ServerState& state, const Request& req) {
     return error(req, http::status::bad_request, e.what());
   }
   if (!doc.is_object())
-    return error(req, http::status::bad_request, "the body is a JSON object {\"name\": ..., \"token\": ...}");
+    return error(req, http::status::bad_request,
+                 "the body is a JSON object {\"name\": ..., \"token\": ...}");
   for (const auto& [key, value] : doc.items())
     if (key != "name" && key != "token")
       return error(req, http::status::bad_request,
@@ -225,9 +232,9 @@ Response handle_rooms(ServerState& state, const Request& req) {
   json list = json::array();
   for (const auto& r : rooms) list.push_back(room_json(*r));
   return json_ok(req, json{{"rooms", list},
-                      {"max_rooms", state.rooms.max_rooms()},
-                      {"admin_mode", state.admin_mode()},
-                      {"frame_budget", state.rooms.frame_budget()}});
+                           {"max_rooms", state.rooms.max_rooms()},
+                           {"admin_mode", state.admin_mode()},
+                           {"frame_budget", state.rooms.frame_budget()}});
 }
 
 // GET or DELETE /api/rooms/{room}
@@ -246,7 +253,8 @@ Response handle_room_item(ServerState& state, const Route& route, const Request&
   }
   if (route.room == stream::kDefaultRoom)
     return error(req, http::status::conflict,
-                 "the room '" + std::string(stream::kDefaultRoom) + "' always exists and cannot be deleted");
+                 "the room '" + std::string(stream::kDefaultRoom) +
+                     "' always exists and cannot be deleted");
   switch (state.rooms.remove(route.room)) {
     case stream::RoomRegistry::Status::Ok: break;
     case stream::RoomRegistry::Status::NotFound:
@@ -329,10 +337,9 @@ Response handle_scene_glb(ServerState& state, stream::Room& room, const Route& r
   const bool unchanged =
       match != req.end() &&
       none_match_hits(std::string_view(match->value().data(), match->value().size()), etag);
-  Response res = unchanged
-                     ? empty_response(reply_to(req), http::status::not_modified)
-                     : body_response(reply_to(req), http::status::ok, "model/gltf-binary",
-                                     std::string(glb.begin(), glb.end()), "no-cache");
+  Response res = unchanged ? empty_response(reply_to(req), http::status::not_modified)
+                           : body_response(reply_to(req), http::status::ok, "model/gltf-binary",
+                                           std::string(glb.begin(), glb.end()), "no-cache");
   res.set(http::field::etag, etag);
   res.set(http::field::cache_control, "no-cache");
   set_frame_headers(res, job.state->version, job.time);
@@ -342,8 +349,8 @@ Response handle_scene_glb(ServerState& state, stream::Room& room, const Route& r
 // frame.jpg or frame.png (lossless) of `room`, now or at ?t=.
 void handle_frame(ServerState& state, std::shared_ptr<stream::Room> room, const Route& route,
                   const Request& req, Send send) {
-  const auto encoding =
-      route.resource == Resource::FramePng ? stream::ImageEncoding::Png : stream::ImageEncoding::Jpeg;
+  const auto encoding = route.resource == Resource::FramePng ? stream::ImageEncoding::Png
+                                                             : stream::ImageEncoding::Jpeg;
   if (req.method() != http::verb::get) return send(method_not_allowed(req, "GET"));
   std::optional<double> t;
   std::optional<Response> err;
@@ -352,7 +359,8 @@ void handle_frame(ServerState& state, std::shared_ptr<stream::Room> room, const 
   auto done = [send, to = reply_to(req)](stream::FramePtr frame, const std::string& why) {
     if (!frame) return send(json_error(to, http::status::service_unavailable, why));
     Response res = body_response(
-        to, http::status::ok, frame->encoding == stream::ImageEncoding::Png ? "image/png" : "image/jpeg",
+        to, http::status::ok,
+        frame->encoding == stream::ImageEncoding::Png ? "image/png" : "image/jpeg",
         std::string(reinterpret_cast<const char*>(frame->image.data()), frame->image.size()));
     set_frame_headers(res, frame->version, frame->time);
     send(std::move(res));
@@ -402,15 +410,16 @@ void handle_request(ServerState& state, const Route& route, Request&& req, Send 
     case Resource::Metrics: {
       if (req.method() != http::verb::get) return send(method_not_allowed(req, "GET"));
       return send(body_response(reply_to(req), http::status::ok,
-                                "text/plain; version=0.0.4; charset=utf-8", state.metrics.prometheus()));
+                                "text/plain; version=0.0.4; charset=utf-8",
+                                state.metrics.prometheus()));
     }
     case Resource::RoomList: return send(handle_rooms(state, req));
     case Resource::RoomItem: return send(handle_room_item(state, route, req));
     case Resource::Static: return send(handle_file(state.config.web_root, route.path, route, req));
     case Resource::Shader:
-      return send(handle_file(state.config.shader_dir,
-                              std::string_view(route.path).substr(std::string_view("/shaders").size()),
-                              route, req));
+      return send(handle_file(
+          state.config.shader_dir,
+          std::string_view(route.path).substr(std::string_view("/shaders").size()), route, req));
     case Resource::NotFound:
       return send(error(req, http::status::not_found, "no such resource: " + route.path));
     case Resource::WebSocket:

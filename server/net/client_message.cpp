@@ -65,7 +65,8 @@ std::optional<ClientMessageError> handle_client_text(const params::ParamTable& t
                                                      ClientAuth* auth) {
   try {
     const json msg = params::parse_json_text(text);
-    if (!msg.is_object()) throw params::ParamError("", "a message is a JSON object with a \"type\"");
+    if (!msg.is_object())
+      throw params::ParamError("", "a message is a JSON object with a \"type\"");
     const auto type = msg.find("type");
     if (type == msg.end() || !type->is_string())
       throw params::ParamError("/type", "a message needs a string \"type\"");

@@ -14,9 +14,7 @@ constexpr ReplyTo kUnreadRequest{11, false};
 }  // namespace
 
 HttpSession::HttpSession(tcp::socket&& socket, ServerState& state)
-    : stream_(std::move(socket)),
-      strand_(stream_.get_executor()),
-      state_(state),
+    : stream_(std::move(socket)), strand_(stream_.get_executor()), state_(state),
       limiter_(state.config.patch_rate, state.config.patch_rate) {}
 
 HttpSession::~HttpSession() { state_.sessions.remove(this); }
@@ -79,7 +77,8 @@ void HttpSession::dispatch(Request&& req) {
                          (r.resource == Resource::Mjpeg && req.method() == http::verb::get);
   if (!streaming) {
     return handle_request(state_, r, std::move(req),
-                          [self = shared_from_this(), cors = std::move(guard.cors_origin)](Response&& res) {
+                          [self = shared_from_this(),
+                           cors = std::move(guard.cors_origin)](Response&& res) {
                             add_cors_headers(res, cors);
                             self->send(std::move(res));
                           });
@@ -88,17 +87,17 @@ void HttpSession::dispatch(Request&& req) {
   auto room = room_for(state_, r, req, err);
   if (!room) return write(std::make_shared<Response>(std::move(*err)));
   if (state_.stopping) {
-    return write(std::make_shared<Response>(
-        json_error(ReplyTo{req.version(), false}, http::status::service_unavailable, "shutting down")));
+    return write(std::make_shared<Response>(json_error(
+        ReplyTo{req.version(), false}, http::status::service_unavailable, "shutting down")));
   }
   if (const auto admit = state_.try_add_viewer(*room); admit != ServerState::Admit::Ok) {
     const bool room_full = admit == ServerState::Admit::RoomFull;
-    Response res = json_error(
-        reply_to(req), http::status::service_unavailable,
-        room_full ? "room '" + room->name() + "' has its maximum of " +
-                        std::to_string(state_.config.max_viewers_per_room) + " viewers"
-                  : "the server has its maximum of " + std::to_string(state_.config.max_viewers) +
-                        " viewers");
+    Response res =
+        json_error(reply_to(req), http::status::service_unavailable,
+                   room_full ? "room '" + room->name() + "' has its maximum of " +
+                                   std::to_string(state_.config.max_viewers_per_room) + " viewers"
+                             : "the server has its maximum of " +
+                                   std::to_string(state_.config.max_viewers) + " viewers");
     res.set(http::field::retry_after, "5");
     return write(std::make_shared<Response>(std::move(res)));
   }
@@ -116,9 +115,8 @@ void HttpSession::dispatch(Request&& req) {
 }
 
 void HttpSession::send(Response&& res) {
-  asio::post(strand_, [self = shared_from_this(), res = std::make_shared<Response>(std::move(res))] {
-    self->write(res);
-  });
+  asio::post(strand_, [self = shared_from_this(),
+                       res = std::make_shared<Response>(std::move(res))] { self->write(res); });
 }
 
 void HttpSession::write(std::shared_ptr<Response> res) {

@@ -11,7 +11,7 @@ namespace litstream::net {
 namespace {
 constexpr std::string_view kBoundary = "litstreamframe";
 constexpr auto kWriteTimeout = std::chrono::seconds(60);
-}
+}  // namespace
 
 MjpegSession::MjpegSession(beast::tcp_stream&& stream, ServerState& state,
                            std::shared_ptr<stream::Room> room)
@@ -99,11 +99,11 @@ void MjpegSession::pump() {
     sending_ = std::move(pending_);
     pending_.reset();
   }
-  part_header_ = "--" + std::string(kBoundary) +
-                 "\r\nContent-Type: image/jpeg\r\nContent-Length: " +
-                 std::to_string(sending_->image.size()) +
-                 "\r\nX-Litstream-Seq: " + std::to_string(sending_->seq) +
-                 "\r\nX-Litstream-Version: " + std::to_string(sending_->version) + "\r\n\r\n";
+  part_header_ =
+      "--" + std::string(kBoundary) +
+      "\r\nContent-Type: image/jpeg\r\nContent-Length: " + std::to_string(sending_->image.size()) +
+      "\r\nX-Litstream-Seq: " + std::to_string(sending_->seq) +
+      "\r\nX-Litstream-Version: " + std::to_string(sending_->version) + "\r\n\r\n";
   static constexpr std::string_view crlf = "\r\n";
   const std::array<asio::const_buffer, 3> buffers{asio::buffer(part_header_),
                                                   asio::buffer(sending_->image),

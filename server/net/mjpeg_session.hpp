@@ -4,8 +4,8 @@
 
 #include <array>
 #include <memory>
-#include <optional>
 #include <mutex>
+#include <optional>
 #include <string>
 
 #include "net/http_types.hpp"

@@ -41,7 +41,8 @@ std::optional<std::string> canonical_authority(std::string_view authority,
       if (!valid_port(port)) return std::nullopt;
     }
     for (char c : host.substr(1, host.size() - 2))
-      if (!std::isxdigit(static_cast<unsigned char>(c)) && c != ':' && c != '.') return std::nullopt;
+      if (!std::isxdigit(static_cast<unsigned char>(c)) && c != ':' && c != '.')
+        return std::nullopt;
   } else {
     const auto colon = authority.rfind(':');
     if (colon != std::string_view::npos) {
@@ -109,7 +110,8 @@ OriginPolicy::Verdict OriginPolicy::check(std::optional<std::string_view> origin
                                           std::string_view host) const {
   if (!origin) return Verdict::NoOrigin;
   if (*origin == "null") {
-    const bool listed = any_ || std::find(allowed_.begin(), allowed_.end(), "null") != allowed_.end();
+    const bool listed =
+        any_ || std::find(allowed_.begin(), allowed_.end(), "null") != allowed_.end();
     return listed ? Verdict::Allowed : Verdict::Refused;
   }
   const auto parsed = parse_origin(*origin);

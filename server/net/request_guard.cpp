@@ -18,7 +18,8 @@ std::optional<std::string_view> header(const Request& req, http::field name) {
 
 bool changes_state(const Request& req, const Route& route) {
   const auto m = req.method();
-  if (m == http::verb::get) return route.resource == Resource::WebSocket && websocket::is_upgrade(req);
+  if (m == http::verb::get)
+    return route.resource == Resource::WebSocket && websocket::is_upgrade(req);
   return m != http::verb::head && m != http::verb::options;
 }
 
@@ -26,7 +27,8 @@ Response cross_origin_refusal(const Request& req, std::string_view origin) {
   return json_error(reply_to(req), http::status::forbidden,
                     "a page from " + std::string(origin) +
                         " may not change this server or open its WebSocket; start the server "
-                        "with --allow-origin " + std::string(origin) + " to allow it");
+                        "with --allow-origin " +
+                        std::string(origin) + " to allow it");
 }
 
 Response preflight_answer(const Request& req, const std::string& origin) {
@@ -50,7 +52,8 @@ std::string rate_limit_message(double rate, std::string_view what) {
 void add_cors_headers(Response& res, const std::string& origin) {
   if (origin.empty()) return;
   res.set(http::field::access_control_allow_origin, origin);
-  res.set(http::field::access_control_expose_headers, "X-Litstream-Version, X-Litstream-Time, Retry-After");
+  res.set(http::field::access_control_expose_headers,
+          "X-Litstream-Version, X-Litstream-Time, Retry-After");
   res.set(http::field::vary, "Origin");
 }
 
@@ -58,7 +61,8 @@ GuardResult guard_request(ServerState& state, const Route& route, const Request&
                           RateLimiter& limiter) {
   GuardResult g;
   const auto origin = header(req, http::field::origin);
-  const auto verdict = state.config.origins.check(origin, header(req, http::field::host).value_or(""));
+  const auto verdict =
+      state.config.origins.check(origin, header(req, http::field::host).value_or(""));
   if (verdict == OriginPolicy::Verdict::Allowed) g.cors_origin = std::string(*origin);
 
   const bool preflight = req.method() == http::verb::options && origin &&
@@ -70,7 +74,7 @@ GuardResult guard_request(ServerState& state, const Route& route, const Request&
   if (verdict == OriginPolicy::Verdict::Refused && (preflight || changes_state(req, route))) {
     state.metrics.refuse(stream::Refusal::CrossOrigin);
     log::debug("http", "refused " + std::string(req.method_string()) + " " + route.path +
-                          " from a page of another origin: " + std::string(*origin));
+                           " from a page of another origin: " + std::string(*origin));
     g.answer = cross_origin_refusal(req, *origin);
     return g;
   }

@@ -33,10 +33,11 @@ Response empty_response(ReplyTo to, http::status status) {
 
 void set_common_headers(http::fields& headers) {
   headers.set(http::field::server, kServerName);
-  headers.set("Content-Security-Policy",
-              "default-src 'self'; script-src 'self'; style-src 'self'; img-src 'self' blob: data:; "
-              "connect-src 'self' ws: wss:; worker-src 'self' blob:; frame-ancestors 'none'; "
-              "base-uri 'none'; form-action 'self'");
+  headers.set(
+      "Content-Security-Policy",
+      "default-src 'self'; script-src 'self'; style-src 'self'; img-src 'self' blob: data:; "
+      "connect-src 'self' ws: wss:; worker-src 'self' blob:; frame-ancestors 'none'; "
+      "base-uri 'none'; form-action 'self'");
   headers.set("X-Content-Type-Options", "nosniff");
   headers.set("Referrer-Policy", "no-referrer");
   headers.set(http::field::x_frame_options, "DENY");

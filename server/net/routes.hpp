@@ -11,7 +11,17 @@
 namespace litstream::net {
 
 enum class Resource {
-  Healthz, Metrics, Schema, Params, Frame, FramePng, SceneGlb, Mjpeg, WebSocket, RoomList, Static,
+  Healthz,
+  Metrics,
+  Schema,
+  Params,
+  Frame,
+  FramePng,
+  SceneGlb,
+  Mjpeg,
+  WebSocket,
+  RoomList,
+  Static,
   NotFound,
   BadRoom,
   RoomItem,  // /api/rooms/{room}: GET, DELETE
@@ -22,8 +32,8 @@ struct Route {
   Resource resource = Resource::NotFound;
   // Of room resources (Schema, Params, Frame*, SceneGlb, Mjpeg, WebSocket).
   std::string room{stream::kDefaultRoom};
-  std::string path;              // the path part of the target (before '?')
-  std::string query;             // after '?', undecoded
+  std::string path;   // the path part of the target (before '?')
+  std::string query;  // after '?', undecoded
 };
 
 Route route(std::string_view target);

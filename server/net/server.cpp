@@ -85,7 +85,8 @@ int serve(const ServeConfig& config) {
   for (auto& t : pool) t.join();
   state.render.stop();
   if (renderer_gave_up) {
-    log::error("serve", "stopped: exiting with status " + std::to_string(stream::kExitRendererGaveUp) +
+    log::error("serve", "stopped: exiting with status " +
+                            std::to_string(stream::kExitRendererGaveUp) +
                             " (renderer lost) for the supervisor to restart the server");
     return stream::kExitRendererGaveUp;
   }

@@ -34,8 +34,8 @@ void SessionSet::shutdown_all() {
 
 std::size_t SessionSet::size() const {
   std::lock_guard lock(mutex_);
-  return static_cast<std::size_t>(
-      std::count_if(sessions_.begin(), sessions_.end(), [](const auto& w) { return !w.expired(); }));
+  return static_cast<std::size_t>(std::count_if(sessions_.begin(), sessions_.end(),
+                                                [](const auto& w) { return !w.expired(); }));
 }
 
 namespace {
@@ -66,13 +66,11 @@ stream::RegistryOptions registry_options(const ServeConfig& cfg, stream::RoomSto
 }  // namespace
 
 ServerState::ServerState(ServeConfig cfg)
-    : config(std::move(cfg)),
-      table(table_options(config)),
-      schema_text(params::json_schema(table).dump()),
-      render(render_options(config), metrics),
-      store(config.state_dir),
-      rooms(table, metrics, config.max_rooms, [this] { render.wake(); },
-            registry_options(config, store)) {
+    : config(std::move(cfg)), table(table_options(config)),
+      schema_text(params::json_schema(table).dump()), render(render_options(config), metrics),
+      store(config.state_dir), rooms(
+                                   table, metrics, config.max_rooms, [this] { render.wake(); },
+                                   registry_options(config, store)) {
   for (const auto& saved : store.load()) {
     params::Params p;
     try {

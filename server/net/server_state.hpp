@@ -31,18 +31,19 @@ struct ServeConfig {
   std::filesystem::path shader_dir;
   std::filesystem::path texture_dir;
   std::size_t max_rooms = 16;
-  std::size_t max_viewers = 200;  // WebSocket + MJPEG viewers, all rooms together
-  int max_fps = 60;               // top of the stream.fps range (bench raises it)
-  std::size_t max_viewers_per_room = 0;  // 0: only the total applies
-  double frame_budget = 0.0;             // rendered fps, all rooms together; 0: none
+  std::size_t max_viewers = 200;                 // WebSocket + MJPEG viewers, all rooms together
+  int max_fps = 60;                              // top of the stream.fps range (bench raises it)
+  std::size_t max_viewers_per_room = 0;          // 0: only the total applies
+  double frame_budget = 0.0;                     // rendered fps, all rooms together; 0: none
   std::optional<stream::TokenHash> admin_token;  // set: admin mode (hash only, never the token)
-  std::filesystem::path state_dir;       // empty: no persistence
+  std::filesystem::path state_dir;               // empty: no persistence
   int http_idle_timeout_s = 30;
   std::size_t body_limit = 64 * 1024;
   std::size_t header_limit = 8 * 1024;
   std::size_t ws_message_limit = 64 * 1024;
-  OriginPolicy origins;     // pages of other origins allowed to change state (--allow-origin)
-  double patch_rate = 100;  // per connection: WebSocket messages, or REST changes, a second (0: none)
+  OriginPolicy origins;  // pages of other origins allowed to change state (--allow-origin)
+  double patch_rate =
+      100;  // per connection: WebSocket messages, or REST changes, a second (0: none)
 };
 
 // A session that can be told to end (server shutdown).

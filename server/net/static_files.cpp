@@ -33,7 +33,8 @@ StaticFile resolve_static(const fs::path& root, std::string_view url_path) {
   // canonical() follows symlinks: the result must still lie inside the root.
   const fs::path canon = fs::canonical(candidate, ec);
   if (ec) return {StaticStatus::NotFound, {}};
-  const auto [root_end, _] = std::mismatch(canon_root.begin(), canon_root.end(), canon.begin(), canon.end());
+  const auto [root_end, _] =
+      std::mismatch(canon_root.begin(), canon_root.end(), canon.begin(), canon.end());
   if (root_end != canon_root.end()) return {StaticStatus::NotFound, {}};
   if (!fs::is_regular_file(canon, ec)) return {StaticStatus::NotFound, {}};
   return {StaticStatus::Ok, canon};

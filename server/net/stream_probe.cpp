@@ -28,9 +28,10 @@ class Probe {
     connect(http_, ep);
 
     ProbeResult r;
-    const nlohmann::json setup = {{"stream", {{"width", o_.width}, {"height", o_.height},
-                                              {"fps", o_.fps}, {"quality", o_.quality}}},
-                                  {"animation", {{"playing", true}}}};
+    const nlohmann::json setup = {
+        {"stream",
+         {{"width", o_.width}, {"height", o_.height}, {"fps", o_.fps}, {"quality", o_.quality}}},
+        {"animation", {{"playing", true}}}};
     const std::uint64_t v0 = patch_http(base + "/params", setup.dump());
     frame_with_version(v0);
 
@@ -61,8 +62,8 @@ class Probe {
       std::this_thread::sleep_for(std::chrono::milliseconds((i * 7) % std::max(1, 1000 / o_.fps)));
       const double a = (i % 2) ? 0.3 : 0.1;
       const auto t0 = Clock::now();
-      const std::uint64_t v = patch_http(base + "/params",
-                                         nlohmann::json{{"light", {{"ambient", {a, a, a}}}}}.dump());
+      const std::uint64_t v =
+          patch_http(base + "/params", nlohmann::json{{"light", {{"ambient", {a, a, a}}}}}.dump());
       frame_with_version(v);
       r.http_latency_ms.push_back(std::chrono::duration<double>(Clock::now() - t0).count() * 1e3);
     }
@@ -111,7 +112,8 @@ class Probe {
     Response res;
     wait_for([&](auto done) { http::async_read(http_, http_buffer_, res, done); }, "PATCH reply");
     if (res.result() != http::status::ok)
-      throw std::runtime_error("probe: PATCH answered " + std::to_string(res.result_int()) + ": " + res.body());
+      throw std::runtime_error("probe: PATCH answered " + std::to_string(res.result_int()) + ": " +
+                               res.body());
     return std::stoull(std::string(res["X-Litstream-Version"]));
   }
 
@@ -131,7 +133,8 @@ class Probe {
     const auto msg = nlohmann::json::parse(beast::buffers_to_string(ws_buffer_.data()));
     const std::string type = msg.value("type", "");
     if (type == "frame") pending_version_ = msg.value("version", std::uint64_t{0});
-    if (type == "params") last_params_version_ = std::max(last_params_version_, msg.value("version", std::uint64_t{0}));
+    if (type == "params")
+      last_params_version_ = std::max(last_params_version_, msg.value("version", std::uint64_t{0}));
     if (type == "error") throw std::runtime_error("probe: server error: " + msg.dump());
     return false;
   }
@@ -172,7 +175,8 @@ double percentile(std::vector<double> values, double p) {
   if (values.empty()) return 0.0;
   std::sort(values.begin(), values.end());
   const double rank = std::ceil(p / 100.0 * static_cast<double>(values.size()));
-  const auto i = static_cast<std::size_t>(std::clamp(rank, 1.0, static_cast<double>(values.size()))) - 1;
+  const auto i =
+      static_cast<std::size_t>(std::clamp(rank, 1.0, static_cast<double>(values.size()))) - 1;
   return values[i];
 }
 

@@ -18,14 +18,14 @@ struct ProbeOptions {
   int height = 480;
   int fps = 30;
   int quality = 80;
-  double seconds = 5.0;     // how long frames are counted
+  double seconds = 5.0;      // how long frames are counted
   int latency_samples = 30;  // changes per transport
-  double timeout = 10.0;    // seconds any one wait may take before the probe gives up
+  double timeout = 10.0;     // seconds any one wait may take before the probe gives up
 };
 
 struct ProbeResult {
-  double fps = 0.0;          // frames received per second
-  double jpeg_bytes = 0.0;   // mean size
+  double fps = 0.0;         // frames received per second
+  double jpeg_bytes = 0.0;  // mean size
   int frames = 0;
   std::vector<double> ws_latency_ms;    // WebSocket params message -> first frame with it
   std::vector<double> http_latency_ms;  // HTTP PATCH -> first frame with its version

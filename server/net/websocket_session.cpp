@@ -18,8 +18,7 @@ constexpr std::size_t kMaxPendingText = 16;  // error replies waiting for a busy
 WebsocketSession::WebsocketSession(tcp::socket&& socket, ServerState& state,
                                    std::shared_ptr<stream::Room> room)
     : ws_(std::move(socket)), strand_(ws_.get_executor()), state_(state), room_(std::move(room)),
-      stats_timer_(strand_),
-      limiter_(state.config.patch_rate, state.config.patch_rate) {
+      stats_timer_(strand_), limiter_(state.config.patch_rate, state.config.patch_rate) {
   beast::error_code ec;
   const auto ep = ws_.next_layer().socket().remote_endpoint(ec);
   if (!ec) peer_ = ep.address().to_string() + ":" + std::to_string(ep.port());
@@ -37,7 +36,8 @@ void WebsocketSession::run(Request req) {
   ws_.set_option(websocket::stream_base::decorator(
       [](websocket::response_type& res) { set_common_headers(res); }));
   ws_.read_message_max(state_.config.ws_message_limit);
-  ws_.async_accept(req, beast::bind_front_handler(&WebsocketSession::on_accept, shared_from_this()));
+  ws_.async_accept(req,
+                   beast::bind_front_handler(&WebsocketSession::on_accept, shared_from_this()));
 }
 
 void WebsocketSession::on_accept(beast::error_code ec) {
@@ -247,16 +247,17 @@ void WebsocketSession::start_stats() {
   stats_timer_.async_wait([self = shared_from_this()](beast::error_code ec) {
     if (ec || self->finished_) return;
     const auto now = std::chrono::steady_clock::now();
-    const double dt = std::max(1e-3, std::chrono::duration<double>(now - self->window_start_).count());
+    const double dt =
+        std::max(1e-3, std::chrono::duration<double>(now - self->window_start_).count());
     const double fps = static_cast<double>(self->frames_window_) / dt;
     const double bps = static_cast<double>(self->bytes_window_) / dt;
     self->frames_window_ = 0;
     self->bytes_window_ = 0;
     self->window_start_ = now;
     std::lock_guard lock(self->mutex_);
-    self->pending_stats_ = protocol::wire_text(protocol::StatsMessage{
-        fps, std::llround(bps), self->room_->viewers(), self->room_->name(), self->room_->fps(),
-        self->frames_sent_, self->frames_dropped_});
+    self->pending_stats_ = protocol::wire_text(
+        protocol::StatsMessage{fps, std::llround(bps), self->room_->viewers(), self->room_->name(),
+                               self->room_->fps(), self->frames_sent_, self->frames_dropped_});
     self->kick();
     self->start_stats();
   });

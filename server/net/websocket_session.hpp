@@ -40,13 +40,13 @@ class WebsocketSession : public std::enable_shared_from_this<WebsocketSession>,
   void handle_text(const std::string& text);
   void send_error(const std::string& message, const std::string& path,
                   std::optional<std::chrono::milliseconds> retry_after = std::nullopt);
-  bool admit_message();       // strand: within the rate limit? (says so once when not)
-  void kick();                // any thread, mutex_ held
-  void pump();                // strand: start the next write
+  bool admit_message();  // strand: within the rate limit? (says so once when not)
+  void kick();           // any thread, mutex_ held
+  void pump();           // strand: start the next write
   void on_write(beast::error_code ec, std::size_t bytes);
   void start_stats();
-  void finish();              // strand: leave the room, once
-  void do_close();            // strand: send the close frame
+  void finish();    // strand: leave the room, once
+  void do_close();  // strand: send the close frame
   void write_text();
 
   websocket::stream<beast::tcp_stream> ws_;
@@ -75,8 +75,8 @@ class WebsocketSession : public std::enable_shared_from_this<WebsocketSession>,
   bool finished_ = false;
   bool close_sent_ = false;
   std::string close_reason_ = "server shutting down";  // strand only
-  ClientAuth auth_;  // write permission from an auth message (strand only)
-  RateLimiter limiter_;       // client messages (strand only)
+  ClientAuth auth_;                // write permission from an auth message (strand only)
+  RateLimiter limiter_;            // client messages (strand only)
   bool rate_notice_sent_ = false;  // the "rate limited" error of the current excess is sent
 
   // per-second stats (strand only)

@@ -145,8 +145,8 @@ const json* lookup(const json& doc, const std::string& path) {
 
 json parse_json_text(std::string_view text) {
   json::parser_callback_t limit_depth = [](int depth, json::parse_event_t, json&) {
-    if (depth > kMaxJsonDepth) throw ParamError("", "JSON nested deeper than " +
-                                                        std::to_string(kMaxJsonDepth) + " levels");
+    if (depth > kMaxJsonDepth)
+      throw ParamError("", "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
     return true;
   };
   try {
@@ -158,7 +158,8 @@ json parse_json_text(std::string_view text) {
 
 json to_json(const ParamTable& table, const Params& params) {
   json doc = json::object();
-  for (const auto& def : table.defs()) doc[json::json_pointer(def.pointer())] = write_leaf(def, params);
+  for (const auto& def : table.defs())
+    doc[json::json_pointer(def.pointer())] = write_leaf(def, params);
   return doc;
 }
 

@@ -34,7 +34,7 @@ struct ParamDef {
   // parameter needs only its row here and its uniform in the shader.
   std::string uniform;
 
-  std::string pointer() const;  // JSON pointer of the path, e.g. "/light/ambient"
+  std::string pointer() const;                  // JSON pointer of the path, e.g. "/light/ambient"
   ParamDef feeds(std::string uniform_name) &&;  // this definition, feeding that uniform
 };
 

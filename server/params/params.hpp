@@ -11,7 +11,8 @@ using Vec3 = std::array<double, 3>;
 
 struct Params {
   struct Light {
-    Vec3 position{1.3, 1.0, -2.6};  // eye coordinates (the camera sits at the origin, looking down -z)
+    Vec3 position{1.3, 1.0,
+                  -2.6};  // eye coordinates (the camera sits at the origin, looking down -z)
     Vec3 ambient{0.2, 0.2, 0.2};
     Vec3 diffuse{0.8, 0.8, 0.8};
     Vec3 specular{1.0, 1.0, 1.0};

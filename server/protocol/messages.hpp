@@ -25,7 +25,7 @@ struct FrameMessage {
   double time = 0.0;          // animation time, seconds
   int width = 0;
   int height = 0;
-  std::size_t bytes = 0;      // size of the JPEG
+  std::size_t bytes = 0;  // size of the JPEG
 };
 
 // The room's whole parameter document: on connect and after every change.
@@ -68,7 +68,7 @@ inline constexpr std::string_view kAuthRequest = "auth";
 inline double tenths(double v) { return std::round(v * 10.0) / 10.0; }
 
 inline void to_json(Json& j, const FrameMessage& m) {
-  j = Json{{"type", "frame"}, {"seq", m.seq},       {"version", m.version}, {"time", m.time},
+  j = Json{{"type", "frame"},  {"seq", m.seq},       {"version", m.version}, {"time", m.time},
            {"width", m.width}, {"height", m.height}, {"bytes", m.bytes}};
 }
 
@@ -77,10 +77,14 @@ inline void to_json(Json& j, const ParamsMessage& m) {
 }
 
 inline void to_json(Json& j, const StatsMessage& m) {
-  j = Json{{"type", "stats"},         {"fps", tenths(m.fps)},
-           {"bytes_per_second", m.bytes_per_second}, {"viewers", m.viewers},
-           {"room", m.room},          {"room_fps", tenths(m.room_fps)},
-           {"frames_sent", m.frames_sent}, {"frames_dropped", m.frames_dropped}};
+  j = Json{{"type", "stats"},
+           {"fps", tenths(m.fps)},
+           {"bytes_per_second", m.bytes_per_second},
+           {"viewers", m.viewers},
+           {"room", m.room},
+           {"room_fps", tenths(m.room_fps)},
+           {"frames_sent", m.frames_sent},
+           {"frames_dropped", m.frames_dropped}};
 }
 
 inline void to_json(Json& j, const ErrorMessage& m) {

@@ -3,6 +3,7 @@
 
 #include <EGL/eglext.h>
 #include <GLES3/gl3.h>
+// gl2ext.h needs the types of gl3.h: its own block, so that sorting keeps it second.
 #include <GLES2/gl2ext.h>
 
 #include <cstdio>
@@ -126,8 +127,8 @@ struct DeviceFns {
 
 DeviceFns load_device_fns() {
   DeviceFns f;
-  f.query_devices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(
-      eglGetProcAddress("eglQueryDevicesEXT"));
+  f.query_devices =
+      reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
   f.query_device_string = reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(
       eglGetProcAddress("eglQueryDeviceStringEXT"));
   f.get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
@@ -186,8 +187,8 @@ std::vector<Candidate> device_candidates(const ClientExtensions& client,
     c.name = "EGL_EXT_platform_device #" + std::to_string(i) + (is_software ? " (software)" : "");
     c.display = f.get_platform_display(EGL_PLATFORM_DEVICE_EXT, devices[std::size_t(i)], nullptr);
     if (c.display == EGL_NO_DISPLAY) {
-      failures.push_back(c.name + ": eglGetPlatformDisplayEXT failed: " +
-                         egl_error_name(eglGetError()));
+      failures.push_back(c.name +
+                         ": eglGetPlatformDisplayEXT failed: " + egl_error_name(eglGetError()));
       continue;
     }
     (is_software ? software : out).push_back(std::move(c));
@@ -203,10 +204,15 @@ EGLContext create_es3_context(EGLDisplay display, const DisplayExtensions& ext, 
   reports_resets = false;
   if (ext.EXT_create_context_robustness) {
     // Reset notification only: robust buffer access would add bounds checks to every draw.
-    const EGLint robust[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 0,
+    const EGLint robust[] = {EGL_CONTEXT_MAJOR_VERSION,
+                             3,
+                             EGL_CONTEXT_MINOR_VERSION,
+                             0,
                              EGL_CONTEXT_OPENGL_RESET_NOTIFICATION_STRATEGY_EXT,
-                             EGL_LOSE_CONTEXT_ON_RESET_EXT, EGL_NONE};
-    if (EGLContext ctx = eglCreateContext(display, config, EGL_NO_CONTEXT, robust); ctx != EGL_NO_CONTEXT) {
+                             EGL_LOSE_CONTEXT_ON_RESET_EXT,
+                             EGL_NONE};
+    if (EGLContext ctx = eglCreateContext(display, config, EGL_NO_CONTEXT, robust);
+        ctx != EGL_NO_CONTEXT) {
       reports_resets = true;
       return ctx;
     }
@@ -244,13 +250,14 @@ EglContext::EglContext() {
   std::vector<Candidate> candidates = device_candidates(client, failures);
   if (client.MESA_platform_surfaceless) {
     const DeviceFns f = load_device_fns();
-    EGLDisplay d = f.get_platform_display
-                       ? f.get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr)
-                       : EGL_NO_DISPLAY;
+    EGLDisplay d = f.get_platform_display ? f.get_platform_display(EGL_PLATFORM_SURFACELESS_MESA,
+                                                                   EGL_DEFAULT_DISPLAY, nullptr)
+                                          : EGL_NO_DISPLAY;
     if (d != EGL_NO_DISPLAY) {
       candidates.push_back({"EGL_MESA_platform_surfaceless", d});
     } else {
-      failures.push_back("EGL_MESA_platform_surfaceless: no display: " + egl_error_name(eglGetError()));
+      failures.push_back("EGL_MESA_platform_surfaceless: no display: " +
+                         egl_error_name(eglGetError()));
     }
   } else {
     failures.push_back("EGL_MESA_platform_surfaceless: not supported by the EGL client library");
@@ -283,9 +290,16 @@ EglContext::EglContext() {
     const bool surfaceless = ext.KHR_surfaceless_context;
     // EGL_SURFACE_TYPE defaults to EGL_WINDOW_BIT, and device and surfaceless displays have no
     // window configs: ask for no surface type at all when no surface will be made.
-    const EGLint config_attribs[] = {EGL_SURFACE_TYPE, surfaceless ? 0 : EGL_PBUFFER_BIT,
-                                     EGL_RENDERABLE_TYPE, EGL_OPENGL_ES3_BIT,
-                                     EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8,
+    const EGLint config_attribs[] = {EGL_SURFACE_TYPE,
+                                     surfaceless ? 0 : EGL_PBUFFER_BIT,
+                                     EGL_RENDERABLE_TYPE,
+                                     EGL_OPENGL_ES3_BIT,
+                                     EGL_RED_SIZE,
+                                     8,
+                                     EGL_GREEN_SIZE,
+                                     8,
+                                     EGL_BLUE_SIZE,
+                                     8,
                                      EGL_NONE};
     EGLConfig config = nullptr;
     EGLint num_configs = 0;

@@ -55,13 +55,21 @@ using GlShader = GlName<gl_delete::shader>;
 using GlProgram = GlName<gl_delete::program>;
 
 // Creators, so no caller juggles the out-parameter style of glGen*.
-inline GlBuffer make_buffer() { GLuint n = 0; glGenBuffers(1, &n); return GlBuffer(n); }
+inline GlBuffer make_buffer() {
+  GLuint n = 0;
+  glGenBuffers(1, &n);
+  return GlBuffer(n);
+}
 inline GlVertexArray make_vertex_array() {
   GLuint n = 0;
   glGenVertexArrays(1, &n);
   return GlVertexArray(n);
 }
-inline GlTexture make_texture() { GLuint n = 0; glGenTextures(1, &n); return GlTexture(n); }
+inline GlTexture make_texture() {
+  GLuint n = 0;
+  glGenTextures(1, &n);
+  return GlTexture(n);
+}
 inline GlFramebuffer make_framebuffer() {
   GLuint n = 0;
   glGenFramebuffers(1, &n);

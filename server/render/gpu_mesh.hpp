@@ -8,8 +8,12 @@ namespace litstream::render {
 
 // Attribute locations shared with shaders/scene.vert and shaders/marker.vert.
 enum AttributeLocation : GLuint {
-  kPositionAttrib = 0, kNormalAttrib = 1, kUvAttrib = 2, kTangentAttrib = 3,
-  kCurvatureAttrib = 4, kWeightAttrib = 5,
+  kPositionAttrib = 0,
+  kNormalAttrib = 1,
+  kUvAttrib = 2,
+  kTangentAttrib = 3,
+  kCurvatureAttrib = 4,
+  kWeightAttrib = 5,
 };
 
 class GpuMesh {

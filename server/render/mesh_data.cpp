@@ -28,11 +28,13 @@ void grid_indices(MeshData& mesh, std::uint32_t base, int cols, int rows) {
 MeshData make_cube(int n) {
   MeshData mesh;
   // Each face: normal, "right" axis (t_u) and "up" axis so that right x up = normal.
-  struct Face { glm::vec3 normal, right, up; };
+  struct Face {
+    glm::vec3 normal, right, up;
+  };
   const Face faces[] = {
-      {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}},   {{0, 0, -1}, {-1, 0, 0}, {0, 1, 0}},
-      {{1, 0, 0}, {0, 0, -1}, {0, 1, 0}},  {{-1, 0, 0}, {0, 0, 1}, {0, 1, 0}},
-      {{0, 1, 0}, {1, 0, 0}, {0, 0, -1}},  {{0, -1, 0}, {1, 0, 0}, {0, 0, 1}},
+      {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}},  {{0, 0, -1}, {-1, 0, 0}, {0, 1, 0}},
+      {{1, 0, 0}, {0, 0, -1}, {0, 1, 0}}, {{-1, 0, 0}, {0, 0, 1}, {0, 1, 0}},
+      {{0, 1, 0}, {1, 0, 0}, {0, 0, -1}}, {{0, -1, 0}, {1, 0, 0}, {0, 0, 1}},
   };
   for (const Face& f : faces) {
     const auto base = static_cast<std::uint32_t>(mesh.vertices.size());
@@ -43,9 +45,12 @@ MeshData make_cube(int n) {
         // t_v = n x t_u = up, so d/du = d/da and d/dv = d/db (a, b are arc lengths).
         const float w = (1 - a * a) * (1 - b * b);
         const glm::vec3 weight{w, -2 * a * (1 - b * b), -2 * b * (1 - a * a)};
-        mesh.vertices.push_back({f.normal + a * f.right + b * f.up, f.normal,
-                                 {float(i) / float(n), float(j) / float(n)}, f.right,
-                                 {0.0f, 0.0f}, weight});
+        mesh.vertices.push_back({f.normal + a * f.right + b * f.up,
+                                 f.normal,
+                                 {float(i) / float(n), float(j) / float(n)},
+                                 f.right,
+                                 {0.0f, 0.0f},
+                                 weight});
       }
     }
     grid_indices(mesh, base, n, n);
@@ -64,8 +69,12 @@ MeshData make_sphere(int slices, int stacks) {
       const glm::vec3 n{std::sin(theta) * std::sin(phi), std::cos(theta),
                         std::sin(theta) * std::cos(phi)};
       const glm::vec3 t_u{std::cos(phi), 0.0f, -std::sin(phi)};
-      mesh.vertices.push_back({n, n, {float(i) / float(slices), float(j) / float(stacks)}, t_u,
-                               {1.0f, 1.0f}, {1.0f, 0.0f, 0.0f}});
+      mesh.vertices.push_back({n,
+                               n,
+                               {float(i) / float(slices), float(j) / float(stacks)},
+                               t_u,
+                               {1.0f, 1.0f},
+                               {1.0f, 0.0f, 0.0f}});
     }
   }
   grid_indices(mesh, 0, slices, stacks);
@@ -86,9 +95,12 @@ MeshData make_torus(float R, float r, int ring_segments, int tube_segments) {
       // Principal curvatures for the outward normal: around the ring sin(psi)/(R + r sin(psi)),
       // around the tube 1/r.
       const float k_u = std::sin(psi) / (R + r * std::sin(psi));
-      mesh.vertices.push_back({centre + r * n, n,
+      mesh.vertices.push_back({centre + r * n,
+                               n,
                                {float(i) / float(ring_segments), float(j) / float(tube_segments)},
-                               t_u, {k_u, 1.0f / r}, {1.0f, 0.0f, 0.0f}});
+                               t_u,
+                               {k_u, 1.0f / r},
+                               {1.0f, 0.0f, 0.0f}});
     }
   }
   grid_indices(mesh, 0, ring_segments, tube_segments);

@@ -29,8 +29,8 @@ struct MeshData {
   std::vector<std::uint32_t> indices;  // triangles, counter-clockwise seen from outside
 };
 
-MeshData make_cube(int subdivisions);                   // side 2, centred, per-face normals
-MeshData make_sphere(int slices, int stacks);           // radius 1
+MeshData make_cube(int subdivisions);          // side 2, centred, per-face normals
+MeshData make_sphere(int slices, int stacks);  // radius 1
 MeshData make_torus(float ring_radius, float tube_radius, int ring_segments, int tube_segments);
 
 }  // namespace litstream::render

@@ -15,7 +15,8 @@ void attach(GLuint fbo, GLuint colour, GLuint depth) {
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
   const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
   if (status != GL_FRAMEBUFFER_COMPLETE) {
-    throw std::runtime_error("offscreen framebuffer incomplete: status 0x" + std::to_string(status));
+    throw std::runtime_error("offscreen framebuffer incomplete: status 0x" +
+                             std::to_string(status));
   }
 }
 

@@ -3,7 +3,8 @@
 #include "render/renderer.hpp"
 
 #include <GLES3/gl3.h>
-#include <GLES2/gl2ext.h>  // after gl3.h: GL_KHR_robustness tokens
+// gl2ext.h needs the types of gl3.h: its own block, so that sorting keeps it second.
+#include <GLES2/gl2ext.h>  // GL_KHR_robustness tokens
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -44,10 +45,8 @@ std::array<GpuMesh, sizeof...(Kind)> make_meshes(std::index_sequence<Kind...>) {
 
 struct Renderer::Impl {
   explicit Impl(const RendererOptions& options)
-      : scene_program(options.shader_dir, table),
-        marker_program(options.shader_dir),
-        meshes(make_meshes(std::make_index_sequence<kMeshKinds>())),
-        textures(options.texture_dir) {
+      : scene_program(options.shader_dir, table), marker_program(options.shader_dir),
+        meshes(make_meshes(std::make_index_sequence<kMeshKinds>())), textures(options.texture_dir) {
     draws.reserve(kSpiralObjects + 1);
   }
 
@@ -109,10 +108,12 @@ void Renderer::render(const params::Params& params, double t, RgbaFrame& out) {
 
   if (params.light.marker) {
     const auto& lp = params.light.position;
-    glm::mat4 mv = glm::translate(glm::mat4(1.0f), glm::vec3(float(lp[0]), float(lp[1]), float(lp[2])));
+    glm::mat4 mv =
+        glm::translate(glm::mat4(1.0f), glm::vec3(float(lp[0]), float(lp[1]), float(lp[2])));
     mv = glm::scale(mv, glm::vec3(0.08f));
     const auto& d = params.light.diffuse;
-    const glm::vec3 colour = glm::mix(glm::vec3(float(d[0]), float(d[1]), float(d[2])), glm::vec3(1.0f), 0.5f);
+    const glm::vec3 colour =
+        glm::mix(glm::vec3(float(d[0]), float(d[1]), float(d[2])), glm::vec3(1.0f), 0.5f);
     r.marker_program.use(mv, projection, colour);
     r.mesh(MeshKind::SmallSphere).draw();
   }
@@ -135,8 +136,10 @@ void Renderer::render(const params::Params& params, double t, RgbaFrame& out) {
   if (const GLenum error = glGetError(); error != GL_NO_ERROR) {
     char hex[16];
     std::snprintf(hex, sizeof hex, "0x%04x", error);
-    if (error == GL_CONTEXT_LOST_KHR) throw ContextLostError("GL_CONTEXT_LOST while rendering a frame");
-    if (auto egl = r.context.egl_failure()) throw ContextLostError(std::string("GL error ") + hex + ", then " + *egl);
+    if (error == GL_CONTEXT_LOST_KHR)
+      throw ContextLostError("GL_CONTEXT_LOST while rendering a frame");
+    if (auto egl = r.context.egl_failure())
+      throw ContextLostError(std::string("GL error ") + hex + ", then " + *egl);
     throw std::runtime_error(std::string("GL error ") + hex + " while rendering a frame");
   }
 }

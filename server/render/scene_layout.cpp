@@ -15,8 +15,8 @@ namespace {
 // alternate and the whole helix turns slowly.
 void spiral(float phase, std::vector<DrawItem>& out) {
   const glm::mat4 turn = glm::rotate(glm::mat4(1.0f), 0.25f * phase, glm::vec3(0, 1, 0));
-  out.push_back({MeshKind::MediumSphere, glm::scale(glm::rotate(turn, 0.5f * phase, glm::vec3(0, 1, 0)),
-                                              glm::vec3(0.7f))});
+  out.push_back({MeshKind::MediumSphere,
+                 glm::scale(glm::rotate(turn, 0.5f * phase, glm::vec3(0, 1, 0)), glm::vec3(0.7f))});
   const float turns = 2.5f;
   for (int i = 0; i < kSpiralObjects; ++i) {
     float s = float(i) / float(kSpiralObjects) + 0.02f * phase;  // 0 bottom .. 1 top

@@ -55,7 +55,8 @@ SceneProgram::SceneProgram(const std::filesystem::path& dir, const params::Param
   for (const auto& def : table.defs()) {
     if (def.uniform.empty()) continue;
     if (def.kind == params::Kind::Choice)
-      throw std::logic_error(def.path + ": a choice picks a shader variant, it cannot feed a uniform");
+      throw std::logic_error(def.path +
+                             ": a choice picks a shader variant, it cannot feed a uniform");
     ParamUniform u{&def, {}};
     bool used = false;
     for (std::size_t i = 0; i < variants_.size(); ++i) {

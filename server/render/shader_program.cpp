@@ -92,8 +92,7 @@ std::string spliced_source(const std::filesystem::path& file, const ShaderSplice
 }
 
 GlProgram load_program(const std::filesystem::path& vertex_file,
-                       const std::filesystem::path& fragment_file,
-                       const ShaderSplice& splice) {
+                       const std::filesystem::path& fragment_file, const ShaderSplice& splice) {
   const GlShader vs = compile(GL_VERTEX_SHADER, vertex_file, splice);
   const GlShader fs = compile(GL_FRAGMENT_SHADER, fragment_file, splice);
   GlProgram program(glCreateProgram());

@@ -60,15 +60,15 @@ GLuint TextureCache::get(std::string_view name) {
   GlTexture texture = make_texture();
   glBindTexture(GL_TEXTURE_2D, texture.get());
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.width, image.height, 0, GL_RGBA,
-               GL_UNSIGNED_BYTE, image.rgba.data());
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.width, image.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+               image.rgba.data());
   glGenerateMipmap(GL_TEXTURE_2D);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  log::info("render", "texture \"" + std::string(name) + "\" " + std::to_string(image.width) +
-                          "x" + std::to_string(image.height) + " uploaded");
+  log::info("render", "texture \"" + std::string(name) + "\" " + std::to_string(image.width) + "x" +
+                          std::to_string(image.height) + " uploaded");
   const GLuint id = texture.get();
   textures_.emplace(std::string(name), std::move(texture));
   return id;

@@ -13,7 +13,6 @@ std::vector<std::string> builtin_texture_names();
 std::vector<std::string> texture_names(const std::filesystem::path& texture_dir);
 
 // <texture_dir>/<name>.jpg or .jpeg, whichever is a file; empty when neither is.
-std::filesystem::path texture_file(const std::filesystem::path& texture_dir,
-                                   std::string_view name);
+std::filesystem::path texture_file(const std::filesystem::path& texture_dir, std::string_view name);
 
 }  // namespace litstream::render

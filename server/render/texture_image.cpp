@@ -24,8 +24,8 @@ TextureImage generate(int width, int height, F colour_at) {
   TextureImage img{width, height, std::vector<std::uint8_t>(std::size_t(width) * height * 4)};
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {
-      const Colour c = glm::clamp(colour_at((x + 0.5f) / float(width), (y + 0.5f) / float(height)),
-                                  0.0f, 1.0f);
+      const Colour c =
+          glm::clamp(colour_at((x + 0.5f) / float(width), (y + 0.5f) / float(height)), 0.0f, 1.0f);
       std::uint8_t* px = &img.rgba[(std::size_t(y) * width + x) * 4];
       px[0] = std::uint8_t(std::lround(c.r * 255));
       px[1] = std::uint8_t(std::lround(c.g * 255));
@@ -131,8 +131,8 @@ TextureImage load_jpeg_texture(const std::filesystem::path& file, int max_size) 
   int width = 0, height = 0, subsampling = 0, colorspace = 0;
   if (tjDecompressHeader3(tj.h, jpeg.data(), static_cast<unsigned long>(jpeg.size()), &width,
                           &height, &subsampling, &colorspace) != 0) {
-    throw std::runtime_error("texture " + file.string() + ": not a readable JPEG: " +
-                             tjGetErrorStr2(tj.h));
+    throw std::runtime_error("texture " + file.string() +
+                             ": not a readable JPEG: " + tjGetErrorStr2(tj.h));
   }
   if (width > max_size || height > max_size) {
     throw std::runtime_error("texture " + file.string() + " is " + std::to_string(width) + "x" +
@@ -142,8 +142,8 @@ TextureImage load_jpeg_texture(const std::filesystem::path& file, int max_size) 
   TextureImage img{width, height, std::vector<std::uint8_t>(std::size_t(width) * height * 4)};
   if (tjDecompress2(tj.h, jpeg.data(), static_cast<unsigned long>(jpeg.size()), img.rgba.data(),
                     width, 0, height, TJPF_RGBA, TJFLAG_ACCURATEDCT) != 0) {
-    throw std::runtime_error("texture " + file.string() + ": JPEG decode failed: " +
-                             tjGetErrorStr2(tj.h));
+    throw std::runtime_error("texture " + file.string() +
+                             ": JPEG decode failed: " + tjGetErrorStr2(tj.h));
   }
   return img;
 }

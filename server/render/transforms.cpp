@@ -19,9 +19,9 @@ glm::mat4 projection_matrix(double fov_degrees, double aspect) {
   glm::mat4 p(0.0f);  // GLM is column-major: p[column][row]
   p[0][0] = beta / float(aspect);
   p[1][1] = beta;
-  p[2][2] = -(f + n) / (f - n);  // alpha
+  p[2][2] = -(f + n) / (f - n);       // alpha
   p[3][2] = -2.0f * f * n / (f - n);  // gamma
-  p[2][3] = -1.0f;  // w = -z
+  p[2][3] = -1.0f;                    // w = -z
   return p;
 }
 

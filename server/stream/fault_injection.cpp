@@ -27,11 +27,10 @@ FaultInjection FaultInjection::parse(std::string_view spec) {
     spec = comma == std::string_view::npos ? std::string_view() : spec.substr(comma + 1);
     const auto colon = item.find(':');
     const std::string_view name = item.substr(0, colon);
-    const std::string_view value = colon == std::string_view::npos ? std::string_view() : item.substr(colon + 1);
-    if (name == "context-lost-after")
-      f.lose_after_ = count_of(item, value);
-    else if (name == "recreate-fails")
-      f.recreate_failures_ = count_of(item, value);
+    const std::string_view value =
+        colon == std::string_view::npos ? std::string_view() : item.substr(colon + 1);
+    if (name == "context-lost-after") f.lose_after_ = count_of(item, value);
+    else if (name == "recreate-fails") f.recreate_failures_ = count_of(item, value);
     else
       throw std::invalid_argument(std::string(kFaultInjectEnv) + ": unknown fault '" +
                                   std::string(item) +
@@ -42,7 +41,8 @@ FaultInjection FaultInjection::parse(std::string_view spec) {
 
 std::string FaultInjection::describe() const {
   std::string out;
-  if (lose_after_ >= 0) out += "the GL context is reported lost after " + std::to_string(lose_after_) + " frames";
+  if (lose_after_ >= 0)
+    out += "the GL context is reported lost after " + std::to_string(lose_after_) + " frames";
   if (recreate_failures_ > 0) {
     if (!out.empty()) out += ", ";
     out += "the next " + std::to_string(recreate_failures_) + " renderer rebuilds fail";

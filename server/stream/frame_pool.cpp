@@ -20,7 +20,8 @@ std::optional<int> FramePool::acquire() {
 void FramePool::release(int index) {
   if (index < 0 || std::size_t(index) >= buffers_.size() ||
       std::find(free_.begin(), free_.end(), index) != free_.end())
-    throw std::logic_error("FramePool::release of a buffer that is not held: " + std::to_string(index));
+    throw std::logic_error("FramePool::release of a buffer that is not held: " +
+                           std::to_string(index));
   free_.push_back(index);
 }
 

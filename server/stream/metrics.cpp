@@ -50,55 +50,62 @@ std::string Metrics::prometheus() const {
   std::string out;
   out.reserve(4096);
   const auto get = [](const auto& a) { return a.load(std::memory_order_relaxed); };
-  counter(out, "litstream_frames_rendered_total", "Frames drawn by the render thread (live and snapshots).",
-          get(frames_rendered));
+  counter(out, "litstream_frames_rendered_total",
+          "Frames drawn by the render thread (live and snapshots).", get(frames_rendered));
   counter(out, "litstream_frames_encoded_total", "Frames encoded to JPEG.", get(frames_encoded));
-  line(out, "# HELP litstream_frames_sent_total Frames written to viewers.\n"
-            "# TYPE litstream_frames_sent_total counter\n"
-            "litstream_frames_sent_total{transport=\"ws\"} %llu\n"
-            "litstream_frames_sent_total{transport=\"mjpeg\"} %llu\n",
+  line(out,
+       "# HELP litstream_frames_sent_total Frames written to viewers.\n"
+       "# TYPE litstream_frames_sent_total counter\n"
+       "litstream_frames_sent_total{transport=\"ws\"} %llu\n"
+       "litstream_frames_sent_total{transport=\"mjpeg\"} %llu\n",
        u(get(frames_sent_ws)), u(get(frames_sent_mjpeg)));
-  line(out, "# HELP litstream_frames_dropped_total Frames not sent, by reason.\n"
-            "# TYPE litstream_frames_dropped_total counter\n"
-            "litstream_frames_dropped_total{reason=\"superseded\"} %llu\n"
-            "litstream_frames_dropped_total{reason=\"stale\"} %llu\n"
-            "litstream_frames_dropped_total{reason=\"error\"} %llu\n",
+  line(out,
+       "# HELP litstream_frames_dropped_total Frames not sent, by reason.\n"
+       "# TYPE litstream_frames_dropped_total counter\n"
+       "litstream_frames_dropped_total{reason=\"superseded\"} %llu\n"
+       "litstream_frames_dropped_total{reason=\"stale\"} %llu\n"
+       "litstream_frames_dropped_total{reason=\"error\"} %llu\n",
        u(get(dropped[0])), u(get(dropped[1])), u(get(dropped[2])));
-  line(out, "# HELP litstream_refused_total Requests refused by a limit.\n"
-            "# TYPE litstream_refused_total counter\n"
-            "litstream_refused_total{limit=\"max_rooms\"} %llu\n"
-            "litstream_refused_total{limit=\"max_viewers\"} %llu\n"
-            "litstream_refused_total{limit=\"busy\"} %llu\n"
-            "litstream_refused_total{limit=\"max_viewers_per_room\"} %llu\n"
-            "litstream_refused_total{limit=\"unauthorized\"} %llu\n"
-            "litstream_refused_total{limit=\"forbidden\"} %llu\n"
-            "litstream_refused_total{limit=\"cross_origin\"} %llu\n"
-            "litstream_refused_total{limit=\"rate_limited\"} %llu\n",
+  line(out,
+       "# HELP litstream_refused_total Requests refused by a limit.\n"
+       "# TYPE litstream_refused_total counter\n"
+       "litstream_refused_total{limit=\"max_rooms\"} %llu\n"
+       "litstream_refused_total{limit=\"max_viewers\"} %llu\n"
+       "litstream_refused_total{limit=\"busy\"} %llu\n"
+       "litstream_refused_total{limit=\"max_viewers_per_room\"} %llu\n"
+       "litstream_refused_total{limit=\"unauthorized\"} %llu\n"
+       "litstream_refused_total{limit=\"forbidden\"} %llu\n"
+       "litstream_refused_total{limit=\"cross_origin\"} %llu\n"
+       "litstream_refused_total{limit=\"rate_limited\"} %llu\n",
        u(get(refused[0])), u(get(refused[1])), u(get(refused[2])), u(get(refused[3])),
        u(get(refused[4])), u(get(refused[5])), u(get(refused[6])), u(get(refused[7])));
   counter(out, "litstream_snapshots_total", "Single frames served (frame.jpg).", get(snapshots));
   counter(out, "litstream_bytes_sent_total", "JPEG bytes written to viewers.", get(bytes_sent));
-  counter(out, "litstream_params_changes_total", "Accepted parameter changes.", get(params_changes));
+  counter(out, "litstream_params_changes_total", "Accepted parameter changes.",
+          get(params_changes));
   counter(out, "litstream_http_requests_total", "HTTP requests read.", get(http_requests));
-  line(out, "# HELP litstream_viewers Connected viewers.\n# TYPE litstream_viewers gauge\n"
-            "litstream_viewers{transport=\"ws\"} %lld\nlitstream_viewers{transport=\"mjpeg\"} %lld\n",
+  line(out,
+       "# HELP litstream_viewers Connected viewers.\n# TYPE litstream_viewers gauge\n"
+       "litstream_viewers{transport=\"ws\"} %lld\nlitstream_viewers{transport=\"mjpeg\"} %lld\n",
        static_cast<long long>(get(viewers_ws)), static_cast<long long>(get(viewers_mjpeg)));
   gauge(out, "litstream_rooms", "Rooms that exist.", get(rooms));
-  gauge(out, "litstream_frame_budget_fps", "Total frame budget, all rooms (0: none).", get(frame_budget));
+  gauge(out, "litstream_frame_budget_fps", "Total frame budget, all rooms (0: none).",
+        get(frame_budget));
   gauge(out, "litstream_rooms_throttled", "Rooms held below their fps by the frame budget.",
         get(rooms_throttled));
-  line(out, "# HELP litstream_render_failures_total Frames that failed to render, by cause.\n"
-            "# TYPE litstream_render_failures_total counter\n"
-            "litstream_render_failures_total{cause=\"params\"} %llu\n"
-            "litstream_render_failures_total{cause=\"renderer\"} %llu\n"
-            "litstream_render_failures_total{cause=\"context_lost\"} %llu\n",
+  line(out,
+       "# HELP litstream_render_failures_total Frames that failed to render, by cause.\n"
+       "# TYPE litstream_render_failures_total counter\n"
+       "litstream_render_failures_total{cause=\"params\"} %llu\n"
+       "litstream_render_failures_total{cause=\"renderer\"} %llu\n"
+       "litstream_render_failures_total{cause=\"context_lost\"} %llu\n",
        u(get(render_failures[0])), u(get(render_failures[1])), u(get(render_failures[2])));
-  counter(out, "litstream_render_recoveries_total", "Renderer (EGL context and GL objects) rebuilt after a failure.",
-          get(render_recoveries));
+  counter(out, "litstream_render_recoveries_total",
+          "Renderer (EGL context and GL objects) rebuilt after a failure.", get(render_recoveries));
   counter(out, "litstream_render_recreate_failures_total", "Rebuilds of the renderer that failed.",
           get(render_recreate_failures));
-  gauge(out, "litstream_renderer_failing", "1 while the renderer fails every frame or is being rebuilt.",
-        get(renderer_failing));
+  gauge(out, "litstream_renderer_failing",
+        "1 while the renderer fails every frame or is being rebuilt.", get(renderer_failing));
   gauge(out, "litstream_rooms_render_failing", "Rooms whose latest frame failed to render.",
         get(rooms_render_failing));
   render_seconds.write(out, "litstream_render_seconds", "Render and readback time per frame.");

@@ -13,7 +13,7 @@ namespace litstream::stream {
 class Histogram {
  public:
   static constexpr std::array<double, 12> kBounds{0.0005, 0.001, 0.002, 0.004, 0.008, 0.016,
-                                                  0.032, 0.064, 0.128, 0.256, 0.512, 1.024};
+                                                  0.032,  0.064, 0.128, 0.256, 0.512, 1.024};
   void observe(double seconds);
   void write(std::string& out, const std::string& name, const std::string& help) const;
 
@@ -24,7 +24,12 @@ class Histogram {
 
 enum class DropReason { Superseded, Stale, Error, kCount };
 enum class Refusal {
-  MaxRooms, MaxViewers, Busy, MaxViewersPerRoom, Unauthorized, Forbidden,
+  MaxRooms,
+  MaxViewers,
+  Busy,
+  MaxViewersPerRoom,
+  Unauthorized,
+  Forbidden,
   CrossOrigin,  // a page of another origin, not allowed by --allow-origin
   RateLimited,  // over --patch-rate on one connection
   kCount
@@ -48,8 +53,9 @@ struct Metrics {
   std::atomic<std::int64_t> rooms{0};
   std::atomic<std::int64_t> frame_budget{0};     // configured total fps, 0: none
   std::atomic<std::int64_t> rooms_throttled{0};  // rooms held below their fps by the budget
-  std::array<std::atomic<std::uint64_t>, static_cast<int>(RenderFailureCause::kCount)> render_failures{};
-  std::atomic<std::uint64_t> render_recoveries{0};        // renderer rebuilt after a failure
+  std::array<std::atomic<std::uint64_t>, static_cast<int>(RenderFailureCause::kCount)>
+      render_failures{};
+  std::atomic<std::uint64_t> render_recoveries{0};         // renderer rebuilt after a failure
   std::atomic<std::uint64_t> render_recreate_failures{0};  // rebuilds that failed
   std::atomic<std::int64_t> renderer_failing{0};           // 1 while no frame renders
   std::atomic<std::int64_t> rooms_render_failing{0};       // rooms whose latest frame failed

@@ -36,8 +36,7 @@ RendererInfo renderer_info(const render::Renderer& r) {
 }  // namespace
 
 RenderService::RenderService(RenderServiceOptions options, Metrics& metrics)
-    : options_(std::move(options)),
-      metrics_(metrics),
+    : options_(std::move(options)), metrics_(metrics),
       probe_frame_(std::make_unique<render::RgbaFrame>()),
       frames_(std::make_unique<FramePool>(std::max(2, options_.rgba_buffers))) {}
 
@@ -118,8 +117,8 @@ void RenderService::wake() {
   cv_.notify_all();
 }
 
-bool RenderService::snapshot(std::shared_ptr<Room> room, std::optional<double> t,
-                             SnapshotDone done, ImageEncoding encoding) {
+bool RenderService::snapshot(std::shared_ptr<Room> room, std::optional<double> t, SnapshotDone done,
+                             ImageEncoding encoding) {
   {
     std::lock_guard lock(mutex_);
     if (stopping_ || snapshots_.size() >= options_.max_snapshots) return false;
@@ -134,13 +133,16 @@ std::future<FramePtr> RenderService::snapshot(std::shared_ptr<Room> room, std::o
                                               ImageEncoding encoding) {
   auto promise = std::make_shared<std::promise<FramePtr>>();
   auto future = promise->get_future();
-  const bool queued = snapshot(std::move(room), t, [promise](FramePtr f, const std::string& error) {
-    if (f)
-      promise->set_value(std::move(f));
-    else
-      promise->set_exception(std::make_exception_ptr(std::runtime_error(error)));
-  }, encoding);
-  if (!queued) promise->set_exception(std::make_exception_ptr(std::runtime_error("too many snapshots queued")));
+  const bool queued = snapshot(
+      std::move(room), t,
+      [promise](FramePtr f, const std::string& error) {
+        if (f) promise->set_value(std::move(f));
+        else promise->set_exception(std::make_exception_ptr(std::runtime_error(error)));
+      },
+      encoding);
+  if (!queued)
+    promise->set_exception(
+        std::make_exception_ptr(std::runtime_error("too many snapshots queued")));
   return future;
 }
 
@@ -186,8 +188,10 @@ bool RenderService::create_first_renderer(std::promise<void>& ready) {
 }
 
 void RenderService::wait_for_renderer(std::unique_lock<std::mutex>& lock) {
-  refuse_snapshots(lock, gave_up_at_ ? "render failed: the renderer could not be rebuilt; the server is exiting"
-                                     : "render failed: the renderer is being rebuilt after: " + last_error_);
+  refuse_snapshots(lock,
+                   gave_up_at_
+                       ? "render failed: the renderer could not be rebuilt; the server is exiting"
+                       : "render failed: the renderer is being rebuilt after: " + last_error_);
   if (stopping_) return;
   if (gave_up_at_) {
     // The owner stops us (stopping_); should that hang, the process ends anyway.
@@ -196,7 +200,8 @@ void RenderService::wait_for_renderer(std::unique_lock<std::mutex>& lock) {
     } else if (Clock::now() - *gave_up_at_ < kGiveUpGrace) {
       cv_.wait_until(lock, *gave_up_at_ + kGiveUpGrace);
     } else {
-      log::error("render", "the server did not stop within " + std::to_string(kGiveUpGrace.count()) +
+      log::error("render", "the server did not stop within " +
+                               std::to_string(kGiveUpGrace.count()) +
                                " s of giving up; exiting now");
       std::_Exit(kExitRendererGaveUp);
     }
@@ -228,7 +233,8 @@ bool RenderService::draw_next(std::unique_lock<std::mutex>& lock, const DueRoom&
                               bool have_snapshot) {
   const bool live_due = due.room && *due.due <= Clock::now();
   // Snapshots and live frames alternate when both wait, so neither starves the other.
-  const bool take_snapshot = have_snapshot && !snapshots_.empty() && (!live_due || !last_was_snapshot_);
+  const bool take_snapshot =
+      have_snapshot && !snapshots_.empty() && (!live_due || !last_was_snapshot_);
   if (!take_snapshot && !live_due) return false;
   const int buffer = *frames_->acquire();  // the loop checked that one is free
   if (take_snapshot) {
@@ -262,11 +268,10 @@ void RenderService::wait_for_work(std::unique_lock<std::mutex>& lock,
     lock.lock();
     return;
   }
-  if (const auto summary = log_limiter_.next_due(); summary && (!due || *summary < *due)) due = summary;
-  if (due)
-    cv_.wait_until(lock, *due);
-  else
-    cv_.wait(lock);
+  if (const auto summary = log_limiter_.next_due(); summary && (!due || *summary < *due))
+    due = summary;
+  if (due) cv_.wait_until(lock, *due);
+  else cv_.wait(lock);
 }
 
 void RenderService::draw(int buffer, std::shared_ptr<Room> room, RenderJob job, SnapshotDone done,
@@ -277,7 +282,8 @@ void RenderService::draw(int buffer, std::shared_ptr<Room> room, RenderJob job, 
   try {
     renderer_->render(job.state->params, job.time, frames_->at(buffer));
     if (faults_.lose_context_now())  // test only: handled exactly as a real loss
-      throw render::ContextLostError(std::string("GL context lost (injected by ") + kFaultInjectEnv + ")");
+      throw render::ContextLostError(std::string("GL context lost (injected by ") +
+                                     kFaultInjectEnv + ")");
   } catch (const render::FrameInputError& e) {
     failure = FrameFailure::Input;
     error = e.what();
@@ -306,7 +312,8 @@ void RenderService::draw(int buffer, std::shared_ptr<Room> room, RenderJob job, 
                             std::to_string(ended->frames) + " failed frames in " +
                             seconds_text(Clock::now() - ended->since) + " s");
   }
-  hand_to_encoders(EncodeJob{std::move(room), std::move(done), std::move(job), buffer, start, encoding});
+  hand_to_encoders(
+      EncodeJob{std::move(room), std::move(done), std::move(job), buffer, start, encoding});
 }
 
 void RenderService::hand_to_encoders(EncodeJob job) {
@@ -340,9 +347,10 @@ void RenderService::act(RenderRecovery::Action action) {
     case RenderRecovery::Action::Probe: {
       RenderRecovery::Action next;
       const bool works = probe(next);
-      log_limited(works ? "frames failed without a known cause, but a probe frame with default "
-                          "parameters renders: the renderer works, the failures are those rooms' own"
-                        : "a probe frame with default parameters fails too: the renderer is broken");
+      log_limited(works
+                      ? "frames failed without a known cause, but a probe frame with default "
+                        "parameters renders: the renderer works, the failures are those rooms' own"
+                      : "a probe frame with default parameters fails too: the renderer is broken");
       return act(next);
     }
     case RenderRecovery::Action::Recreate:
@@ -379,7 +387,8 @@ void RenderService::rebuild_renderer() {
   log_summaries(Clock::now());
   try {
     if (faults_.fail_recreate_now())  // test only
-      throw std::runtime_error(std::string("cannot create the renderer (injected by ") + kFaultInjectEnv + ")");
+      throw std::runtime_error(std::string("cannot create the renderer (injected by ") +
+                               kFaultInjectEnv + ")");
     renderer_ = std::make_unique<render::Renderer>(renderer_options(options_));
   } catch (const std::exception& e) {
     renderer_.reset();
@@ -427,13 +436,16 @@ void RenderService::give_up() {
   {
     std::lock_guard health(health_mutex_);
     why = "no working renderer for " +
-          seconds_text(*gave_up_at_ - recovery_.failing_since().value_or(*gave_up_at_)) + " s after " + std::to_string(recovery_.attempts()) +
+          seconds_text(*gave_up_at_ - recovery_.failing_since().value_or(*gave_up_at_)) +
+          " s after " + std::to_string(recovery_.attempts()) +
           " rebuild attempts (last error: " + last_error_ + ")";
     publish_health();
   }
-  log::error("render", "FATAL: " + why + (give_up_ ? "; exiting with status " + std::to_string(kExitRendererGaveUp) +
-                                                         " for the supervisor to restart the server"
-                                                   : "; every frame fails from now on"));
+  log::error("render",
+             "FATAL: " + why +
+                 (give_up_ ? "; exiting with status " + std::to_string(kExitRendererGaveUp) +
+                                 " for the supervisor to restart the server"
+                           : "; every frame fails from now on"));
   if (give_up_) give_up_(why);
 }
 
@@ -516,8 +528,9 @@ void RenderService::encode(EncodeJob& job, encode::JpegEncoder& encoder,
   frame->version = job.job.state->version;
   frame->time = job.job.time;
   frame->render_start = job.render_start;
-  frame->meta_json = protocol::wire_text(protocol::FrameMessage{
-      frame->seq, frame->version, frame->time, frame->width, frame->height, frame->image.size()});
+  frame->meta_json =
+      protocol::wire_text(protocol::FrameMessage{frame->seq, frame->version, frame->time,
+                                                 frame->width, frame->height, frame->image.size()});
   if (job.done) {
     metrics_.snapshots.fetch_add(1, std::memory_order_relaxed);
     job.done(std::move(frame), {});

@@ -29,7 +29,7 @@
 namespace litstream::render {
 class Renderer;
 struct RgbaFrame;
-}
+}  // namespace litstream::render
 namespace litstream::encode {
 class JpegEncoder;
 }
@@ -53,7 +53,8 @@ struct RendererHealth {
 
 // Which EGL path the renderer took and what GL reports, for logs and /healthz.
 struct RendererInfo {
-  std::string egl_path;  // e.g. "EGL_EXT_platform_device #1 (NVIDIA)", "EGL_MESA_platform_surfaceless"
+  std::string
+      egl_path;  // e.g. "EGL_EXT_platform_device #1 (NVIDIA)", "EGL_MESA_platform_surfaceless"
   std::string gl_renderer;
   std::string gl_version;
   bool detects_resets = false;  // the context reports GPU resets (GL_KHR_robustness)
@@ -63,7 +64,7 @@ struct RenderServiceOptions {
   std::filesystem::path shader_dir;   // GLSL ES 3.00 sources
   std::filesystem::path texture_dir;  // *.jpg textures; may be missing (built-ins only)
   int encoder_threads = 2;
-  int rgba_buffers = 3;          // frames in flight between render and encode
+  int rgba_buffers = 3;            // frames in flight between render and encode
   std::size_t max_snapshots = 16;  // queued one-off frames before refusing
 };
 
@@ -180,7 +181,7 @@ class RenderService {
   std::unique_ptr<render::RgbaFrame> probe_frame_;
   std::optional<Clock::time_point> gave_up_at_;
   std::vector<std::shared_ptr<Room>> room_list_;  // scratch of pick_due_room
-  std::size_t round_robin_ = 0;    // where pick_due_room starts among rooms due at once
+  std::size_t round_robin_ = 0;     // where pick_due_room starts among rooms due at once
   bool last_was_snapshot_ = false;  // snapshots and live frames alternate when both wait
 
   // health_mutex_ guards info_, recovery_ and last_error_: the render thread writes them,

@@ -24,8 +24,8 @@ class RepeatLogLimiter {
 
   struct Summary {
     std::string key;
-    std::uint64_t repeats = 0;        // occurrences not logged
-    Clock::duration over{};           // in this much time
+    std::uint64_t repeats = 0;  // occurrences not logged
+    Clock::duration over{};     // in this much time
   };
   // One summary for each key whose window ended by `now` with repeats; each such key starts a
   // new window. A key without repeats in a whole window is forgotten: its next occurrence is

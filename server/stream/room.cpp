@@ -139,13 +139,13 @@ void Room::subscribe(const std::shared_ptr<Subscriber>& viewer) {
       closed = true;
     } else {
       viewers_.push_back(viewer);
-    state = state_;
-    if (last_frame_ && last_frame_->version == state_->version) {
-      current = last_frame_;
-    } else {
-      mark_dirty_locked(Clock::now());
-    }
-    if (failure_) render_error = failure_->error;
+      state = state_;
+      if (last_frame_ && last_frame_->version == state_->version) {
+        current = last_frame_;
+      } else {
+        mark_dirty_locked(Clock::now());
+      }
+      if (failure_) render_error = failure_->error;
     }
   }
   if (closed) return viewer->on_room_closed();
@@ -168,8 +168,8 @@ void Room::unsubscribe(const Subscriber* viewer) {
 
 std::size_t Room::viewers() const {
   std::lock_guard lock(mutex_);
-  return static_cast<std::size_t>(std::count_if(
-      viewers_.begin(), viewers_.end(), [](const auto& w) { return !w.expired(); }));
+  return static_cast<std::size_t>(
+      std::count_if(viewers_.begin(), viewers_.end(), [](const auto& w) { return !w.expired(); }));
 }
 
 double Room::animation_time(Clock::time_point now) const {
@@ -194,7 +194,8 @@ std::optional<Room::Clock::time_point> Room::due_locked(Clock::time_point now) c
   const bool watched = watched_locked();
   if (!watched) return std::nullopt;
   const double fps = rate_locked();
-  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / fps));
+  const auto period =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / fps));
   const double tokens = tokens_at(now, fps);
   // When the bucket holds `need` tokens. A change (dirty) may borrow one token, so it is drawn
   // at once even right after an animation frame; animation frames wait for a whole token, so
@@ -223,7 +224,8 @@ std::optional<RenderJob> Room::begin_render(Clock::time_point now) {
   tokens_at_ = now;
   // Animation frames keep their cadence from when they were due (a late wake-up does not push
   // every later frame back); a change restarts it from now.
-  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / fps));
+  const auto period =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / fps));
   const auto cadence = last_render_ + period;
   last_render_ = (!dirty_ && now >= cadence && now - cadence < period) ? cadence : now;
   dirty_ = false;

@@ -31,9 +31,9 @@ struct RenderJob {
 
 // What a room starts with besides its parameters (restored or created rooms).
 struct RoomInit {
-  std::uint64_t version = 1;            // params version of the initial parameters
-  std::optional<TokenHash> token;       // set: only this token (or the admin's) may write
-  std::function<void()> on_change;      // after every accepted parameter change (persistence)
+  std::uint64_t version = 1;        // params version of the initial parameters
+  std::optional<TokenHash> token;   // set: only this token (or the admin's) may write
+  std::function<void()> on_change;  // after every accepted parameter change (persistence)
 };
 
 class Room {
@@ -113,8 +113,8 @@ class Room {
   std::optional<Clock::time_point> due_locked(Clock::time_point now) const;
   // The viewers still alive, appended to `out`: called under the lock, told outside it.
   void live_viewers_locked(std::vector<std::shared_ptr<Subscriber>>& out) const;
-  bool watched_locked() const;  // any viewer alive
-  void mark_dirty_locked(Clock::time_point now);  // the picture must be drawn again
+  bool watched_locked() const;                                // any viewer alive
+  void mark_dirty_locked(Clock::time_point now);              // the picture must be drawn again
   double tokens_at(Clock::time_point now, double fps) const;  // the bucket refilled up to now
   ParamsStatePtr make_state(std::uint64_t version, const params::Params& p) const;
   double rate_locked() const;  // stream.fps, capped by the frame budget

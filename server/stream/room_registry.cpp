@@ -13,8 +13,8 @@ bool valid_room_name(std::string_view name) {
   return true;
 }
 
-RoomRegistry::RoomRegistry(const params::ParamTable& table, Metrics& metrics,
-                           std::size_t max_rooms, Room::Wake wake, RegistryOptions options)
+RoomRegistry::RoomRegistry(const params::ParamTable& table, Metrics& metrics, std::size_t max_rooms,
+                           Room::Wake wake, RegistryOptions options)
     : table_(table), metrics_(metrics), max_rooms_(std::max<std::size_t>(1, max_rooms)),
       wake_(std::move(wake)), options_(std::move(options)) {
   default_ = make_room(std::string(kDefaultRoom), {}, {});
@@ -26,8 +26,8 @@ RoomRegistry::RoomRegistry(const params::ParamTable& table, Metrics& metrics,
 std::shared_ptr<Room> RoomRegistry::make_room(std::string name, const params::Params& p,
                                               RoomInit init) {
   init.on_change = options_.on_change;
-  return std::make_shared<Room>(std::move(name), table_, metrics_, [this] { on_room_event(); }, p,
-                                std::move(init));
+  return std::make_shared<Room>(
+      std::move(name), table_, metrics_, [this] { on_room_event(); }, p, std::move(init));
 }
 
 RoomRegistry::Lookup RoomRegistry::get_or_create(std::string_view name) {

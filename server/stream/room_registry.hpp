@@ -17,10 +17,9 @@
 
 namespace litstream::stream {
 
-
 struct RegistryOptions {
-  bool auto_create = true;        // false: an unknown room is NotFound
-  double frame_budget = 0.0;      // frames per second, all rooms together; 0: none
+  bool auto_create = true;          // false: an unknown room is NotFound
+  double frame_budget = 0.0;        // frames per second, all rooms together; 0: none
   std::function<void()> on_change;  // a room was created, deleted or changed its parameters
 };
 

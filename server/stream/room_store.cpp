@@ -48,7 +48,8 @@ std::vector<StoredRoom> parse(const std::string& text) {
   for (const auto& r : doc["rooms"]) {
     if (!r.is_object() || !r.contains("name") || !r["name"].is_string() || !r.contains("params") ||
         !r["params"].is_object() || !r.contains("version") || !r["version"].is_number_unsigned())
-      throw std::runtime_error("a room entry lacks name, params or version: " + r.dump().substr(0, 120));
+      throw std::runtime_error("a room entry lacks name, params or version: " +
+                               r.dump().substr(0, 120));
     StoredRoom s;
     s.name = r["name"].get<std::string>();
     s.params_json = r["params"].dump();
@@ -56,8 +57,9 @@ std::vector<StoredRoom> parse(const std::string& text) {
     if (r.contains("token")) {
       const auto& t = r["token"];
       TokenHash h;
-      if (!t.is_object() || !t.contains("salt") || !t["salt"].is_string() || !t.contains("sha256") ||
-          !t["sha256"].is_string() || !from_hex(t["salt"].get<std::string>(), h.salt) ||
+      if (!t.is_object() || !t.contains("salt") || !t["salt"].is_string() ||
+          !t.contains("sha256") || !t["sha256"].is_string() ||
+          !from_hex(t["salt"].get<std::string>(), h.salt) ||
           !from_hex(t["sha256"].get<std::string>(), h.hash))
         throw std::runtime_error("room '" + s.name + "' has a malformed token hash");
       s.token = h;
@@ -91,7 +93,8 @@ std::vector<StoredRoom> RoomStore::load() {
   if (!enabled()) return {};
   std::error_code ec;
   fs::create_directories(dir_, ec);
-  if (ec) log::error("store", "cannot create the state folder " + dir_.string() + ": " + ec.message());
+  if (ec)
+    log::error("store", "cannot create the state folder " + dir_.string() + ": " + ec.message());
   if (!fs::exists(file_, ec)) {
     log::info("store", "no saved rooms in " + file_.string() + " yet");
     return {};

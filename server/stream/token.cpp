@@ -37,9 +37,23 @@ void block(std::array<std::uint32_t, 8>& h, const std::uint8_t* p) {
     const std::uint32_t s0 = rotr(a, 2) ^ rotr(a, 13) ^ rotr(a, 22);
     const std::uint32_t maj = (a & b) ^ (a & c) ^ (b & c);
     const std::uint32_t t2 = s0 + maj;
-    k = g; g = f; f = e; e = d + t1; d = c; c = b; b = a; a = t1 + t2;
+    k = g;
+    g = f;
+    f = e;
+    e = d + t1;
+    d = c;
+    c = b;
+    b = a;
+    a = t1 + t2;
   }
-  h[0] += a; h[1] += b; h[2] += c; h[3] += d; h[4] += e; h[5] += f; h[6] += g; h[7] += k;
+  h[0] += a;
+  h[1] += b;
+  h[2] += c;
+  h[3] += d;
+  h[4] += e;
+  h[5] += f;
+  h[6] += g;
+  h[7] += k;
 }
 
 }  // namespace
@@ -91,7 +105,8 @@ TokenHash hash_token(std::string_view token) {
 bool token_matches(const TokenHash& h, std::string_view candidate) {
   const Digest d = hash_token(candidate, h.salt).hash;
   volatile std::uint8_t diff = 0;
-  for (std::size_t i = 0; i < d.size(); ++i) diff = diff | static_cast<std::uint8_t>(d[i] ^ h.hash[i]);
+  for (std::size_t i = 0; i < d.size(); ++i)
+    diff = diff | static_cast<std::uint8_t>(d[i] ^ h.hash[i]);
   return diff == 0;
 }
 

@@ -20,6 +20,10 @@ litstream_fuzzer(fuzz_params SOURCES fuzz_params.cpp LIBS litstream_params
 litstream_fuzzer(fuzz_http SOURCES fuzz_http.cpp LIBS litstream_net
                  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/http)
 target_compile_definitions(fuzz_http PRIVATE LITSTREAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-litstream_fuzzer(fuzz_ws SOURCES fuzz_ws.cpp ${PROJECT_SOURCE_DIR}/server/net/client_message.cpp
-                 LIBS litstream_stream
+# The message handler (server/net/client_message.cpp) comes from litstream_net: the fuzzer
+# build instruments every object of the library (-fsanitize=fuzzer-no-link), none is rebuilt.
+litstream_fuzzer(fuzz_ws SOURCES fuzz_ws.cpp LIBS litstream_net
                  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/ws)
+
+# `litstream_fuzzers`: every fuzzer (scripts/sanitize.sh address builds them with the tests).
+add_custom_target(litstream_fuzzers DEPENDS fuzz_params fuzz_http fuzz_ws)

@@ -3,13 +3,13 @@
 #include <png.h>
 #include <turbojpeg.h>
 
+#include <array>
 #include <boost/asio/connect.hpp>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
-#include <array>
 #include <sstream>
 #include <stdexcept>
 
@@ -24,7 +24,8 @@ using tcp = asio::ip::tcp;
 namespace {
 
 // Runs the context until `done` or the deadline.
-bool run_until(asio::io_context& ioc, const bool& done, std::chrono::steady_clock::time_point deadline) {
+bool run_until(asio::io_context& ioc, const bool& done,
+               std::chrono::steady_clock::time_point deadline) {
   ioc.restart();
   while (!done && std::chrono::steady_clock::now() < deadline) {
     if (ioc.run_one_until(deadline) == 0 && ioc.stopped()) ioc.restart();
@@ -37,10 +38,12 @@ bool run_until(asio::io_context& ioc, const bool& done, std::chrono::steady_cloc
 enum class Read { Whole, NoBody, HeaderOnly };
 
 // Reads one response from `stream` (the connection is closed when none comes in time).
-HttpResult read_response(asio::io_context& ioc, beast::tcp_stream& stream, beast::flat_buffer& buffer,
-                         std::chrono::steady_clock::time_point deadline, Read read);
+HttpResult read_response(asio::io_context& ioc, beast::tcp_stream& stream,
+                         beast::flat_buffer& buffer, std::chrono::steady_clock::time_point deadline,
+                         Read read);
 
-HttpResult exchange(std::uint16_t port, const std::function<void(beast::tcp_stream&, std::function<void()>)>& send,
+HttpResult exchange(std::uint16_t port,
+                    const std::function<void(beast::tcp_stream&, std::function<void()>)>& send,
                     std::chrono::milliseconds timeout, Read read = Read::Whole) {
   asio::io_context ioc;
   beast::tcp_stream stream(ioc);
@@ -49,7 +52,10 @@ HttpResult exchange(std::uint16_t port, const std::function<void(beast::tcp_stre
   bool connected = false;
   beast::error_code ec;
   stream.async_connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port),
-                       [&](beast::error_code e) { ec = e; connected = true; });
+                       [&](beast::error_code e) {
+                         ec = e;
+                         connected = true;
+                       });
   if (!run_until(ioc, connected, deadline) || ec) return result;
   bool written = false;
   send(stream, [&] { written = true; });
@@ -60,7 +66,8 @@ HttpResult exchange(std::uint16_t port, const std::function<void(beast::tcp_stre
 
 using RequestPtr = std::shared_ptr<bhttp::request<bhttp::string_body>>;
 
-RequestPtr make_request(const std::string& method, const std::string& target, const std::string& body,
+RequestPtr make_request(const std::string& method, const std::string& target,
+                        const std::string& body,
                         const std::vector<std::pair<std::string, std::string>>& headers) {
   auto req = std::make_shared<bhttp::request<bhttp::string_body>>();
   req->method_string(method);
@@ -69,26 +76,27 @@ RequestPtr make_request(const std::string& method, const std::string& target, co
   req->set(bhttp::field::host, "127.0.0.1");
   for (const auto& [k, v] : headers) req->set(k, v);
   req->body() = body;
-  if (!body.empty() || method == "PATCH" || method == "PUT" || method == "POST") req->prepare_payload();
+  if (!body.empty() || method == "PATCH" || method == "PUT" || method == "POST")
+    req->prepare_payload();
   return req;
 }
 
-HttpResult read_response(asio::io_context& ioc, beast::tcp_stream& stream, beast::flat_buffer& buffer,
-                         std::chrono::steady_clock::time_point deadline, Read read) {
+HttpResult read_response(asio::io_context& ioc, beast::tcp_stream& stream,
+                         beast::flat_buffer& buffer, std::chrono::steady_clock::time_point deadline,
+                         Read read) {
   HttpResult result;
   beast::error_code ec;
   bhttp::response_parser<bhttp::string_body> parser;
   parser.body_limit(64u << 20);
-  parser.skip(read == Read::NoBody);  // a reply to HEAD has no body whatever its Content-Length says
+  parser.skip(read ==
+              Read::NoBody);  // a reply to HEAD has no body whatever its Content-Length says
   bool read_done = false;
   const auto on_read = [&](beast::error_code e, std::size_t) {
     ec = e;
     read_done = true;
   };
-  if (read == Read::HeaderOnly)
-    bhttp::async_read_header(stream, buffer, parser, on_read);
-  else
-    bhttp::async_read(stream, buffer, parser, on_read);
+  if (read == Read::HeaderOnly) bhttp::async_read_header(stream, buffer, parser, on_read);
+  else bhttp::async_read(stream, buffer, parser, on_read);
   if (!run_until(ioc, read_done, deadline) || (ec && !parser.is_header_done())) {
     beast::error_code ignored;
     stream.socket().close(ignored);
@@ -112,17 +120,23 @@ HttpResult http(std::uint16_t port, const std::string& method, const std::string
                 const std::vector<std::pair<std::string, std::string>>& headers,
                 std::chrono::milliseconds timeout) {
   auto req = make_request(method, target, body, headers);
-  return exchange(port, [req](beast::tcp_stream& s, std::function<void()> done) {
-    bhttp::async_write(s, *req, [req, done](beast::error_code, std::size_t) { done(); });
-  }, timeout, method == "HEAD" ? Read::NoBody : Read::Whole);
+  return exchange(
+      port,
+      [req](beast::tcp_stream& s, std::function<void()> done) {
+        bhttp::async_write(s, *req, [req, done](beast::error_code, std::size_t) { done(); });
+      },
+      timeout, method == "HEAD" ? Read::NoBody : Read::Whole);
 }
 
 HttpResult http_header(std::uint16_t port, const std::string& target,
                        const std::vector<std::pair<std::string, std::string>>& headers) {
   auto req = make_request("GET", target, "", headers);
-  return exchange(port, [req](beast::tcp_stream& s, std::function<void()> done) {
-    bhttp::async_write(s, *req, [req, done](beast::error_code, std::size_t) { done(); });
-  }, 10s, Read::HeaderOnly);
+  return exchange(
+      port,
+      [req](beast::tcp_stream& s, std::function<void()> done) {
+        bhttp::async_write(s, *req, [req, done](beast::error_code, std::size_t) { done(); });
+      },
+      10s, Read::HeaderOnly);
 }
 
 struct HttpConnection::Impl {
@@ -135,7 +149,10 @@ HttpConnection::HttpConnection(std::uint16_t port) : impl_(std::make_unique<Impl
   bool done = false;
   beast::error_code ec;
   impl_->stream.async_connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port),
-                              [&](beast::error_code e) { ec = e; done = true; });
+                              [&](beast::error_code e) {
+                                ec = e;
+                                done = true;
+                              });
   if (!run_until(impl_->ioc, done, std::chrono::steady_clock::now() + 10s) || ec)
     throw std::runtime_error("http connect failed: " + ec.message());
 }
@@ -153,17 +170,25 @@ HttpResult HttpConnection::request(const std::string& method, const std::string&
   auto req = make_request(method, target, body, headers);
   bool written = false;
   beast::error_code ec;
-  bhttp::async_write(impl_->stream, *req, [&](beast::error_code e, std::size_t) { ec = e; written = true; });
+  bhttp::async_write(impl_->stream, *req, [&](beast::error_code e, std::size_t) {
+    ec = e;
+    written = true;
+  });
   if (!run_until(impl_->ioc, written, deadline) || ec) return {};
   return read_response(impl_->ioc, impl_->stream, impl_->buffer, deadline,
                        method == "HEAD" ? Read::NoBody : Read::Whole);
 }
 
-HttpResult http_raw(std::uint16_t port, const std::string& request, std::chrono::milliseconds timeout) {
+HttpResult http_raw(std::uint16_t port, const std::string& request,
+                    std::chrono::milliseconds timeout) {
   auto data = std::make_shared<std::string>(request);
-  return exchange(port, [data](beast::tcp_stream& s, std::function<void()> done) {
-    asio::async_write(s, asio::buffer(*data), [data, done](beast::error_code, std::size_t) { done(); });
-  }, timeout);
+  return exchange(
+      port,
+      [data](beast::tcp_stream& s, std::function<void()> done) {
+        asio::async_write(s, asio::buffer(*data),
+                          [data, done](beast::error_code, std::size_t) { done(); });
+      },
+      timeout);
 }
 
 struct WsClient::Impl {
@@ -186,7 +211,10 @@ WsClient::WsClient(std::uint16_t port, const std::string& target, int receive_bu
   bool done = false;
   beast::error_code ec;
   sock.async_connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port),
-                     [&](beast::error_code e) { ec = e; done = true; });
+                     [&](beast::error_code e) {
+                       ec = e;
+                       done = true;
+                     });
   if (!run_until(impl_->ioc, done, deadline) || ec)
     throw std::runtime_error("ws connect failed: " + ec.message());
   done = false;
@@ -194,9 +222,13 @@ WsClient::WsClient(std::uint16_t port, const std::string& target, int receive_bu
   impl_->ws.set_option(websocket::stream_base::decorator([headers](websocket::request_type& req) {
     for (const auto& [k, v] : headers) req.set(k, v);
   }));
-  impl_->ws.async_handshake("127.0.0.1", target, [&](beast::error_code e) { ec = e; done = true; });
+  impl_->ws.async_handshake("127.0.0.1", target, [&](beast::error_code e) {
+    ec = e;
+    done = true;
+  });
   if (!run_until(impl_->ioc, done, deadline) || ec)
-    throw std::runtime_error("ws handshake failed: " + (ec ? ec.message() : std::string("timeout")));
+    throw std::runtime_error("ws handshake failed: " +
+                             (ec ? ec.message() : std::string("timeout")));
 }
 
 WsClient::~WsClient() {
@@ -214,11 +246,15 @@ bool WsClient::send_binary(const std::string& text, std::chrono::milliseconds ti
   return send_message(text, true, timeout);
 }
 
-bool WsClient::send_message(const std::string& text, bool binary, std::chrono::milliseconds timeout) {
+bool WsClient::send_message(const std::string& text, bool binary,
+                            std::chrono::milliseconds timeout) {
   bool done = false;
   beast::error_code ec;
   impl_->ws.binary(binary);
-  impl_->ws.async_write(asio::buffer(text), [&](beast::error_code e, std::size_t) { ec = e; done = true; });
+  impl_->ws.async_write(asio::buffer(text), [&](beast::error_code e, std::size_t) {
+    ec = e;
+    done = true;
+  });
   const bool ok = run_until(impl_->ioc, done, std::chrono::steady_clock::now() + timeout);
   if (!ok) {  // the write must not outlive `text`
     beast::error_code ignored;
@@ -251,10 +287,12 @@ std::optional<WsMessage> WsClient::read(std::chrono::milliseconds timeout) {
   return m;
 }
 
-std::optional<nlohmann::json> WsClient::read_type(const std::string& type, std::chrono::milliseconds timeout) {
+std::optional<nlohmann::json> WsClient::read_type(const std::string& type,
+                                                  std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   for (int i = 0; i < 100000 && std::chrono::steady_clock::now() < deadline; ++i) {
-    auto m = read(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()));
+    auto m = read(std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now()));
     if (!m) return std::nullopt;
     if (m->binary) continue;
     auto j = nlohmann::json::parse(m->data);
@@ -266,8 +304,9 @@ std::optional<nlohmann::json> WsClient::read_type(const std::string& type, std::
 std::optional<WsClient::Frame> WsClient::read_frame(std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   auto left = [&] {
-    return std::max(std::chrono::milliseconds(1), std::chrono::duration_cast<std::chrono::milliseconds>(
-                                                      deadline - std::chrono::steady_clock::now()));
+    return std::max(std::chrono::milliseconds(1),
+                    std::chrono::duration_cast<std::chrono::milliseconds>(
+                        deadline - std::chrono::steady_clock::now()));
   };
   for (int i = 0; i < 100000 && std::chrono::steady_clock::now() < deadline; ++i) {
     auto meta = read_type("frame", left());
@@ -289,16 +328,24 @@ struct MjpegClient::Impl {
   std::array<char, 65536> buf{};
 };
 
-MjpegClient::MjpegClient(std::uint16_t port, const std::string& target) : impl_(std::make_unique<Impl>()) {
+MjpegClient::MjpegClient(std::uint16_t port, const std::string& target)
+    : impl_(std::make_unique<Impl>()) {
   const auto deadline = std::chrono::steady_clock::now() + 10s;
   bool done = false;
   beast::error_code ec;
   impl_->socket.async_connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port),
-                              [&](beast::error_code e) { ec = e; done = true; });
-  if (!run_until(impl_->ioc, done, deadline) || ec) throw std::runtime_error("mjpeg connect failed");
+                              [&](beast::error_code e) {
+                                ec = e;
+                                done = true;
+                              });
+  if (!run_until(impl_->ioc, done, deadline) || ec)
+    throw std::runtime_error("mjpeg connect failed");
   const std::string req = "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
   done = false;
-  asio::async_write(impl_->socket, asio::buffer(req), [&](beast::error_code e, std::size_t) { ec = e; done = true; });
+  asio::async_write(impl_->socket, asio::buffer(req), [&](beast::error_code e, std::size_t) {
+    ec = e;
+    done = true;
+  });
   if (!run_until(impl_->ioc, done, deadline) || ec) throw std::runtime_error("mjpeg write failed");
   std::size_t end;
   while ((end = data_.find("\r\n\r\n")) == std::string::npos)
@@ -402,7 +449,8 @@ double metric(const std::string& text, const std::string& name_and_labels) {
   std::istringstream in(text);
   std::string line;
   while (std::getline(in, line)) {
-    if (line.rfind(name_and_labels + " ", 0) == 0) return std::stod(line.substr(name_and_labels.size() + 1));
+    if (line.rfind(name_and_labels + " ", 0) == 0)
+      return std::stod(line.substr(name_and_labels.size() + 1));
   }
   return -1.0;
 }

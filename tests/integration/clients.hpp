@@ -17,7 +17,7 @@ namespace litstream::itest {
 using namespace std::chrono_literals;
 
 struct HttpResult {
-  int status = 0;  // 0: no response (connection failed or timed out)
+  int status = 0;                              // 0: no response (connection failed or timed out)
   std::map<std::string, std::string> headers;  // lower-case names
   std::string body;
   std::string header(const std::string& name) const {
@@ -81,7 +81,8 @@ class WsClient {
   // times out stays pending and delivers its message on the next call.
   std::optional<WsMessage> read(std::chrono::milliseconds timeout);
   // Skips messages until a text message with this "type".
-  std::optional<nlohmann::json> read_type(const std::string& type, std::chrono::milliseconds timeout);
+  std::optional<nlohmann::json> read_type(const std::string& type,
+                                          std::chrono::milliseconds timeout);
   struct Frame {
     nlohmann::json meta;
     std::string jpeg;

@@ -44,13 +44,16 @@ std::string nested(int depth) {
          std::string(static_cast<std::size_t>(depth), ']') + "}";
 }
 
-std::string ws_patch(const std::string& patch) { return R"({"type":"params","patch":)" + patch + "}"; }
+std::string ws_patch(const std::string& patch) {
+  return R"({"type":"params","patch":)" + patch + "}";
+}
 
 const std::vector<Row>& rows() {
   static const std::vector<Row> table = {
       // malformed HTTP
       {"GarbageRequestLine", Kind::Http, "HELLO THERE\r\n\r\n", 400},
-      {"BinaryGarbage", Kind::Http, std::string("\x16\x03\x01\x02\x00\x01\x00\x01\xfc\x03\x03\r\n\r\n", 16), 400},
+      {"BinaryGarbage", Kind::Http,
+       std::string("\x16\x03\x01\x02\x00\x01\x00\x01\xfc\x03\x03\r\n\r\n", 16), 400},
       {"BadVersion", Kind::Http, "GET /healthz HTTP/1.x\r\nHost: a\r\n\r\n", 400},
       {"NoVersion", Kind::Http, "GET /healthz\r\n\r\n", 400},
       {"SpaceInTarget", Kind::Http, "GET /he lthz HTTP/1.1\r\nHost: a\r\n\r\n", 400},
@@ -58,45 +61,64 @@ const std::vector<Row>& rows() {
       // sizes
       {"OversizedHeaders", Kind::Http,
        "GET /healthz HTTP/1.1\r\nHost: a\r\nX-Big: " + std::string(9000, 'a') + "\r\n\r\n", 431},
-      {"ManyHeaders", Kind::Http, [] {
+      {"ManyHeaders", Kind::Http,
+       [] {
          std::string r = "GET /healthz HTTP/1.1\r\nHost: a\r\n";
          for (int i = 0; i < 1000; ++i) r += "X-H" + std::to_string(i) + ": v\r\n";
          return r + "\r\n";
-       }(), 431},
+       }(),
+       431},
       {"OversizedBodyDeclared", Kind::Http,
        "PATCH /api/params HTTP/1.1\r\nHost: a\r\nContent-Type: application/json\r\n"
-       "Content-Length: 1000000\r\n\r\n{}", 413},
-      {"OversizedBodySent", Kind::Http, patch_request("{\"x\":\"" + std::string(70000, 'a') + "\"}"), 413},
+       "Content-Length: 1000000\r\n\r\n{}",
+       413},
+      {"OversizedBodySent", Kind::Http,
+       patch_request("{\"x\":\"" + std::string(70000, 'a') + "\"}"), 413},
       {"OversizedChunkedBody", Kind::Http,
        "PATCH /api/params HTTP/1.1\r\nHost: a\r\nContent-Type: application/json\r\n"
-       "Transfer-Encoding: chunked\r\n\r\n11170\r\n" + std::string(70000, ' ') + "\r\n0\r\n\r\n", 413},
+       "Transfer-Encoding: chunked\r\n\r\n11170\r\n" +
+           std::string(70000, ' ') + "\r\n0\r\n\r\n",
+       413},
       // Content-Length
       {"ContentLengthNotANumber", Kind::Http,
-       "PATCH /api/params HTTP/1.1\r\nHost: a\r\nContent-Type: application/json\r\nContent-Length: abc\r\n\r\n{}", 400},
+       "PATCH /api/params HTTP/1.1\r\nHost: a\r\nContent-Type: application/json\r\nContent-Length: "
+       "abc\r\n\r\n{}",
+       400},
       {"ContentLengthNegative", Kind::Http,
-       "PATCH /api/params HTTP/1.1\r\nHost: a\r\nContent-Type: application/json\r\nContent-Length: -2\r\n\r\n{}", 400},
+       "PATCH /api/params HTTP/1.1\r\nHost: a\r\nContent-Type: application/json\r\nContent-Length: "
+       "-2\r\n\r\n{}",
+       400},
       {"ContentLengthOverflow", Kind::Http,
        "PATCH /api/params HTTP/1.1\r\nHost: a\r\nContent-Type: application/json\r\n"
-       "Content-Length: 99999999999999999999999\r\n\r\n{}", 400},
+       "Content-Length: 99999999999999999999999\r\n\r\n{}",
+       400},
       {"ContentLengthTwiceDifferent", Kind::Http,
        "PATCH /api/params HTTP/1.1\r\nHost: a\r\nContent-Type: application/json\r\n"
-       "Content-Length: 2\r\nContent-Length: 3\r\n\r\n{} ", 400},
+       "Content-Length: 2\r\nContent-Length: 3\r\n\r\n{} ",
+       400},
       {"ContentLengthShorterThanBody", Kind::Http,
-       "PATCH /api/params HTTP/1.1\r\nHost: a\r\nContent-Type: application/json\r\nContent-Length: 5\r\n\r\n"
-       "{\"material\":{\"shininess\":64}}", 400},
+       "PATCH /api/params HTTP/1.1\r\nHost: a\r\nContent-Type: application/json\r\nContent-Length: "
+       "5\r\n\r\n"
+       "{\"material\":{\"shininess\":64}}",
+       400},
       // chunking
       {"ChunkSizeNotHex", Kind::Http,
        "PATCH /api/params HTTP/1.1\r\nHost: a\r\nContent-Type: application/json\r\n"
-       "Transfer-Encoding: chunked\r\n\r\nzz\r\n{}\r\n0\r\n\r\n", 400},
+       "Transfer-Encoding: chunked\r\n\r\nzz\r\n{}\r\n0\r\n\r\n",
+       400},
       {"ChunkSizeOverflow", Kind::Http,
        "PATCH /api/params HTTP/1.1\r\nHost: a\r\nContent-Type: application/json\r\n"
-       "Transfer-Encoding: chunked\r\n\r\nfffffffffffffffffffff\r\n{}\r\n0\r\n\r\n", 400},
+       "Transfer-Encoding: chunked\r\n\r\nfffffffffffffffffffff\r\n{}\r\n0\r\n\r\n",
+       400},
       {"ChunkMissingCrlf", Kind::Http,
        "PATCH /api/params HTTP/1.1\r\nHost: a\r\nContent-Type: application/json\r\n"
-       "Transfer-Encoding: chunked\r\n\r\n2\r\n{}XX0\r\n\r\n", 400},
+       "Transfer-Encoding: chunked\r\n\r\n2\r\n{}XX0\r\n\r\n",
+       400},
       {"ChunkedAndContentLength", Kind::Http,
-       "PATCH /api/params HTTP/1.1\r\nHost: a\r\nContent-Type: application/json\r\nContent-Length: 7\r\n"
-       "Transfer-Encoding: chunked\r\n\r\n2\r\n{}\r\n0\r\n\r\n", 400},
+       "PATCH /api/params HTTP/1.1\r\nHost: a\r\nContent-Type: application/json\r\nContent-Length: "
+       "7\r\n"
+       "Transfer-Encoding: chunked\r\n\r\n2\r\n{}\r\n0\r\n\r\n",
+       400},
       // path traversal, every encoding
       {"TraversalPlain", Kind::Http, get_request("/../README.md"), 400},
       {"TraversalDeep", Kind::Http, get_request("/js/../../../../etc/passwd"), 400},
@@ -117,14 +139,18 @@ const std::vector<Row>& rows() {
       {"JsonNaN", Kind::Http, patch_request(R"({"material":{"shininess":NaN}})"), 400},
       {"JsonInfinity", Kind::Http, patch_request(R"({"material":{"shininess":Infinity}})"), 400},
       {"JsonHugeExponent", Kind::Http, patch_request(R"({"material":{"shininess":1e400}})"), 400},
-      {"JsonHugeInteger", Kind::Http, patch_request(R"({"stream":{"width":99999999999999999999999999}})"), 400},
+      {"JsonHugeInteger", Kind::Http,
+       patch_request(R"({"stream":{"width":99999999999999999999999999}})"), 400},
       {"JsonNegativeZeroFps", Kind::Http, patch_request(R"({"stream":{"fps":-0}})"), 400},
-      {"JsonWrongTypeString", Kind::Http, patch_request(R"({"material":{"shininess":"high"}})"), 400},
+      {"JsonWrongTypeString", Kind::Http, patch_request(R"({"material":{"shininess":"high"}})"),
+       400},
       {"JsonWrongTypeVector", Kind::Http, patch_request(R"({"light":{"ambient":[0.1,0.2]}})"), 400},
       {"JsonWrongTypeBool", Kind::Http, patch_request(R"({"animation":{"playing":"yes"}})"), 400},
       {"JsonUnknownField", Kind::Http, patch_request(R"({"colour":[1,0,0]})"), 400},
-      {"JsonUnknownNestedField", Kind::Http, patch_request(R"({"light":{"ambient":[0,0,0],"laser":1}})"), 400},
-      {"JsonHalfValid", Kind::Http, patch_request(R"({"material":{"shininess":64},"stream":{"fps":0}})"), 400},
+      {"JsonUnknownNestedField", Kind::Http,
+       patch_request(R"({"light":{"ambient":[0,0,0],"laser":1}})"), 400},
+      {"JsonHalfValid", Kind::Http,
+       patch_request(R"({"material":{"shininess":64},"stream":{"fps":0}})"), 400},
       {"JsonWidthTooLarge", Kind::Http, patch_request(R"({"stream":{"width":100000}})"), 400},
       {"JsonHeightZero", Kind::Http, patch_request(R"({"stream":{"height":0}})"), 400},
       {"JsonFpsTooHigh", Kind::Http, patch_request(R"({"stream":{"fps":100000}})"), 400},
@@ -134,11 +160,14 @@ const std::vector<Row>& rows() {
       {"JsonLoneSurrogate", Kind::Http, patch_request(R"({"shading":"\ud800"})"), 400},
       {"JsonTopLevelArray", Kind::Http, patch_request("[1,2,3]"), 400},
       {"JsonTrailingGarbage", Kind::Http, patch_request(R"({"shading":"fragment"} x)"), 400},
-      {"JsonWrongContentType", Kind::Http, patch_request(R"({"shading":"fragment"})", "text/plain"), 415},
-      {"PutOutOfRange", Kind::Http, [] {
+      {"JsonWrongContentType", Kind::Http, patch_request(R"({"shading":"fragment"})", "text/plain"),
+       415},
+      {"PutOutOfRange", Kind::Http,
+       [] {
          std::string r = patch_request(R"({"stream":{"fps":-1}})");
          return r.replace(0, 5, "PUT");
-       }(), 400},
+       }(),
+       400},
       {"MethodNotAllowed", Kind::Http,
        "DELETE /api/params HTTP/1.1\r\nHost: a\r\nConnection: close\r\n\r\n", 405},
       {"BadRoomName", Kind::Http, get_request("/api/rooms/..%2f/params"), 400},
@@ -152,29 +181,44 @@ const std::vector<Row>& rows() {
       {"GlbTimeBadEscape", Kind::Http, get_request("/api/scene.glb?t=%zz"), 400},
       {"GlbBadRoom", Kind::Http, get_request("/api/rooms/NO/scene.glb"), 400},
       {"GlbWrongMethod", Kind::Http,
-       "POST /api/scene.glb HTTP/1.1\r\nHost: a\r\nContent-Length: 0\r\nConnection: close\r\n\r\n", 405},
+       "POST /api/scene.glb HTTP/1.1\r\nHost: a\r\nContent-Length: 0\r\nConnection: close\r\n\r\n",
+       405},
       {"ShaderTraversal", Kind::Http, get_request("/shaders/../CMakeLists.txt"), 400},
       {"ShaderEncodedTraversal", Kind::Http, get_request("/shaders/%2e%2e/server/main.cpp"), 400},
       {"ShaderMissing", Kind::Http, get_request("/shaders/nothing.glsl"), 404},
       {"ShaderWrongMethod", Kind::Http,
-       "PUT /shaders/scene.vert HTTP/1.1\r\nHost: a\r\nContent-Length: 0\r\nConnection: close\r\n\r\n", 405},
+       "PUT /shaders/scene.vert HTTP/1.1\r\nHost: a\r\nContent-Length: 0\r\nConnection: "
+       "close\r\n\r\n",
+       405},
       // pages of other origins: no changes, no WebSocket (same origin unless --allow-origin)
-      {"CrossOriginPatch", Kind::Http, from_origin(patch_request(R"({"shading":"vertex"})"), "http://evil.example"), 403},
-      {"CrossOriginPut", Kind::Http, [] {
-         std::string r = from_origin(patch_request(R"({"shading":"vertex"})"), "http://evil.example");
+      {"CrossOriginPatch", Kind::Http,
+       from_origin(patch_request(R"({"shading":"vertex"})"), "http://evil.example"), 403},
+      {"CrossOriginPut", Kind::Http,
+       [] {
+         std::string r =
+             from_origin(patch_request(R"({"shading":"vertex"})"), "http://evil.example");
          return r.replace(0, 5, "PUT");
-       }(), 403},
-      {"NullOriginPatch", Kind::Http, from_origin(patch_request(R"({"shading":"vertex"})"), "null"), 403},
+       }(),
+       403},
+      {"NullOriginPatch", Kind::Http, from_origin(patch_request(R"({"shading":"vertex"})"), "null"),
+       403},
       {"CrossOriginRoomCreate", Kind::Http,
        from_origin("POST /api/rooms HTTP/1.1\r\nHost: a\r\nContent-Type: application/json\r\n"
-                   "Content-Length: 15\r\nConnection: close\r\n\r\n{\"name\":\"evil\"}", "https://evil.example"), 403},
+                   "Content-Length: 15\r\nConnection: close\r\n\r\n{\"name\":\"evil\"}",
+                   "https://evil.example"),
+       403},
       {"CrossOriginPreflight", Kind::Http,
-       from_origin("OPTIONS /api/params HTTP/1.1\r\nHost: a\r\nAccess-Control-Request-Method: PATCH\r\n"
-                   "Connection: close\r\n\r\n", "http://evil.example"), 403},
+       from_origin(
+           "OPTIONS /api/params HTTP/1.1\r\nHost: a\r\nAccess-Control-Request-Method: PATCH\r\n"
+           "Connection: close\r\n\r\n",
+           "http://evil.example"),
+       403},
       {"CrossOriginWebSocket", Kind::Http,
-       from_origin("GET /ws HTTP/1.1\r\nHost: a\r\nConnection: Upgrade\r\nUpgrade: websocket\r\n"
-                   "Sec-WebSocket-Version: 13\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n\r\n",
-                   "http://evil.example"), 403},
+       from_origin(
+           "GET /ws HTTP/1.1\r\nHost: a\r\nConnection: Upgrade\r\nUpgrade: websocket\r\n"
+           "Sec-WebSocket-Version: 13\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n\r\n",
+           "http://evil.example"),
+       403},
       // WebSocket
       {"WsJunkText", Kind::WsText, "this is not json", 0},
       {"WsEmptyText", Kind::WsText, "", 0},
@@ -222,7 +266,8 @@ TEST_P(HostileInput, IsRefusedAndChangesNothing) {
       // a JSON error says what is wrong
       EXPECT_FALSE(r.json().value("error", std::string()).empty()) << r.body;
     }
-    EXPECT_EQ(r.body.find("\"name\":\"litstream\""), std::string::npos);  // no file outside the root
+    EXPECT_EQ(r.body.find("\"name\":\"litstream\""),
+              std::string::npos);  // no file outside the root
     EXPECT_EQ(r.body.find("root:"), std::string::npos);
   } else {
     WsClient ws(port, "/ws");

@@ -57,13 +57,16 @@ TEST(ServerHttp, ParamsGetPatchPut) {
   EXPECT_EQ(std::stoi(patch.header("x-litstream-version")), v0 + 1);
   EXPECT_DOUBLE_EQ(patch.json()["light"]["ambient"][1].get<double>(), 0.6);
   EXPECT_DOUBLE_EQ(patch.json()["material"]["shininess"].get<double>(), 32.0);
-  EXPECT_DOUBLE_EQ(http(server.port(), "GET", "/api/params").json()["light"]["ambient"][2].get<double>(), 0.7);
+  EXPECT_DOUBLE_EQ(
+      http(server.port(), "GET", "/api/params").json()["light"]["ambient"][2].get<double>(), 0.7);
 
   // application/json is accepted for PATCH too
-  ASSERT_EQ(http(server.port(), "PATCH", "/api/params", R"({"shading":"fragment"})", kJson).status, 200);
+  ASSERT_EQ(http(server.port(), "PATCH", "/api/params", R"({"shading":"fragment"})", kJson).status,
+            200);
 
   // PUT: a whole document over the defaults, so the ambient light is back to 0.2
-  const auto put = http(server.port(), "PUT", "/api/params", R"({"material":{"shininess":64}})", kJson);
+  const auto put =
+      http(server.port(), "PUT", "/api/params", R"({"material":{"shininess":64}})", kJson);
   ASSERT_EQ(put.status, 200) << put.body;
   EXPECT_EQ(std::stoi(put.header("x-litstream-version")), v0 + 3);
   EXPECT_DOUBLE_EQ(put.json()["material"]["shininess"].get<double>(), 64.0);
@@ -78,8 +81,9 @@ TEST(ServerHttp, ParamsGetPatchPut) {
 TEST(ServerHttp, InvalidParamsAre400WithPathAndNothingIsHalfApplied) {
   ServerProcess server;
   const auto before = http(server.port(), "GET", "/api/params");
-  const auto bad = http(server.port(), "PATCH", "/api/params",
-                        R"({"material":{"shininess":10},"light":{"ambient":[2,0,0]}})", kMergePatch);
+  const auto bad =
+      http(server.port(), "PATCH", "/api/params",
+           R"({"material":{"shininess":10},"light":{"ambient":[2,0,0]}})", kMergePatch);
   ASSERT_EQ(bad.status, 400);
   EXPECT_EQ(bad.json()["path"].get<std::string>().rfind("/light/ambient", 0), 0u) << bad.body;
   EXPECT_FALSE(bad.json()["error"].get<std::string>().empty());
@@ -144,8 +148,8 @@ TEST(ServerHttp, BodyOver64KiBIs413) {
 
 TEST(ServerHttp, OversizedHeadersAre431) {
   ServerProcess server;
-  const std::string request = "GET /healthz HTTP/1.1\r\nHost: x\r\nX-Big: " +
-                              std::string(16 * 1024, 'a') + "\r\n\r\n";
+  const std::string request =
+      "GET /healthz HTTP/1.1\r\nHost: x\r\nX-Big: " + std::string(16 * 1024, 'a') + "\r\n\r\n";
   const auto r = http_raw(server.port(), request);
   ASSERT_EQ(r.status, 431);
   EXPECT_TRUE(r.json().contains("error"));
@@ -161,12 +165,19 @@ TEST(ServerHttp, MalformedRequestIs400) {
 
 TEST(ServerHttp, RoomsAreCreatedOnFirstUseUpToTheLimit) {
   ServerProcess server({"--max-rooms", "3"});
-  ASSERT_EQ(http(server.port(), "PATCH", "/api/rooms/room-a/params", R"({"material":{"shininess":77}})",
-                 kMergePatch).status, 200);
+  ASSERT_EQ(http(server.port(), "PATCH", "/api/rooms/room-a/params",
+                 R"({"material":{"shininess":77}})", kMergePatch)
+                .status,
+            200);
   ASSERT_EQ(http(server.port(), "GET", "/api/rooms/b2/params").status, 200);
   // rooms are independent
-  EXPECT_DOUBLE_EQ(http(server.port(), "GET", "/api/params").json()["material"]["shininess"].get<double>(), 32.0);
-  EXPECT_DOUBLE_EQ(http(server.port(), "GET", "/api/rooms/room-a/params").json()["material"]["shininess"].get<double>(), 77.0);
+  EXPECT_DOUBLE_EQ(
+      http(server.port(), "GET", "/api/params").json()["material"]["shininess"].get<double>(),
+      32.0);
+  EXPECT_DOUBLE_EQ(http(server.port(), "GET", "/api/rooms/room-a/params")
+                       .json()["material"]["shininess"]
+                       .get<double>(),
+                   77.0);
   const auto full = http(server.port(), "GET", "/api/rooms/third/params");
   ASSERT_EQ(full.status, 429);
   EXPECT_NE(full.json()["error"].get<std::string>().find("3"), std::string::npos);
@@ -215,24 +226,28 @@ TEST(ServerHttp, StaticFilesAreServedSafely) {
     EXPECT_EQ(r.body, "<!doctype html><title>t</title>");
     // The page may load only from its own origin, and never be framed elsewhere.
     EXPECT_NE(r.header("content-security-policy").find("default-src 'self'"), std::string::npos);
-    EXPECT_NE(r.header("content-security-policy").find("frame-ancestors 'none'"), std::string::npos);
+    EXPECT_NE(r.header("content-security-policy").find("frame-ancestors 'none'"),
+              std::string::npos);
     EXPECT_EQ(r.header("x-content-type-options"), "nosniff");
     EXPECT_EQ(r.header("referrer-policy"), "no-referrer");
     EXPECT_EQ(http(server.port(), "GET", "/nope").header("x-content-type-options"), "nosniff");
     // Every answer, also those not made by the request handlers: a streamed MJPEG answer,
     // a WebSocket handshake, a refusal of the parser.
-    const std::vector<std::pair<std::string, std::string>> upgrade{
-        {"Upgrade", "websocket"}, {"Connection", "Upgrade"}, {"Sec-WebSocket-Version", "13"},
-        {"Sec-WebSocket-Key", "dGhlIHNhbXBsZSBub25jZQ=="}};
-    const HttpResult answers[] = {http_header(server.port(), "/stream.mjpg"),
-                                  http_header(server.port(), "/ws", upgrade),
-                                  http(server.port(), "GET", "/", "", {{"X-Big", std::string(9000, 'a')}})};
+    const std::vector<std::pair<std::string, std::string>> upgrade{{"Upgrade", "websocket"},
+                                                                   {"Connection", "Upgrade"},
+                                                                   {"Sec-WebSocket-Version", "13"},
+                                                                   {"Sec-WebSocket-Key",
+                                                                    "dGhlIHNhbXBsZSBub25jZQ=="}};
+    const HttpResult answers[] = {
+        http_header(server.port(), "/stream.mjpg"), http_header(server.port(), "/ws", upgrade),
+        http(server.port(), "GET", "/", "", {{"X-Big", std::string(9000, 'a')}})};
     const int statuses[] = {200, 101, 431};
     for (std::size_t i = 0; i < std::size(answers); ++i) {
       const auto& a = answers[i];
       EXPECT_EQ(a.status, statuses[i]);
       EXPECT_EQ(a.header("server").rfind("litstream/", 0), 0u) << statuses[i];
-      EXPECT_NE(a.header("content-security-policy").find("default-src 'self'"), std::string::npos) << statuses[i];
+      EXPECT_NE(a.header("content-security-policy").find("default-src 'self'"), std::string::npos)
+          << statuses[i];
       EXPECT_EQ(a.header("x-content-type-options"), "nosniff") << statuses[i];
       EXPECT_EQ(a.header("referrer-policy"), "no-referrer") << statuses[i];
       EXPECT_EQ(a.header("x-frame-options"), "DENY") << statuses[i];
@@ -241,11 +256,13 @@ TEST(ServerHttp, StaticFilesAreServedSafely) {
     r = http(server.port(), "GET", "/js/app.js");
     ASSERT_EQ(r.status, 200);
     EXPECT_EQ(r.header("content-type").rfind("text/javascript", 0), 0u);
-    EXPECT_EQ(http(server.port(), "GET", "/style.css").header("content-type").rfind("text/css", 0), 0u);
+    EXPECT_EQ(http(server.port(), "GET", "/style.css").header("content-type").rfind("text/css", 0),
+              0u);
     r = http(server.port(), "HEAD", "/style.css");
     EXPECT_EQ(r.status, 200);
-    for (const char* evil : {"/../secret.txt", "/js/../../secret.txt", "/%2e%2e/secret.txt",
-                             "/%2E%2E%2fsecret.txt", "/index.html%00.js", "/link.txt", "/js/%2e%2e/%2e%2e/secret.txt"}) {
+    for (const char* evil :
+         {"/../secret.txt", "/js/../../secret.txt", "/%2e%2e/secret.txt", "/%2E%2E%2fsecret.txt",
+          "/index.html%00.js", "/link.txt", "/js/%2e%2e/%2e%2e/secret.txt"}) {
       r = http(server.port(), "GET", evil);
       EXPECT_TRUE(r.status == 400 || r.status == 404) << evil << " -> " << r.status;
       EXPECT_EQ(r.body.find("TOP-SECRET-CONTENT"), std::string::npos) << evil;

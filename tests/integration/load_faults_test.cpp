@@ -35,8 +35,8 @@ struct Counts {
 Counts settle(const ServerProcess& server) {
   const std::string proc = "/proc/" + std::to_string(server.pid());
   std::size_t last = count_entries(proc + "/fd");
-  const auto give_up = std::chrono::steady_clock::now() + std::chrono::milliseconds(
-      static_cast<long>(6000 * slowdown()));
+  const auto give_up = std::chrono::steady_clock::now() +
+                       std::chrono::milliseconds(static_cast<long>(6000 * slowdown()));
   while (std::chrono::steady_clock::now() < give_up) {
     std::this_thread::sleep_for(500ms);
     const std::size_t now = count_entries(proc + "/fd");
@@ -48,7 +48,8 @@ Counts settle(const ServerProcess& server) {
 
 void expect_no_leaks(const Counts& before, const Counts& after, std::size_t rss_slack_kib) {
   EXPECT_LE(after.fds, before.fds) << "fds " << before.fds << " -> " << after.fds;
-  EXPECT_LE(after.threads, before.threads) << "threads " << before.threads << " -> " << after.threads;
+  EXPECT_LE(after.threads, before.threads)
+      << "threads " << before.threads << " -> " << after.threads;
   // A sanitizer's shadow memory and quarantine grow with the work done: the bound scales.
   rss_slack_kib = static_cast<std::size_t>(static_cast<double>(rss_slack_kib) * slowdown());
   EXPECT_LT(after.rss_kib, before.rss_kib + rss_slack_kib)

@@ -24,7 +24,8 @@ std::string shininess_patch(int value) {
 }
 
 std::string version_of(std::uint16_t port, const std::string& room = "default") {
-  const auto r = http(port, "GET", room == "default" ? "/api/params" : "/api/rooms/" + room + "/params");
+  const auto r =
+      http(port, "GET", room == "default" ? "/api/params" : "/api/rooms/" + room + "/params");
   return r.header("x-litstream-version");
 }
 
@@ -46,18 +47,28 @@ TEST(OriginCheck, PagesOfOtherOriginsChangeNothing) {
   auto r = http(port, "PATCH", "/api/params", kShininess, json_from("http://evil.example"));
   EXPECT_EQ(r.status, 403);
   EXPECT_NE(r.json()["error"].get<std::string>().find("--allow-origin http://evil.example"),
-            std::string::npos) << r.body;
+            std::string::npos)
+      << r.body;
   EXPECT_TRUE(r.header("access-control-allow-origin").empty());
   EXPECT_EQ(http(port, "PUT", "/api/params", "{}", json_from("http://evil.example")).status, 403);
   EXPECT_EQ(http(port, "PATCH", "/api/params", kShininess, json_from("null")).status, 403);
-  EXPECT_EQ(http(port, "POST", "/api/rooms", R"({"name":"stolen"})", json_from("http://evil.example")).status, 403);
+  EXPECT_EQ(http(port, "POST", "/api/rooms", R"({"name":"stolen"})",
+                 json_from("http://evil.example"))
+                .status,
+            403);
   EXPECT_EQ(http(port, "GET", "/api/rooms/stolen").status, 404) << "the room was not created";
-  EXPECT_EQ(http(port, "POST", "/api/rooms", R"({"name":"kept"})", {{"Content-Type", "application/json"}}).status, 201);
-  EXPECT_EQ(http(port, "DELETE", "/api/rooms/kept", "", {{"Origin", "http://evil.example"}}).status, 403);
+  EXPECT_EQ(http(port, "POST", "/api/rooms", R"({"name":"kept"})",
+                 {{"Content-Type", "application/json"}})
+                .status,
+            201);
+  EXPECT_EQ(http(port, "DELETE", "/api/rooms/kept", "", {{"Origin", "http://evil.example"}}).status,
+            403);
   EXPECT_EQ(http(port, "GET", "/api/rooms/kept").status, 200) << "the room was not deleted";
   // A preflight from an unlisted page is refused, so the browser never sends the change.
   EXPECT_EQ(http(port, "OPTIONS", "/api/params", "",
-                 {{"Origin", "http://evil.example"}, {"Access-Control-Request-Method", "PATCH"}}).status, 403);
+                 {{"Origin", "http://evil.example"}, {"Access-Control-Request-Method", "PATCH"}})
+                .status,
+            403);
 
   // The WebSocket both reads and changes the scene: another origin cannot open it.
   EXPECT_EQ(http_raw(port, upgrade_request("http://evil.example")).status, 403);
@@ -77,14 +88,21 @@ TEST(OriginCheck, TheServersOwnPageAndClientsWithoutAPageMayChange) {
   ServerProcess server;
   const auto port = server.port();
   const std::string self = "http://127.0.0.1:" + std::to_string(port);
-  const Headers same = {{"Content-Type", "application/json"}, {"Origin", self},
+  const Headers same = {{"Content-Type", "application/json"},
+                        {"Origin", self},
                         {"Host", "127.0.0.1:" + std::to_string(port)}};
   EXPECT_EQ(http(port, "PATCH", "/api/params", shininess_patch(40), same).status, 200);
-  EXPECT_EQ(http(port, "PATCH", "/api/params", shininess_patch(41), {{"Content-Type", "application/json"}}).status, 200);
+  EXPECT_EQ(http(port, "PATCH", "/api/params", shininess_patch(41),
+                 {{"Content-Type", "application/json"}})
+                .status,
+            200);
   // A page served under another name of this server (Host says which) is its own page too.
   EXPECT_EQ(http(port, "PATCH", "/api/params", shininess_patch(42),
-                 {{"Content-Type", "application/json"}, {"Origin", "https://class.example"},
-                  {"Host", "class.example"}}).status, 200);
+                 {{"Content-Type", "application/json"},
+                  {"Origin", "https://class.example"},
+                  {"Host", "class.example"}})
+                .status,
+            200);
   WsClient ws(port, "/ws", 0, {{"Origin", self}, {"Host", "127.0.0.1:" + std::to_string(port)}});
   ASSERT_TRUE(ws.read_type("params", 5s));
   ASSERT_TRUE(ws.send_text(R"({"type":"params","patch":{"material":{"shininess":43}}})"));
@@ -97,7 +115,8 @@ TEST(OriginCheck, AllowOriginListsPagesAndAnswersTheirPreflight) {
   ServerProcess server({"--allow-origin", "https://lecture.example, http://localhost:9000"});
   const auto port = server.port();
   auto r = http(port, "OPTIONS", "/api/params", "",
-                {{"Origin", "https://lecture.example"}, {"Access-Control-Request-Method", "PATCH"},
+                {{"Origin", "https://lecture.example"},
+                 {"Access-Control-Request-Method", "PATCH"},
                  {"Access-Control-Request-Headers", "content-type, authorization"}});
   EXPECT_EQ(r.status, 204);
   EXPECT_EQ(r.header("access-control-allow-origin"), "https://lecture.example");
@@ -115,15 +134,20 @@ TEST(OriginCheck, AllowOriginListsPagesAndAnswersTheirPreflight) {
 
   WsClient ws(port, "/ws", 0, {{"Origin", "http://localhost:9000"}});
   EXPECT_TRUE(ws.read_type("params", 5s));
-  EXPECT_EQ(http_raw(port, upgrade_request("https://lecture.example:8443")).status, 403) << "another port";
-  EXPECT_EQ(http(port, "PATCH", "/api/params", kShininess, json_from("http://lecture.example")).status, 403)
+  EXPECT_EQ(http_raw(port, upgrade_request("https://lecture.example:8443")).status, 403)
+      << "another port";
+  EXPECT_EQ(
+      http(port, "PATCH", "/api/params", kShininess, json_from("http://lecture.example")).status,
+      403)
       << "another scheme";
 }
 
 TEST(OriginCheck, BadOptionsAreStartupErrors) {
-  const auto [status, out] = run_command({LITSTREAM_BINARY, "serve", "--port", "0", "--allow-origin", "lecture.example"});
+  const auto [status, out] =
+      run_command({LITSTREAM_BINARY, "serve", "--port", "0", "--allow-origin", "lecture.example"});
   EXPECT_EQ(status, 2);
-  const auto [status2, out2] = run_command({LITSTREAM_BINARY, "serve", "--port", "0", "--patch-rate", "-1"});
+  const auto [status2, out2] =
+      run_command({LITSTREAM_BINARY, "serve", "--port", "0", "--patch-rate", "-1"});
   EXPECT_EQ(status2, 2);
 }
 
@@ -159,15 +183,16 @@ TEST(RateLimit, WebSocketFloodIsDroppedWithOneErrorAndTheConnectionStaysUsable) 
   ASSERT_TRUE(first);
   const int v0 = (*first)["version"];
   constexpr int kFlood = 60;
-  for (int i = 0; i < kFlood; ++i) ASSERT_TRUE(ws.send_text(
-      R"({"type":"params","patch":)" + shininess_patch(100 + i) + "}"));
+  for (int i = 0; i < kFlood; ++i)
+    ASSERT_TRUE(ws.send_text(R"({"type":"params","patch":)" + shininess_patch(100 + i) + "}"));
   const auto e = ws.read_type("error", 5s);
   ASSERT_TRUE(e);
   EXPECT_NE((*e)["error"].get<std::string>().find("rate limited"), std::string::npos) << e->dump();
   ASSERT_TRUE(e->contains("retry_after_ms"));
   EXPECT_GT((*e)["retry_after_ms"].get<int>(), 0);
   EXPECT_LE((*e)["retry_after_ms"].get<int>(), 101);
-  EXPECT_FALSE(ws.read_type("error", 500ms)) << "one error for the whole excess, not one per message";
+  EXPECT_FALSE(ws.read_type("error", 500ms))
+      << "one error for the whole excess, not one per message";
   EXPECT_FALSE(ws.closed());
 
   const int applied = std::stoi(version_of(port)) - v0;

@@ -33,8 +33,9 @@ struct TextureFolder {
                               ("litstream-render-faults-" + std::to_string(::getpid()));
   TextureFolder() {
     std::filesystem::create_directories(dir);
-    std::filesystem::copy_file(std::filesystem::path(LITSTREAM_SOURCE_DIR) / "textures" / "seigaiha.jpg",
-                               dir / "seigaiha.jpg", std::filesystem::copy_options::overwrite_existing);
+    std::filesystem::copy_file(
+        std::filesystem::path(LITSTREAM_SOURCE_DIR) / "textures" / "seigaiha.jpg",
+        dir / "seigaiha.jpg", std::filesystem::copy_options::overwrite_existing);
     std::ofstream out(dir / "broken.jpg", std::ios::binary);
     for (int i = 0; i < 4096; ++i) out.put(static_cast<char>((i * 37 + 11) & 0xff));
   }
@@ -50,7 +51,7 @@ std::string log_file(const std::string& name) {
 
 // What a WebSocket viewer received over a period.
 struct Received {
-  int frames = 0;          // valid JPEGs
+  int frames = 0;                   // valid JPEGs
   std::vector<std::string> errors;  // "error" messages' text
   std::uint64_t last_version = 0;
 };
@@ -81,8 +82,13 @@ TEST(RenderFaults, ABrokenTextureFailsOnlyItsRoomAndRecoversWhenChangedBack) {
   ServerProcess server({"--textures", textures.dir.string()});
   const auto port = server.port();
   ASSERT_EQ(http(port, "PATCH", "/api/rooms/other/params",
-                 R"({"texture":"seigaiha","stream":{"width":160,"height":120}})", kMergePatch).status, 200);
-  ASSERT_EQ(http(port, "PATCH", "/api/params", R"({"stream":{"width":160,"height":120}})", kMergePatch).status, 200);
+                 R"({"texture":"seigaiha","stream":{"width":160,"height":120}})", kMergePatch)
+                .status,
+            200);
+  ASSERT_EQ(http(port, "PATCH", "/api/params", R"({"stream":{"width":160,"height":120}})",
+                 kMergePatch)
+                .status,
+            200);
   WsClient viewer(port, "/ws");
   WsClient other(port, "/api/rooms/other/ws");
   ASSERT_TRUE(viewer.read_frame(scaled(10s)));
@@ -115,7 +121,9 @@ TEST(RenderFaults, ABrokenTextureFailsOnlyItsRoomAndRecoversWhenChangedBack) {
   const auto params = http(port, "GET", "/api/params");
   ASSERT_EQ(params.status, 200);
   EXPECT_EQ(params.json().value("texture", ""), "broken");
-  EXPECT_EQ(http(port, "PATCH", "/api/params", R"({"material":{"shininess":64}})", kMergePatch).status, 200);
+  EXPECT_EQ(
+      http(port, "PATCH", "/api/params", R"({"material":{"shininess":64}})", kMergePatch).status,
+      200);
 
   // the other room keeps streaming real frames (a viewer joining now: none from before the
   // failure, which a socket buffer may still hold), and its snapshots are fine
@@ -163,7 +171,10 @@ TEST(RenderFaults, ALostContextIsRebuiltAndFramesResume) {
   const std::string log = log_file("context-lost");
   ServerProcess server({}, {{"LITSTREAM_FAULT_INJECT", "context-lost-after:20"}}, log);
   const auto port = server.port();
-  ASSERT_EQ(http(port, "PATCH", "/api/params", R"({"stream":{"width":160,"height":120}})", kMergePatch).status, 200);
+  ASSERT_EQ(http(port, "PATCH", "/api/params", R"({"stream":{"width":160,"height":120}})",
+                 kMergePatch)
+                .status,
+            200);
   WsClient viewer(port, "/ws");
   // 30 fps: the 21st frame reports the lost context, about 0.7 s in
   const Received r = watch(viewer, scaled(4000ms));
@@ -172,7 +183,8 @@ TEST(RenderFaults, ALostContextIsRebuiltAndFramesResume) {
   EXPECT_NE(r.errors[0].find("GL context lost"), std::string::npos) << r.errors[0];
 
   const auto metrics = http(port, "GET", "/metrics").body;
-  EXPECT_EQ(metric(metrics, "litstream_render_failures_total{cause=\"context_lost\"}"), 1.0) << metrics;
+  EXPECT_EQ(metric(metrics, "litstream_render_failures_total{cause=\"context_lost\"}"), 1.0)
+      << metrics;
   EXPECT_EQ(metric(metrics, "litstream_render_recoveries_total"), 1.0);
   EXPECT_EQ(metric(metrics, "litstream_render_recreate_failures_total"), 0.0);
   EXPECT_EQ(metric(metrics, "litstream_renderer_failing"), 0.0);
@@ -193,14 +205,18 @@ TEST(RenderFaults, ALostContextIsRebuiltAndFramesResume) {
   EXPECT_NE(text.find("renderer rebuilt"), std::string::npos) << text;
   // the real rebuild: a second EGL context was created
   std::size_t contexts = 0;
-  for (auto at = text.find("EGL path:"); at != std::string::npos; at = text.find("EGL path:", at + 1)) ++contexts;
+  for (auto at = text.find("EGL path:"); at != std::string::npos;
+       at = text.find("EGL path:", at + 1))
+    ++contexts;
   EXPECT_EQ(contexts, 2u) << text;
   std::filesystem::remove(log);
 }
 
 TEST(RenderFaults, ARendererThatCannotBeRebuiltMakesTheServerExitForItsSupervisor) {
   const std::string log = log_file("gave-up");
-  ServerProcess server({}, {{"LITSTREAM_FAULT_INJECT", "context-lost-after:5,recreate-fails:1000000"}}, log);
+  ServerProcess server({},
+                       {{"LITSTREAM_FAULT_INJECT", "context-lost-after:5,recreate-fails:1000000"}},
+                       log);
   const auto port = server.port();
   const auto start = Clock::now();
   WsClient viewer(port, "/ws");
@@ -210,7 +226,8 @@ TEST(RenderFaults, ARendererThatCannotBeRebuiltMakesTheServerExitForItsSuperviso
   std::this_thread::sleep_for(1s);
   const auto frame = http(port, "GET", "/api/frame.jpg");
   EXPECT_EQ(frame.status, 503);
-  EXPECT_NE(frame.body.find("render failed: the renderer is being rebuilt"), std::string::npos) << frame.body;
+  EXPECT_NE(frame.body.find("render failed: the renderer is being rebuilt"), std::string::npos)
+      << frame.body;
   EXPECT_EQ(http(port, "GET", "/api/params").status, 200);
 
   // failing for a while: /healthz says so with 503, for the container's health check

@@ -44,8 +44,8 @@ HttpResult patch(std::uint16_t port, const std::string& room, const std::string&
 struct TempDir {
   fs::path path;
   explicit TempDir(const std::string& tag) {
-    path = fs::temp_directory_path() /
-           ("litstream-rooms-" + tag + "-" + std::to_string(::getpid()));
+    path =
+        fs::temp_directory_path() / ("litstream-rooms-" + tag + "-" + std::to_string(::getpid()));
     fs::remove_all(path);
     fs::create_directories(path);
   }
@@ -86,7 +86,8 @@ TEST(Rooms, ThirtyStudentsEachControlOnlyTheirOwnRoomAndEveryoneWatchesAny) {
       EXPECT_NE(none.header("www-authenticate").find("Bearer"), std::string::npos);
       const auto other = patch(port, room, body, bearer(student_token(i % 30 + 1)));
       ASSERT_EQ(other.status, 403) << room;
-      EXPECT_EQ(http(port, "PUT", "/api/rooms/" + room + "/params", "{}", bearer("nope")).status, 403);
+      EXPECT_EQ(http(port, "PUT", "/api/rooms/" + room + "/params", "{}", bearer("nope")).status,
+                403);
       const auto own = patch(port, room, body, bearer(student_token(i)));
       ASSERT_EQ(own.status, 200) << room << " " << own.body;
       EXPECT_EQ(own.header("x-litstream-version"), "2");
@@ -114,7 +115,9 @@ TEST(Rooms, ThirtyStudentsEachControlOnlyTheirOwnRoomAndEveryoneWatchesAny) {
     EXPECT_EQ((*auth)["ok"], false);
     ws.send_text(R"({"type":"params","patch":{"material":{"shininess":98}}})");
     ASSERT_TRUE(ws.read_type("error", 5s));
-    EXPECT_DOUBLE_EQ(http(port, "GET", "/api/rooms/s03/params").json()["material"]["shininess"].get<double>(), 3.0);
+    EXPECT_DOUBLE_EQ(
+        http(port, "GET", "/api/rooms/s03/params").json()["material"]["shininess"].get<double>(),
+        3.0);
     ws.send_text(nlohmann::json{{"type", "auth"}, {"token", student_token(3)}}.dump());
     auth = ws.read_type("auth", 5s);
     ASSERT_TRUE(auth);
@@ -128,7 +131,9 @@ TEST(Rooms, ThirtyStudentsEachControlOnlyTheirOwnRoomAndEveryoneWatchesAny) {
     }
     ASSERT_TRUE(state);
     EXPECT_EQ((*state)["version"], 3);
-    EXPECT_DOUBLE_EQ(http(port, "GET", "/api/rooms/s03/params").json()["material"]["shininess"].get<double>(), 64.0);
+    EXPECT_DOUBLE_EQ(
+        http(port, "GET", "/api/rooms/s03/params").json()["material"]["shininess"].get<double>(),
+        64.0);
 
     // the list shows every room and no token
     const auto list = http(port, "GET", "/api/rooms");
@@ -165,7 +170,8 @@ TEST(Rooms, AdminModeNeedsTheAdminTokenAndKnowsOnlyCreatedRooms) {
 
   // the admin writes any room, the student their own, nobody else
   EXPECT_EQ(patch(port, "s01", R"({"shading":"fragment"})", bearer(admin)).status, 200);
-  EXPECT_EQ(patch(port, "s01", R"({"material":{"shininess":5}})", bearer("student-one-tok")).status, 200);
+  EXPECT_EQ(patch(port, "s01", R"({"material":{"shininess":5}})", bearer("student-one-tok")).status,
+            200);
   EXPECT_EQ(patch(port, "s01", R"({"material":{"shininess":6}})").status, 401);
   WsClient ws(port, "/api/rooms/s01/ws");
   ws.send_text(nlohmann::json{{"type", "auth"}, {"token", admin}}.dump());
@@ -266,8 +272,13 @@ TEST(Rooms, ARestartLosesNoRoomParameterOrToken) {
     const auto port = server.port();
     ASSERT_EQ(create(port, "teacher", "teach-Tok-9191").status, 201);
     ASSERT_EQ(create(port, "free").status, 201);
-    ASSERT_EQ(patch(port, "teacher", R"({"material":{"shininess":77}})", bearer("teach-Tok-9191")).status, 200);
-    ASSERT_EQ(patch(port, "teacher", R"({"light":{"ambient":[0.3,0.3,0.3]}})", bearer("teach-Tok-9191")).status, 200);
+    ASSERT_EQ(
+        patch(port, "teacher", R"({"material":{"shininess":77}})", bearer("teach-Tok-9191")).status,
+        200);
+    ASSERT_EQ(patch(port, "teacher", R"({"light":{"ambient":[0.3,0.3,0.3]}})",
+                    bearer("teach-Tok-9191"))
+                  .status,
+              200);
     ASSERT_EQ(http(port, "PATCH", "/api/params", R"({"shading":"fragment"})", kJson).status, 200);
     // SIGTERM at once: the debounced save must be flushed on the way out
     EXPECT_EQ(server.terminate(5000ms), 0);
@@ -289,8 +300,11 @@ TEST(Rooms, ARestartLosesNoRoomParameterOrToken) {
     EXPECT_DOUBLE_EQ(p.json()["light"]["ambient"][1].get<double>(), 0.3);
     EXPECT_EQ(http(port, "GET", "/api/params").json()["shading"], "fragment");
     EXPECT_EQ(patch(port, "teacher", R"({"material":{"shininess":5}})").status, 401);
-    EXPECT_EQ(patch(port, "teacher", R"({"material":{"shininess":5}})", bearer("teach-Tok-999")).status, 403);
-    const auto again = patch(port, "teacher", R"({"material":{"shininess":50}})", bearer("teach-Tok-9191"));
+    EXPECT_EQ(
+        patch(port, "teacher", R"({"material":{"shininess":5}})", bearer("teach-Tok-999")).status,
+        403);
+    const auto again =
+        patch(port, "teacher", R"({"material":{"shininess":50}})", bearer("teach-Tok-9191"));
     ASSERT_EQ(again.status, 200);
     EXPECT_EQ(again.header("x-litstream-version"), "4");
     // a deleted room stays deleted

@@ -7,8 +7,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdlib>
 #include <algorithm>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -30,10 +30,12 @@ std::vector<char*> c_args(std::vector<std::string>& args) {
 ServerProcess::ServerProcess(std::vector<std::string> args,
                              std::vector<std::pair<std::string, std::string>> env,
                              std::string stderr_file) {
-  std::vector<std::string> argv{LITSTREAM_BINARY, "serve", "--host", "127.0.0.1", "--port", "0",
-                                "--shaders", std::string(LITSTREAM_SOURCE_DIR) + "/shaders",
-                                "--threads", "2", "--encoders", "2"};
-  if (std::find(args.begin(), args.end(), "--textures") == args.end()) {  // a test may bring its own
+  std::vector<std::string> argv{
+      LITSTREAM_BINARY, "serve", "--host",     "127.0.0.1",
+      "--port",         "0",     "--shaders",  std::string(LITSTREAM_SOURCE_DIR) + "/shaders",
+      "--threads",      "2",     "--encoders", "2"};
+  if (std::find(args.begin(), args.end(), "--textures") ==
+      args.end()) {  // a test may bring its own
     argv.push_back("--textures");
     argv.push_back(std::string(LITSTREAM_SOURCE_DIR) + "/textures");
   }

@@ -60,7 +60,9 @@ TEST(ServerStream, WebSocketFramesAreJpegsOfTheRequestedSize) {
 
 TEST(ServerStream, PatchMakesThePictureBrighter) {
   ServerProcess server;
-  patch(server.port(), "light", R"({"light":{"ambient":[0,0,0],"diffuse":[0.1,0.1,0.1]},"stream":{"width":320,"height":240}})");
+  patch(
+      server.port(), "light",
+      R"({"light":{"ambient":[0,0,0],"diffuse":[0.1,0.1,0.1]},"stream":{"width":320,"height":240}})");
   WsClient ws(server.port(), "/api/rooms/light/ws");
   const auto dark = ws.read_frame(5s);
   ASSERT_TRUE(dark);
@@ -101,7 +103,10 @@ TEST(ServerStream, WebSocketPatchReachesEveryViewer) {
     seen = f->meta["version"].get<int>() >= expected;
   }
   EXPECT_TRUE(seen);
-  EXPECT_DOUBLE_EQ(http(server.port(), "GET", "/api/rooms/class/params").json()["light"]["specular"][2].get<double>(), 0.75);
+  EXPECT_DOUBLE_EQ(http(server.port(), "GET", "/api/rooms/class/params")
+                       .json()["light"]["specular"][2]
+                       .get<double>(),
+                   0.75);
 }
 
 TEST(ServerStream, MjpegStreamHasJpegParts) {
@@ -178,7 +183,8 @@ TEST(ServerStream, PngFramesAreTheLosslessPictureOfTheJpegOnes) {
 
 TEST(ServerStream, ShadersAreServedAsTheyAre) {
   ServerProcess server;
-  for (const char* file : {"scene.vert", "scene.frag", "lighting.glsl", "marker.vert", "marker.frag"}) {
+  for (const char* file :
+       {"scene.vert", "scene.frag", "lighting.glsl", "marker.vert", "marker.frag"}) {
     std::ifstream in(std::string(LITSTREAM_SOURCE_DIR) + "/shaders/" + file, std::ios::binary);
     std::ostringstream text;
     text << in.rdbuf();
@@ -193,8 +199,9 @@ TEST(ServerStream, ShadersAreServedAsTheyAre) {
 
 TEST(ServerStream, PausedAndUnchangedIsNotRerendered) {
   ServerProcess server;
-  const int version = patch(server.port(), "still",
-                            R"({"animation":{"playing":false},"stream":{"width":320,"height":240}})");
+  const int version =
+      patch(server.port(), "still",
+            R"({"animation":{"playing":false},"stream":{"width":320,"height":240}})");
   WsClient ws(server.port(), "/api/rooms/still/ws");
   const auto first = ws.read_frame(5s);
   ASSERT_TRUE(first);
@@ -232,19 +239,22 @@ TEST(ServerStream, StalledViewerDoesNotSlowAHealthyOne) {
   ASSERT_TRUE(healthy.read_frame(5s));
   // Let the stalled socket fill up (the kernel buffers some MiB) while the healthy one reads.
   const auto warm = std::chrono::steady_clock::now();
-  for (int i = 0; i < 1000 && std::chrono::steady_clock::now() - warm < 2500ms; ++i) healthy.read_frame(1s);
+  for (int i = 0; i < 1000 && std::chrono::steady_clock::now() - warm < 2500ms; ++i)
+    healthy.read_frame(1s);
   const std::size_t rss0 = server.rss_kib();
   const auto start = std::chrono::steady_clock::now();
   int frames = 0;
   while (std::chrono::steady_clock::now() - start < 3s && frames < 10000)
     if (healthy.read_frame(1s)) ++frames;
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double healthy_fps = frames / seconds;
   // Under a sanitizer (scripts/sanitize.sh sets LITSTREAM_TEST_SLOWDOWN) the floor widens.
   EXPECT_GE(healthy_fps, 0.8 * fps / slowdown()) << "healthy viewer got " << healthy_fps << " fps";
   EXPECT_LE(healthy_fps, 1.25 * fps);
   const std::size_t rss1 = server.rss_kib();
-  EXPECT_LT(rss1, rss0 + 20 * 1024) << "server memory grew from " << rss0 << " to " << rss1 << " KiB";
+  EXPECT_LT(rss1, rss0 + 20 * 1024)
+      << "server memory grew from " << rss0 << " to " << rss1 << " KiB";
   const auto metrics = http(server.port(), "GET", "/metrics").body;
   EXPECT_GT(metric(metrics, "litstream_frames_dropped_total{reason=\"superseded\"}"), 10.0)
       << "the stalled viewer's frames were not replaced";

@@ -38,7 +38,10 @@ TEST(ServerWebSocket, BadMessagesGetAnErrorAndTheConnectionStaysOpen) {
   EXPECT_EQ((*e)["path"], "/patch");
 
   // nothing was applied, and the connection still works
-  EXPECT_DOUBLE_EQ(http(server.port(), "GET", "/api/rooms/errs/params").json()["light"]["ambient"][0].get<double>(), 0.2);
+  EXPECT_DOUBLE_EQ(http(server.port(), "GET", "/api/rooms/errs/params")
+                       .json()["light"]["ambient"][0]
+                       .get<double>(),
+                   0.2);
   ASSERT_TRUE(ws.send_text(R"({"type":"params","patch":{"light":{"ambient":[0.5,0.5,0.5]}}})"));
   const auto p = ws.read_type("params", 5s);
   ASSERT_TRUE(p);
@@ -60,7 +63,8 @@ TEST(ServerWebSocket, OversizedMessageIsClosedWith1009) {
   ServerProcess server;
   WsClient ws(server.port(), "/ws");
   ASSERT_TRUE(ws.read_type("params", 5s));
-  const std::string big = R"({"type":"params","patch":{"shading":")" + std::string(80 * 1024, 'x') + "\"}}";
+  const std::string big =
+      R"({"type":"params","patch":{"shading":")" + std::string(80 * 1024, 'x') + "\"}}";
   ws.send_text(big);
   for (int i = 0; i < 1000 && !ws.closed(); ++i) ws.read(5s);
   ASSERT_TRUE(ws.closed());
@@ -76,7 +80,9 @@ TEST(ServerWebSocket, ViewersOverTheLimitAreRefusedWith503) {
   const auto mjpeg = http(server.port(), "GET", "/stream.mjpg", "", {}, 3s);
   EXPECT_EQ(mjpeg.status, 503);
   EXPECT_TRUE(mjpeg.json().contains("error"));
-  EXPECT_GE(metric(http(server.port(), "GET", "/metrics").body, "litstream_refused_total{limit=\"max_viewers\"}"), 2.0);
+  EXPECT_GE(metric(http(server.port(), "GET", "/metrics").body,
+                   "litstream_refused_total{limit=\"max_viewers\"}"),
+            2.0);
   EXPECT_TRUE(first.read_frame(5s));  // the admitted viewer is unaffected
 }
 

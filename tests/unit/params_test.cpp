@@ -35,9 +35,8 @@ void expect_rejected(const json& patch, const std::string& pointer, const std::s
 TEST(Params, DefaultsHaveTheContractNamesAndLectureValues) {
   const json doc = to_json(table(), Params{});
   for (const char* p : {"/light/position", "/light/ambient", "/light/diffuse", "/light/specular",
-                        "/material/shininess", "/shading", "/animation/playing",
-                        "/animation/speed", "/stream/width", "/stream/height", "/stream/fps",
-                        "/stream/quality"}) {
+                        "/material/shininess", "/shading", "/animation/playing", "/animation/speed",
+                        "/stream/width", "/stream/height", "/stream/fps", "/stream/quality"}) {
     EXPECT_TRUE(doc.contains(json::json_pointer(p))) << p;
   }
   EXPECT_EQ(doc["light"]["ambient"], json({0.2, 0.2, 0.2}));
@@ -136,9 +135,10 @@ TEST(Params, ErrorsApplyNothing) {
   // One good field and one bad: the result is an error, and the input is untouched.
   Params p;
   const Params copy = p;
-  EXPECT_THROW(apply_merge_patch(table(), p,
-                                 json::parse(R"({"light":{"ambient":[1,1,1]},"stream":{"fps":999}})")),
-               ParamError);
+  EXPECT_THROW(
+      apply_merge_patch(table(), p,
+                        json::parse(R"({"light":{"ambient":[1,1,1]},"stream":{"fps":999}})")),
+      ParamError);
   EXPECT_EQ(p, copy);
 }
 

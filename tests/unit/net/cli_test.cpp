@@ -23,7 +23,8 @@ std::string proc_file(const ServerProcess& server, const char* name) {
 // POST /api/rooms as the admin with `token`: 201 when it is the admin token.
 int create_room(const ServerProcess& server, const std::string& name, const std::string& token) {
   const Headers headers{{"Content-Type", "application/json"}, {"Authorization", "Bearer " + token}};
-  return http(server.port(), "POST", "/api/rooms", nlohmann::json{{"name", name}}.dump(), headers).status;
+  return http(server.port(), "POST", "/api/rooms", nlohmann::json{{"name", name}}.dump(), headers)
+      .status;
 }
 
 TEST(CommandLine, VersionIsTheProjectVersion) {
@@ -67,7 +68,8 @@ TEST(ServeAdminToken, FromTheEnvironment) {
 }
 
 TEST(ServeAdminToken, EmptyTokenIsRefused) {
-  const auto [status, out] = run_command({LITSTREAM_BINARY, "serve", "--port", "0", "--admin-token="});
+  const auto [status, out] =
+      run_command({LITSTREAM_BINARY, "serve", "--port", "0", "--admin-token="});
   EXPECT_EQ(status, 2) << out;
 }
 

@@ -42,7 +42,8 @@ TEST(Routes, PercentDecoding) {
 
 TEST(StaticFiles, ResolvesInsideTheRootOnly) {
   namespace fs = std::filesystem;
-  const fs::path base = fs::temp_directory_path() / ("litstream-static-" + std::to_string(::getpid()));
+  const fs::path base =
+      fs::temp_directory_path() / ("litstream-static-" + std::to_string(::getpid()));
   fs::remove_all(base);
   fs::create_directories(base / "root" / "sub");
   std::ofstream(base / "root" / "index.html") << "i";
@@ -57,7 +58,8 @@ TEST(StaticFiles, ResolvesInsideTheRootOnly) {
   EXPECT_EQ(resolve_static(root, "/sub%2fa.js").status, StaticStatus::Ok);
   EXPECT_EQ(resolve_static(root, "/../outside.txt").status, StaticStatus::BadRequest);
   EXPECT_EQ(resolve_static(root, "/%2e%2e/outside.txt").status, StaticStatus::BadRequest);
-  EXPECT_EQ(resolve_static(root, "/sub/%2E%2E%2F%2e%2e%2Foutside.txt").status, StaticStatus::BadRequest);
+  EXPECT_EQ(resolve_static(root, "/sub/%2E%2E%2F%2e%2e%2Foutside.txt").status,
+            StaticStatus::BadRequest);
   EXPECT_EQ(resolve_static(root, "/index.html%00").status, StaticStatus::BadRequest);
   EXPECT_EQ(resolve_static(root, "/escape.txt").status, StaticStatus::NotFound);
   EXPECT_EQ(resolve_static(root, "/up/outside.txt").status, StaticStatus::NotFound);

@@ -22,7 +22,8 @@ TEST(OriginPolicy, SameOriginIsTheHostHeader) {
   EXPECT_EQ(p.check("http://127.0.0.1:8081", "127.0.0.1:8080"), V::Refused);
   EXPECT_EQ(p.check("http://evil.example", "127.0.0.1:8080"), V::Refused);
   EXPECT_EQ(p.check("http://127.0.0.1.evil.example:8080", "127.0.0.1:8080"), V::Refused);
-  EXPECT_EQ(p.check("http://127.0.0.1:8080", ""), V::Refused) << "no Host: nothing to be the same as";
+  EXPECT_EQ(p.check("http://127.0.0.1:8080", ""), V::Refused)
+      << "no Host: nothing to be the same as";
   EXPECT_EQ(p.check("null", "127.0.0.1:8080"), V::Refused);
   EXPECT_EQ(p.check("file://", "127.0.0.1:8080"), V::Refused);
   EXPECT_EQ(p.check("http://127.0.0.1:8080/path", "127.0.0.1:8080"), V::Refused) << "not an origin";

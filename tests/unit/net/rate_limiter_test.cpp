@@ -44,7 +44,7 @@ TEST(RateLimiter, ClockGoingBackwardsGivesNothingAway) {
   RateLimiter limiter(1.0, 1.0);
   const auto t0 = RateLimiter::Clock::now();
   EXPECT_TRUE(limiter.try_take(t0 + 10s));
-  EXPECT_FALSE(limiter.try_take(t0));       // earlier than the last call
+  EXPECT_FALSE(limiter.try_take(t0));  // earlier than the last call
   EXPECT_FALSE(limiter.try_take(t0 + 10s));
   EXPECT_TRUE(limiter.try_take(t0 + 11s));
 }

@@ -15,7 +15,8 @@ glm::vec3 phong(const params::Params& p, const glm::vec3& position_eye, const gl
   const float diffuse = std::max(glm::dot(n, l), 0.0f);
   float specular = 0;
   if (p.material.specular_model == "blinn") {
-    specular = std::pow(std::max(glm::dot(n, glm::normalize(l + v)), 0.0f), float(p.material.shininess));
+    specular =
+        std::pow(std::max(glm::dot(n, glm::normalize(l + v)), 0.0f), float(p.material.shininess));
   } else {
     const glm::vec3 r = glm::reflect(-l, n);
     specular = std::pow(std::max(glm::dot(r, v), 0.0f), float(p.material.shininess));
@@ -25,8 +26,8 @@ glm::vec3 phong(const params::Params& p, const glm::vec3& position_eye, const gl
          v3(p.light.specular) * v3(p.material.specular) * specular;
 }
 
-std::optional<SurfaceHit> hit_sphere(const params::Params& p, int x, int y,
-                                     const glm::vec3& centre, float radius) {
+std::optional<SurfaceHit> hit_sphere(const params::Params& p, int x, int y, const glm::vec3& centre,
+                                     float radius) {
   const float w = float(p.stream.width), h = float(p.stream.height);
   const float tan_half = std::tan(glm::radians(float(p.camera.fov)) / 2);
   const float ndc_x = (float(x) + 0.5f) / w * 2 - 1, ndc_y = (float(y) + 0.5f) / h * 2 - 1;

@@ -20,7 +20,7 @@ struct SurfaceHit {
 
 // Intersects the camera ray through pixel (x, y) (y counted from the bottom row, through the
 // pixel centre) with a sphere given in eye coordinates; nothing when the ray misses.
-std::optional<SurfaceHit> hit_sphere(const params::Params& p, int x, int y,
-                                     const glm::vec3& centre, float radius);
+std::optional<SurfaceHit> hit_sphere(const params::Params& p, int x, int y, const glm::vec3& centre,
+                                     float radius);
 
 }  // namespace litstream::render::test

@@ -5,12 +5,12 @@
 
 #include <turbojpeg.h>
 
+#include <unistd.h>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <cmath>
 #include <sstream>
 #include <stdexcept>
-#include <unistd.h>
 
 #include "render/renderer.hpp"
 
@@ -137,8 +137,10 @@ TEST_F(RendererTest, LightMarkerShowsWhereTheLightIs) {
   const int x = int((beta * 1.2 / 3.0 / (160.0 / 120.0) + 1) / 2 * 160);
   const int y = int((beta * 0.9 / 3.0 + 1) / 2 * 120);
   const std::size_t i = (std::size_t(y) * 160 + x) * 4;
-  EXPECT_NE(std::vector<std::uint8_t>(with.pixels.begin() + long(i), with.pixels.begin() + long(i) + 3),
-            std::vector<std::uint8_t>(without.pixels.begin() + long(i), without.pixels.begin() + long(i) + 3));
+  EXPECT_NE(std::vector<std::uint8_t>(with.pixels.begin() + long(i),
+                                      with.pixels.begin() + long(i) + 3),
+            std::vector<std::uint8_t>(without.pixels.begin() + long(i),
+                                      without.pixels.begin() + long(i) + 3));
 }
 
 TEST_F(RendererTest, EveryBuiltInTextureRenders) {
@@ -164,15 +166,18 @@ TEST_F(RendererTest, UnknownTextureThrowsNamingIt) {
 }
 
 TEST(RendererTextures, TooLargeJpegInTheTexturesFolderIsRejected) {
-  const auto dir = std::filesystem::temp_directory_path() / ("litstream-big-" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("litstream-big-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   {
     std::vector<std::uint8_t> rgb(4100u * 4u * 3u, 128);
     tjhandle tj = tjInitCompress();
     unsigned char* jpeg = nullptr;
     unsigned long size = 0;
-    ASSERT_EQ(tjCompress2(tj, rgb.data(), 4, 0, 4100, TJPF_RGB, &jpeg, &size, TJSAMP_444, 90, 0), 0);
-    std::ofstream(dir / "tall.jpg", std::ios::binary).write(reinterpret_cast<const char*>(jpeg), std::streamsize(size));
+    ASSERT_EQ(tjCompress2(tj, rgb.data(), 4, 0, 4100, TJPF_RGB, &jpeg, &size, TJSAMP_444, 90, 0),
+              0);
+    std::ofstream(dir / "tall.jpg", std::ios::binary)
+        .write(reinterpret_cast<const char*>(jpeg), std::streamsize(size));
     tjFree(jpeg);
     tjDestroy(tj);
   }
@@ -251,10 +256,11 @@ std::filesystem::path edited_shaders(const std::string& file, const std::string&
 TEST(ShaderUniforms, AUniformOneVariantOptimisesAwayIsFine) {
   // Phong's specular term left out of the lighting: uShininess is used by the Blinn variants
   // only, and the drivers drop it from the others.
-  const auto dir = edited_shaders(
-      "lighting.glsl",
-      "float specularLightWeighting = pow(max(dot(reflectionVector, viewVectorEye), 0.0), uShininess);",
-      "float specularLightWeighting = 0.0 * dot(reflectionVector, viewVectorEye);");
+  const auto dir =
+      edited_shaders("lighting.glsl",
+                     "float specularLightWeighting = pow(max(dot(reflectionVector, viewVectorEye), "
+                     "0.0), uShininess);",
+                     "float specularLightWeighting = 0.0 * dot(reflectionVector, viewVectorEye);");
   Renderer r({dir, kSource / "textures"});
   RgbaFrame f;
   params::Params p = small();
@@ -302,7 +308,8 @@ TEST(ShaderErrors, MissingShaderFolderIsNamed) {
     Renderer r({"/nonexistent/shaders", kSource / "textures"});
     FAIL();
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/shaders/scene.vert"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/shaders/scene.vert"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -27,7 +27,8 @@ struct Result {
 
 Result run(const std::string& args, const std::string& env = "") {
   std::filesystem::create_directories(kDir);
-  const std::string command = env + " " + std::string(LITSTREAM_BINARY) + " render " + args + " 2>&1";
+  const std::string command =
+      env + " " + std::string(LITSTREAM_BINARY) + " render " + args + " 2>&1";
   Result r{-1, {}};
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return r;
@@ -70,8 +71,10 @@ TEST(RenderCli, WritesAValidPngOfTheRequestedSize) {
 
 TEST(RenderCli, WritesAValidJpeg) {
   const auto out = kDir / "frame.jpg";
-  const std::string params = write_params("sphere.json", R"({"model": "sphere", "stream": {"quality": 90}})");
-  const Result r = run("--out " + out.string() + " --params " + params + " --width 320 --height 240");
+  const std::string params =
+      write_params("sphere.json", R"({"model": "sphere", "stream": {"quality": 90}})");
+  const Result r =
+      run("--out " + out.string() + " --params " + params + " --width 320 --height 240");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto jpeg = read_bytes(out);
   ASSERT_GT(jpeg.size(), 1000u);

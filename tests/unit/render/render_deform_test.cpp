@@ -36,7 +36,8 @@ std::optional<Hit> hit_deformed(const glm::vec3& origin, const glm::vec3& dir) {
     return r - (1 + kAmplitude * wave(x / r));
   };
   // Start where the ray enters the bounding sphere of radius 1 + A.
-  const float b = glm::dot(origin, dir), c = glm::dot(origin, origin) - (1 + kAmplitude) * (1 + kAmplitude);
+  const float b = glm::dot(origin, dir),
+              c = glm::dot(origin, origin) - (1 + kAmplitude) * (1 + kAmplitude);
   if (b * b - c < 0) return std::nullopt;
   float t0 = -b - std::sqrt(b * b - c), t1 = -b + std::sqrt(b * b - c);
   const float step = 0.002f;
@@ -58,7 +59,8 @@ glm::vec3 finite_difference_normal(const glm::vec3& q) {
   const glm::vec3 e1 = glm::normalize(glm::cross(helper, q)), e2 = glm::cross(q, e1);
   const float eps = 1e-3f;
   auto at = [&](const glm::vec3& d) { return deformed(glm::normalize(q + d)); };
-  const glm::vec3 n = glm::normalize(glm::cross(at(eps * e1) - at(-eps * e1), at(eps * e2) - at(-eps * e2)));
+  const glm::vec3 n =
+      glm::normalize(glm::cross(at(eps * e1) - at(-eps * e1), at(eps * e2) - at(-eps * e2)));
   return glm::dot(n, q) > 0 ? n : -n;
 }
 
@@ -81,7 +83,8 @@ TEST(Deformation, NormalFollowsTheDeformedSurface) {
   RgbaFrame frame;
   renderer.render(p, 0.0, frame);  // t = 0: no spin, wave phase 0
 
-  const glm::mat4 mv = view_matrix(p.camera) * glm::scale(glm::mat4(1.0f), glm::vec3(kSphereRadius));
+  const glm::mat4 mv =
+      view_matrix(p.camera) * glm::scale(glm::mat4(1.0f), glm::vec3(kSphereRadius));
   const glm::mat4 eye_to_object = glm::inverse(mv);
   const glm::mat3 n_matrix = normal_matrix(mv);
   const float tan_half = std::tan(glm::radians(float(p.camera.fov)) / 2);
@@ -89,7 +92,8 @@ TEST(Deformation, NormalFollowsTheDeformedSurface) {
   double sum_error = 0, sum_error_undeformed = 0;
   for (int y = 0; y < kSize; ++y) {
     for (int x = 0; x < kSize; ++x) {
-      const glm::vec3 d_eye{((x + 0.5f) / kSize * 2 - 1) * tan_half, ((y + 0.5f) / kSize * 2 - 1) * tan_half, -1};
+      const glm::vec3 d_eye{((x + 0.5f) / kSize * 2 - 1) * tan_half,
+                            ((y + 0.5f) / kSize * 2 - 1) * tan_half, -1};
       const glm::vec3 origin = glm::vec3(eye_to_object * glm::vec4(0, 0, 0, 1));
       const glm::vec3 dir = glm::normalize(glm::vec3(eye_to_object * glm::vec4(d_eye, 0)));
       const auto hit = hit_deformed(origin, dir);
@@ -98,7 +102,9 @@ TEST(Deformation, NormalFollowsTheDeformedSurface) {
       const glm::vec3 n_eye = glm::normalize(n_matrix * finite_difference_normal(hit->q));
       if (glm::dot(n_eye, -glm::normalize(pos_eye)) < 0.3f) continue;  // grazing: silhouette
       const float want = glm::clamp(test::phong(p, pos_eye, n_eye).r, 0.0f, 1.0f) * 255;
-      const float undeformed = glm::clamp(test::phong(p, pos_eye, glm::normalize(n_matrix * hit->q)).r, 0.0f, 1.0f) * 255;
+      const float undeformed =
+          glm::clamp(test::phong(p, pos_eye, glm::normalize(n_matrix * hit->q)).r, 0.0f, 1.0f) *
+          255;
       const int got = frame.pixels[(std::size_t(y) * kSize + x) * 4];
       const int error = std::abs(got - int(std::lround(want)));
       max_error = std::max(max_error, error);
@@ -109,9 +115,10 @@ TEST(Deformation, NormalFollowsTheDeformedSurface) {
   }
   ASSERT_GT(compared, 8000);
   const double mean = sum_error / compared, mean_undeformed = sum_error_undeformed / compared;
-  std::printf("deformed sphere: %d pixels, max error %d, mean %.2f levels; "
-              "against the undeformed normal: mean %.2f levels\n",
-              compared, max_error, mean, mean_undeformed);
+  std::printf(
+      "deformed sphere: %d pixels, max error %d, mean %.2f levels; "
+      "against the undeformed normal: mean %.2f levels\n",
+      compared, max_error, mean, mean_undeformed);
   // Tolerance: the GPU draws the 96x72 mesh of the deformed surface with interpolated normals,
   // the CPU the exact surface; mean within 1 level, worst pixel within 8 (llvmpipe: 0.37 and 5).
   EXPECT_LE(mean, 1.0);

@@ -11,7 +11,8 @@ namespace {
 
 void expect_near(const glm::mat3& a, const glm::mat3& b, float tolerance) {
   for (int c = 0; c < 3; ++c)
-    for (int r = 0; r < 3; ++r) EXPECT_NEAR(a[c][r], b[c][r], tolerance) << "element " << c << "," << r;
+    for (int r = 0; r < 3; ++r)
+      EXPECT_NEAR(a[c][r], b[c][r], tolerance) << "element " << c << "," << r;
 }
 
 glm::vec3 project(const glm::mat4& p, const glm::vec3& eye) {

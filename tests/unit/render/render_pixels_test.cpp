@@ -3,7 +3,8 @@
 //
 // Tolerances (8-bit channel levels, over every pixel whose surface faces the camera,
 // n.v > 0.25, so the polygonal silhouette of the 96x72 sphere is left out):
-//   fragment shading: 2 levels, mean 0.1 (llvmpipe: max 1, mean 0.03). The GPU normal is the interpolated vertex normal of the
+//   fragment shading: 2 levels, mean 0.1 (llvmpipe: max 1, mean 0.03). The GPU normal is the
+//   interpolated vertex normal of the
 //     tessellated sphere; the CPU uses the exact sphere, plus float rounding.
 //   vertex shading: 3 levels for ambient, 5 for diffuse, 30 for specular, and a mean error of
 //     at most 1 level over all compared channels. The lecture's vLightWeighting is interpolated
@@ -53,10 +54,10 @@ class PixelTest : public ::testing::Test {
 
   struct Comparison {
     int compared = 0;
-    int max_error = 0;          // levels
-    double mean_error = 0;      // levels, over every compared channel
-    std::string worst;          // where, for the failure message
-    float reference_peak = 0;   // largest reference channel value seen
+    int max_error = 0;         // levels
+    double mean_error = 0;     // levels, over every compared channel
+    std::string worst;         // where, for the failure message
+    float reference_peak = 0;  // largest reference channel value seen
   };
 
   // Renders p at t = 0 and compares every sphere pixel with n.v > 0.25 to the CPU Phong.
@@ -68,7 +69,8 @@ class PixelTest : public ::testing::Test {
       for (int x = 0; x < kSize; ++x) {
         const auto hit = test::hit_sphere(p, x, y, centre, kSphereRadius);
         if (!hit || glm::dot(hit->normal, -glm::normalize(hit->position)) < 0.25f) continue;
-        const glm::vec3 expected = glm::clamp(test::phong(p, hit->position, hit->normal), 0.0f, 1.0f);
+        const glm::vec3 expected =
+            glm::clamp(test::phong(p, hit->position, hit->normal), 0.0f, 1.0f);
         const std::uint8_t* px = &frame.pixels[(std::size_t(y) * kSize + x) * 4];
         for (int ch = 0; ch < 3; ++ch) {
           const int want = int(std::lround(expected[ch] * 255));

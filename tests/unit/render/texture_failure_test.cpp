@@ -3,9 +3,9 @@
 // rendering, and once the file is fixed on disk it renders without a restart.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "render/render_errors.hpp"
 #include "render/renderer.hpp"
@@ -39,14 +39,15 @@ TEST(TextureFailure, ABrokenFileFailsItsFramesOnlyUntilItIsFixed) {
 
   const std::string first = failure_of(r, "broken");
   EXPECT_NE(first.find("broken.jpg"), std::string::npos) << first;
-  EXPECT_EQ(first.find(dir.string()), std::string::npos) << "the message shows the folder: " << first;
-  EXPECT_EQ(failure_of(r, "checker"), "");       // other textures are fine
-  EXPECT_EQ(failure_of(r, "broken"), first);     // the same failure, the same words
+  EXPECT_EQ(first.find(dir.string()), std::string::npos)
+      << "the message shows the folder: " << first;
+  EXPECT_EQ(failure_of(r, "checker"), "");    // other textures are fine
+  EXPECT_EQ(failure_of(r, "broken"), first);  // the same failure, the same words
   EXPECT_NE(failure_of(r, "no-such-texture").find("no-such-texture"), std::string::npos);
 
   std::filesystem::copy_file(kSource / "textures" / "seigaiha.jpg", dir / "broken.jpg",
                              std::filesystem::copy_options::overwrite_existing);
-  EXPECT_EQ(failure_of(r, "broken"), "");        // fixed on disk: it renders now
+  EXPECT_EQ(failure_of(r, "broken"), "");  // fixed on disk: it renders now
   std::filesystem::remove_all(dir);
 }
 

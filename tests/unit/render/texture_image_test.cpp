@@ -4,10 +4,10 @@
 
 #include <turbojpeg.h>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
-#include <unistd.h>
 
 #include "render/texture_catalog.hpp"
 #include "render/texture_image.hpp"
@@ -27,14 +27,17 @@ void write_jpeg(const std::filesystem::path& file, int width, int height, std::u
   tjhandle tj = tjInitCompress();
   unsigned char* jpeg = nullptr;
   unsigned long size = 0;
-  ASSERT_EQ(tjCompress2(tj, rgb.data(), width, 0, height, TJPF_RGB, &jpeg, &size, TJSAMP_444, 95, 0), 0);
-  std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(jpeg), std::streamsize(size));
+  ASSERT_EQ(
+      tjCompress2(tj, rgb.data(), width, 0, height, TJPF_RGB, &jpeg, &size, TJSAMP_444, 95, 0), 0);
+  std::ofstream(file, std::ios::binary)
+      .write(reinterpret_cast<const char*>(jpeg), std::streamsize(size));
   tjFree(jpeg);
   tjDestroy(tj);
 }
 
 std::filesystem::path temp_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("litstream-" + name + "-" + std::to_string(::getpid()));
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("litstream-" + name + "-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return dir;
 }

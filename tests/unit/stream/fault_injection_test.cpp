@@ -36,9 +36,9 @@ TEST(FaultInjection, NothingSetIsInactive) {
 }
 
 TEST(FaultInjection, RefusesWhatItDoesNotUnderstand) {
-  for (const char* bad : {"context-lost", "context-lost-after:", "context-lost-after:-1",
-                          "context-lost-after:3x", "recreate-fails:many", "gpu-on-fire:1",
-                          "context-lost-after:1,,"}) {
+  for (const char* bad :
+       {"context-lost", "context-lost-after:", "context-lost-after:-1", "context-lost-after:3x",
+        "recreate-fails:many", "gpu-on-fire:1", "context-lost-after:1,,"}) {
     EXPECT_THROW(FaultInjection::parse(bad), std::invalid_argument) << bad;
   }
   try {

@@ -15,7 +15,8 @@ using State = RenderRecovery::State;
 TEST(RenderRecovery, InputFailuresNeverTouchTheRenderer) {
   RenderRecovery r;
   const auto t0 = Clock::now();
-  for (int i = 0; i < 1000; ++i) EXPECT_EQ(r.frame_failed(FrameFailure::Input, t0 + i * 33ms), Action::None);
+  for (int i = 0; i < 1000; ++i)
+    EXPECT_EQ(r.frame_failed(FrameFailure::Input, t0 + i * 33ms), Action::None);
   EXPECT_EQ(r.state(), State::Ok);
   EXPECT_FALSE(r.failing_since());
   EXPECT_FALSE(r.unhealthy(t0 + 60s));

@@ -42,11 +42,11 @@ TEST(RepeatLogLimiter, AQuietKeyIsForgottenAndLoggedAgainNextTime) {
   EXPECT_TRUE(limiter.should_log("k", t0));
   EXPECT_FALSE(limiter.should_log("k", t0 + 1s));
   EXPECT_EQ(limiter.take_summaries(t0 + 10s).size(), 1u);  // one repeat: summarised
-  EXPECT_FALSE(limiter.should_log("k", t0 + 12s));           // still counting (new window)
+  EXPECT_FALSE(limiter.should_log("k", t0 + 12s));         // still counting (new window)
   EXPECT_EQ(limiter.take_summaries(t0 + 20s).size(), 1u);
-  EXPECT_TRUE(limiter.take_summaries(t0 + 30s).empty());     // a whole window without repeats
-  EXPECT_FALSE(limiter.next_due());                          // forgotten
-  EXPECT_TRUE(limiter.should_log("k", t0 + 31s));            // logged again in full
+  EXPECT_TRUE(limiter.take_summaries(t0 + 30s).empty());  // a whole window without repeats
+  EXPECT_FALSE(limiter.next_due());                       // forgotten
+  EXPECT_TRUE(limiter.should_log("k", t0 + 31s));         // logged again in full
 }
 
 TEST(RepeatLogLimiter, KeysAreIndependentAndNothingIsSummarisedEarly) {

@@ -22,7 +22,8 @@ TEST(RoomRenderFailure, ViewersAreToldOnceWhenFailingStarts) {
   auto viewer = std::make_shared<ErrorRecorder>();
   room.subscribe(viewer);
   EXPECT_TRUE(room.render_failed("texture broken.jpg: not a readable JPEG"));
-  for (int i = 0; i < 30; ++i) EXPECT_FALSE(room.render_failed("texture broken.jpg: not a readable JPEG"));
+  for (int i = 0; i < 30; ++i)
+    EXPECT_FALSE(room.render_failed("texture broken.jpg: not a readable JPEG"));
   ASSERT_EQ(viewer->errors.size(), 1u);
   EXPECT_EQ(viewer->errors[0], "render failed: texture broken.jpg: not a readable JPEG");
   EXPECT_EQ(metrics.rooms_render_failing.load(), 1);

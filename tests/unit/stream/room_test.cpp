@@ -52,14 +52,17 @@ TEST_F(RoomTest, UpdatesAreVersionedAtomicAndBroadcast) {
   ASSERT_EQ(viewer->params.size(), 1u);
   EXPECT_EQ(viewer->params[0]->version, 1u);
   const auto next = room.update([&](const params::Params& p) {
-    return params::apply_merge_patch(table, p, nlohmann::json::parse(R"({"material":{"shininess":8}})"));
+    return params::apply_merge_patch(table, p,
+                                     nlohmann::json::parse(R"({"material":{"shininess":8}})"));
   });
   EXPECT_EQ(next->version, 2u);
   ASSERT_EQ(viewer->params.size(), 2u);
   EXPECT_EQ(viewer->params[1]->params.material.shininess, 8.0);
   EXPECT_THROW(room.update([&](const params::Params& p) {
-    return params::apply_merge_patch(table, p, nlohmann::json::parse(R"({"material":{"shininess":8},"light":{"ambient":3}})"));
-  }), params::ParamError);
+    return params::apply_merge_patch(
+        table, p, nlohmann::json::parse(R"({"material":{"shininess":8},"light":{"ambient":3}})"));
+  }),
+               params::ParamError);
   EXPECT_EQ(room.state()->version, 2u);
   EXPECT_EQ(viewer->params.size(), 2u);
   EXPECT_GE(wakes, 2);
@@ -161,7 +164,8 @@ TEST(Metrics, PrometheusTextHasEveryFamily) {
   m.drop(DropReason::Superseded);
   const std::string text = m.prometheus();
   for (const char* needle :
-       {"litstream_frames_rendered_total 0", "litstream_frames_dropped_total{reason=\"superseded\"} 1",
+       {"litstream_frames_rendered_total 0",
+        "litstream_frames_dropped_total{reason=\"superseded\"} 1",
         "litstream_render_seconds_bucket{le=\"0.004\"} 1", "litstream_render_seconds_count 1",
         "# TYPE litstream_encode_seconds histogram", "litstream_viewers{transport=\"ws\"} 0"})
     EXPECT_NE(text.find(needle), std::string::npos) << needle;

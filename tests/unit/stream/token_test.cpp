@@ -64,7 +64,7 @@ TEST(FrameBudget, RoomsAskingLessKeepTheirRateTheOthersShareTheRest) {
   const auto slow = watch("slow", 6);
   const auto fast = watch("fast", 60);
   const auto mid = watch("mid", 30);
-  EXPECT_EQ(slow->fps_cap(), 0.0);  // 6 < 30/3: not capped
+  EXPECT_EQ(slow->fps_cap(), 0.0);          // 6 < 30/3: not capped
   EXPECT_DOUBLE_EQ(fast->fps_cap(), 12.0);  // (30 - 6) / 2
   EXPECT_DOUBLE_EQ(mid->fps_cap(), 12.0);
   EXPECT_EQ(metrics.rooms_throttled.load(), 2);
