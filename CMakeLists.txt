@@ -13,6 +13,12 @@ endif()
 option(LITSTREAM_BUILD_TESTS "Build the test suite" ON)
 option(LITSTREAM_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 set(LITSTREAM_SANITIZE "" CACHE STRING "Sanitizers: '', 'address,undefined' or 'thread'")
+# CI's builds (scripts/test.sh, scripts/sanitize.sh) turn these on; users' builds need neither.
+option(LITSTREAM_WERROR "Treat compiler warnings as errors" OFF)
+option(LITSTREAM_PCH "Precompile the Boost.Beast/Asio, nlohmann::json and GoogleTest headers" OFF)
+set(LITSTREAM_ITEST_CXX_FLAGS "" CACHE STRING
+    "Extra compile flags for the integration tests' clients only, not the server (sanitize.sh: -O0)")
+# A unity build is CMake's own switch: -DCMAKE_UNITY_BUILD=ON (see cmake/LitstreamBuildSpeed.cmake).
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 
@@ -27,6 +33,9 @@ find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(LITSTREAM_WERROR)
+  add_compile_options(-Werror)
+endif()
 if(LITSTREAM_FUZZERS)
   # Everything the fuzzers link is instrumented for coverage and checked by ASan + UBSan.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
@@ -52,6 +61,13 @@ endif()
 if(LITSTREAM_FUZZERS)
   add_subdirectory(tests/fuzz)
 endif()
+if(LITSTREAM_BUILD_TESTS)
+  add_subdirectory(cmake/test-order)  # after tests/: which tests ctest -j starts first
+endif()
+
+# Precompiled headers and unity-build exclusions for the targets defined above.
+include(LitstreamBuildSpeed)
+litstream_apply_build_speed()
 
 install(TARGETS litstream RUNTIME DESTINATION bin)
 install(DIRECTORY shaders web_client textures DESTINATION share/litstream)

@@ -33,8 +33,10 @@ COPY shaders/ /src/shaders/
 COPY web_client/ /src/web_client/
 COPY textures/ /src/textures/
 
+# A unity build (the sources of each library compiled in a few batches): the image compiles
+# in about 60% of the CPU time, the same code (cmake/LitstreamBuildSpeed.cmake).
 RUN cmake -S /src -B /build -DCMAKE_BUILD_TYPE=Release -DLITSTREAM_BUILD_TESTS=OFF \
-          -DCMAKE_INSTALL_PREFIX=/opt/litstream \
+          -DCMAKE_UNITY_BUILD=ON -DCMAKE_INSTALL_PREFIX=/opt/litstream \
  && cmake --build /build -j"$(nproc)" --target litstream \
  && cmake --install /build --strip \
  && test -x /opt/litstream/bin/litstream \

@@ -1,18 +1,29 @@
 #!/usr/bin/env bash
 # The unit, integration and browser tests under a sanitizer, against a sanitized server:
-#   scripts/sanitize.sh address   -> build-asan, -fsanitize=address,undefined (LSan on)
+#   scripts/sanitize.sh address   -> build-asan, -fsanitize=address,undefined (LSan on); the
+#                                    same build also holds the libFuzzer targets (see below)
 #   scripts/sanitize.sh thread    -> build-tsan, -fsanitize=thread
 # Extra arguments go to ctest (e.g. -R hostile). LITSTREAM_SANITIZE_E2E=0 leaves out the
-# browser tests. Prints tests passed, sanitizer reports, build and test times.
+# browser tests; LITSTREAM_SANITIZE_BUILD_ONLY=1 builds and stops (scripts/test.sh builds
+# first, tests later). Prints tests passed, sanitizer reports, build and test times.
 # Timing assertions widen by LITSTREAM_TEST_SLOWDOWN (set here), they are not skipped.
+#
+# Build speed (a fresh CI machine has an empty ccache; cmake/LitstreamBuildSpeed.cmake): both
+# are unity builds (LITSTREAM_UNITY=0 turns that off; LITSTREAM_PCH=1 adds precompiled headers,
+# which save nothing more on top of it), and the integration tests' own client code is
+# compiled with -O0 (the server they test keeps -O1). Warnings are errors. The address build
+# compiles everything with -fsanitize=fuzzer-no-link as well, so the fuzzers (`ctest -L fuzz`
+# in build-asan) need no build of their own; LITSTREAM_SANITIZE_FUZZERS=0 leaves them out.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
 kind=${1:-address}
 [ $# -gt 0 ] && shift
 case "$kind" in
-  address) dir=${LITSTREAM_ASAN_DIR:-build-asan}; flags=address,undefined; slow=${LITSTREAM_TEST_SLOWDOWN:-3} ;;
-  thread)  dir=${LITSTREAM_TSAN_DIR:-build-tsan}; flags=thread; slow=${LITSTREAM_TEST_SLOWDOWN:-5} ;;
+  address) dir=${LITSTREAM_ASAN_DIR:-build-asan}; flags=address,undefined; slow=${LITSTREAM_TEST_SLOWDOWN:-3}
+           fuzzers=${LITSTREAM_SANITIZE_FUZZERS:-1} ;;
+  thread)  dir=${LITSTREAM_TSAN_DIR:-build-tsan}; flags=thread; slow=${LITSTREAM_TEST_SLOWDOWN:-5}
+           fuzzers=0 ;;
   *) echo "usage: $0 address|thread [ctest args...]" >&2; exit 2 ;;
 esac
 jobs=${LITSTREAM_JOBS:-$(nproc)}
@@ -22,20 +33,36 @@ labels='unit|integration'
 launcher=()
 if command -v ccache >/dev/null; then
   # Objects are shared between clones of the repository (CI's fresh clone included).
+  # The sloppiness lets ccache cache the compiles that use a precompiled header.
   export CCACHE_BASEDIR=$root CCACHE_NOHASHDIR=1
+  export CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+fi
+targets=(litstream_tests)
+fuzz=OFF
+if [ "$fuzzers" = 1 ]; then
+  fuzz=ON
+  targets+=(litstream_fuzzers)
 fi
 
 t0=$(date +%s)
 # clang: its TSan is the one Debian's compiler-rt ships, and it compiles this code faster
 # than g++. -O1 and line tables only: the sanitizer builds compile in about half the time of
-# -O2 -g and still give file:line stacks. Only the server and the test binaries are built.
+# -O2 -g and still give file:line stacks. Only the server, the test binaries and (address)
+# the fuzzers are built.
 CC=${CC:-clang} CXX=${CXX:-clang++} cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
-      -DLITSTREAM_SANITIZE="$flags" -DLITSTREAM_BUILD_TESTS=ON -DLITSTREAM_FUZZERS=OFF \
+      -DLITSTREAM_SANITIZE="$flags" -DLITSTREAM_BUILD_TESTS=ON -DLITSTREAM_FUZZERS=$fuzz \
+      -DLITSTREAM_WERROR=ON -DCMAKE_UNITY_BUILD=$([ "${LITSTREAM_UNITY:-1}" = 1 ] && echo ON || echo OFF) \
+      -DLITSTREAM_PCH=$([ "${LITSTREAM_PCH:-0}" = 1 ] && echo ON || echo OFF) \
+      -DLITSTREAM_ITEST_CXX_FLAGS=-O0 \
       "${launcher[@]}" >/dev/null
-cmake --build "$dir" -j"$jobs" --target litstream_tests
+cmake --build "$dir" -j"$jobs" --target "${targets[@]}"
 t1=$(date +%s)
+if [ "${LITSTREAM_SANITIZE_BUILD_ONLY:-0}" = 1 ]; then
+  echo "sanitize $kind: built ${targets[*]} in $dir in $((t1 - t0)) s"
+  exit 0
+fi
 
 # Every report fails the run, whichever process it is in (a test, the server it spawned, the
 # server a browser test spawned): each process writes its reports to $reports/<tool>.<pid>,

@@ -188,13 +188,17 @@ json to_json(const BenchResult& r) {
 void print_table(const BenchResult& r, std::ostream& out) {
   char line[512];
   auto p = [&](const char* f, auto... a) {
-    std::snprintf(line, sizeof line, f, a...);
-    out << line;
+    if constexpr (sizeof...(a) == 0) {
+      out << f;  // no arguments: no format to apply (and no non-literal format string)
+    } else {
+      std::snprintf(line, sizeof line, f, a...);
+      out << line;
+    }
   };
   // A section not run keeps its heading, then says so instead of an empty table.
   const auto skipped = [&](const char* section) {
     if (r.ran(section)) return false;
-    p("   not run (--sections)\n\n");
+    out << "   not run (--sections)\n\n";
     return true;
   };
   p("litstream bench%s: %s; GL_RENDERER %s; LP_NUM_THREADS=%s\n", r.quick ? " --quick" : "",

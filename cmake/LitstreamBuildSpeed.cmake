@@ -1,0 +1,90 @@
+# Build-speed settings for CI's builds; they change how the sources are compiled, never what
+# they mean. Included by the top-level CMakeLists.txt once every target exists.
+#
+#  LITSTREAM_PCH=ON     precompiles the heavy third-party headers (Boost.Beast/Asio,
+#                       nlohmann::json, GoogleTest) once per target instead of once per file.
+#  LITSTREAM_ITEST_CXX_FLAGS  extra flags for the integration tests' own code (their HTTP and
+#                       WebSocket clients, litstream_itest_support and the server_*_test
+#                       binaries), never for the server they start, the unit tests or the
+#                       fuzzers: scripts/sanitize.sh gives -O0, which compiles those clients in
+#                       a third to a half of the time of -O1. (The unit tests stay at -O1: they
+#                       run the server's code in-process, and some of them time it.)
+#  CMAKE_UNITY_BUILD=ON CMake's unity build: the .cpp files of a target are compiled together in
+#                       batches, so those headers are parsed and their templates instantiated
+#                       once per batch. The files listed in litstream_no_unity below are
+#                       compiled on their own.
+#
+# Measured (CPU time of the ASan build of the server and the tests, 2 cores): a unity build
+# takes 74% of the plain one, precompiled headers alone 90%; a PCH adds little to a unity build
+# (most unity targets are a single batch, which a PCH cannot share). So scripts/sanitize.sh
+# uses the unity build; LITSTREAM_PCH is for incremental builds, where a unity batch recompiles
+# as a whole. Both hide a file that forgot an #include (it compiles with its neighbours'
+# headers), so the plain build (scripts/build.sh, what users build) uses neither and still
+# checks every file on its own.
+
+# Files that cannot share a unity batch with the rest of their target (names in anonymous
+# namespaces or file-static names that collide with another file of the same target), as
+# "target:path relative to the source root"; each is compiled on its own. A new clash shows
+# as a "redefinition of" error in the unity build: list the file here (or give the name a
+# less common spelling in the source).
+set(litstream_no_unity
+  # constexpr int kSize, also in render_pixels_test.cpp
+  render_pixels_test:tests/unit/render/render_deform_test.cpp
+  # const std::filesystem::path kSource, also in render_behaviour_test.cpp
+  render_behaviour_test:tests/unit/render/texture_failure_test.cpp)
+
+# The headers each kind of target spends its compile time on.
+set(litstream_pch_net
+  <boost/asio/ip/tcp.hpp> <boost/asio/strand.hpp> <boost/asio/steady_timer.hpp>
+  <boost/beast/core.hpp> <boost/beast/http.hpp> <boost/beast/websocket.hpp>
+  <nlohmann/json.hpp>
+  <chrono> <functional> <memory> <mutex> <optional> <string> <string_view> <vector>)
+set(litstream_pch_json <nlohmann/json.hpp> <functional> <memory> <optional> <string> <vector>)
+set(litstream_pch_test <gtest/gtest.h> <nlohmann/json.hpp> <chrono> <filesystem> <memory>
+  <optional> <string> <vector>)
+
+# litstream_precompile(PCH_LIST target...): the targets that exist get the headers of PCH_LIST.
+function(litstream_precompile list)
+  foreach(t IN LISTS ARGN)
+    if(TARGET ${t})
+      target_precompile_headers(${t} PRIVATE ${${list}})
+      if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+        # No header timestamps in the PCH: ccache can then hand a PCH (and the objects built
+        # with it) from one clone of the repository to another (CCACHE_SLOPPINESS, sanitize.sh).
+        target_compile_options(${t} PRIVATE "SHELL:-Xclang -fno-pch-timestamp")
+      endif()
+    endif()
+  endforeach()
+endfunction()
+
+function(litstream_apply_build_speed)
+  foreach(entry IN LISTS litstream_no_unity)
+    string(REPLACE ":" ";" parts "${entry}")
+    list(GET parts 0 target)
+    list(GET parts 1 file)
+    if(TARGET ${target})
+      set_source_files_properties(${PROJECT_SOURCE_DIR}/${file} TARGET_DIRECTORY ${target}
+                                  PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+    endif()
+  endforeach()
+
+  get_property(test_targets GLOBAL PROPERTY LITSTREAM_TEST_TARGETS)
+  if(LITSTREAM_ITEST_CXX_FLAGS AND TARGET litstream_itest_support)
+    separate_arguments(itest_flags UNIX_COMMAND "${LITSTREAM_ITEST_CXX_FLAGS}")
+    target_compile_options(litstream_itest_support PRIVATE ${itest_flags})
+    foreach(t IN LISTS test_targets)
+      get_target_property(libs ${t} LINK_LIBRARIES)
+      if("litstream_itest_support" IN_LIST libs)
+        target_compile_options(${t} PRIVATE ${itest_flags})
+      endif()
+    endforeach()
+  endif()
+
+  if(NOT LITSTREAM_PCH)
+    return()
+  endif()
+  litstream_precompile(litstream_pch_net litstream_net litstream_bench litstream_itest_support
+                       fuzz_http fuzz_ws)
+  litstream_precompile(litstream_pch_json litstream_params litstream_stream)
+  litstream_precompile(litstream_pch_test ${test_targets})
+endfunction()
