@@ -92,11 +92,14 @@ TEST_F(RoomTest, ScheduleRespectsFpsAndRendersAtOnceOnChange) {
   const auto job = room.begin_render(now);
   ASSERT_TRUE(job);
   EXPECT_EQ(job->state->version, 2u);
-  // a burst of changes cannot exceed fps for long: at most ~fps + burst frames in a second
+  // a burst of changes cannot exceed fps for long: at most ~fps + burst frames in a second.
+  // The second is simulated from a start ahead of the real clock, which update() reads: on a
+  // slow machine the loop may take longer than the second it simulates.
+  const auto burst_start = Clock::now() + 10s;
   int frames = 0;
   for (int ms = 0; ms < 1000; ++ms) {
     room.update([](const params::Params& p) { return p; });
-    if (room.begin_render(now + std::chrono::milliseconds(ms))) ++frames;
+    if (room.begin_render(burst_start + std::chrono::milliseconds(ms))) ++frames;
   }
   EXPECT_LE(frames, 30 + 2);
   EXPECT_GE(frames, 28);
