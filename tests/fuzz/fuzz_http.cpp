@@ -84,8 +84,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       });
     }
     if (!*out) {
-      // Only a frame request may answer later (queued for the render thread, which is off).
-      if (r.resource != Resource::Frame) __builtin_trap();
+      // Only a frame request (JPEG or PNG) may answer later: it is queued for the render
+      // thread, which is off here.
+      if (r.resource != Resource::Frame && r.resource != Resource::FramePng) __builtin_trap();
       continue;
     }
     Response& res = **out;
