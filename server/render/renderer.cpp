@@ -6,8 +6,6 @@
 // gl2ext.h needs the types of gl3.h: its own block, so that sorting keeps it second.
 #include <GLES2/gl2ext.h>  // GL_KHR_robustness tokens
 
-#include <glm/gtc/matrix_transform.hpp>
-
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -16,15 +14,14 @@
 
 #include "log.hpp"
 #include "render/egl_context.hpp"
+#include "render/frame_draws.hpp"
 #include "render/gpu_mesh.hpp"
 #include "render/mesh_data.hpp"
 #include "render/render_errors.hpp"
 #include "render/render_target.hpp"
-#include "render/scene_layout.hpp"
 #include "render/scene_meshes.hpp"
 #include "render/scene_program.hpp"
 #include "render/texture_cache.hpp"
-#include "render/transforms.hpp"
 
 namespace litstream::render {
 
@@ -47,7 +44,7 @@ struct Renderer::Impl {
   explicit Impl(const RendererOptions& options)
       : scene_program(options.shader_dir, table), marker_program(options.shader_dir),
         meshes(make_meshes(std::make_index_sequence<kMeshKinds>())), textures(options.texture_dir) {
-    draws.reserve(kSpiralObjects + 1);
+    frame.draws.reserve(kSpiralObjects + 2);
   }
 
   const GpuMesh& mesh(MeshKind kind) const { return meshes[std::size_t(kind)]; }
@@ -61,7 +58,7 @@ struct Renderer::Impl {
   std::array<GpuMesh, kMeshKinds> meshes;  // indexed by MeshKind
   TextureCache textures;
   RenderTarget target;
-  std::vector<DrawItem> draws;
+  FrameDraws frame;  // what the current frame draws, capacity kept
   RenderStageTimes times;
 };
 
@@ -93,29 +90,17 @@ void Renderer::render(const params::Params& params, double t, RgbaFrame& out) {
   glCullFace(GL_BACK);
   glFrontFace(GL_CCW);
 
-  const glm::mat4 projection = projection_matrix(params.camera.fov, double(width) / height);
-  const glm::mat4 view = view_matrix(params.camera);
-  const float phase = float(params.animation.speed * t);
-  layout_scene(params, t, r.draws);
-
+  frame_draws(params, t, r.frame);
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, texture);
-  r.scene_program.use_for_frame(params, projection, phase);
-  for (const DrawItem& item : r.draws) {
-    r.scene_program.set_object(view * item.model);
-    r.mesh(item.mesh).draw();
-  }
-
-  if (params.light.marker) {
-    const auto& lp = params.light.position;
-    glm::mat4 mv =
-        glm::translate(glm::mat4(1.0f), glm::vec3(float(lp[0]), float(lp[1]), float(lp[2])));
-    mv = glm::scale(mv, glm::vec3(0.08f));
-    const auto& d = params.light.diffuse;
-    const glm::vec3 colour =
-        glm::mix(glm::vec3(float(d[0]), float(d[1]), float(d[2])), glm::vec3(1.0f), 0.5f);
-    r.marker_program.use(mv, projection, colour);
-    r.mesh(MeshKind::SmallSphere).draw();
+  r.scene_program.use_for_frame(params, r.frame.projection, r.frame.phase);
+  for (const Draw& draw : r.frame.draws) {
+    if (draw.program == DrawProgram::Marker) {  // last: the scene program is not needed again
+      r.marker_program.use(draw.model_view, r.frame.projection, r.frame.marker_colour);
+    } else {
+      r.scene_program.set_object(draw.model_view);
+    }
+    r.mesh(draw.mesh).draw();
   }
   glBindVertexArray(0);
 

@@ -3,20 +3,20 @@
 // and its marker are children of the camera node, which is what "eye coordinates" means.
 #include "render/scene_gltf.hpp"
 
-#include <array>
 #include <cmath>
-#include <optional>
 #include <string>
+#include <utility>
 
 #include <glm/gtc/constants.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include "render/frame_draws.hpp"
 #include "render/glb_writer.hpp"
 #include "render/gltf_mesh.hpp"
 #include "render/scene_layout.hpp"
 #include "render/scene_meshes.hpp"
-#include "render/texture_jpeg.hpp"
+#include "render/texture_bytes.hpp"
 #include "render/transforms.hpp"
 
 namespace litstream::render {
@@ -75,8 +75,8 @@ int add_material(GlbWriter& glb, const params::Params& p,
 
 // The light marker: unlit in the renderer, its colour halfway between the light's and white.
 int add_marker_material(GlbWriter& glb, const params::Params& p) {
-  const auto& d = p.light.diffuse;
-  const json colour = {(d[0] + 1) / 2, (d[1] + 1) / 2, (d[2] + 1) / 2};
+  const glm::vec3 c = marker_colour(p);
+  const json colour = {c.r, c.g, c.b};
   return glb.add("materials",
                  {{"name", "light_marker"},
                   {"pbrMetallicRoughness",
@@ -85,22 +85,13 @@ int add_marker_material(GlbWriter& glb, const params::Params& p) {
                   {"extras", {{"marker_colour", colour}}}});
 }
 
-// One glTF mesh per MeshKind the scene uses, added on first use.
-class MeshTable {
- public:
-  MeshTable(GlbWriter& glb, int material) : glb_(glb), material_(material) {}
-  int get(MeshKind kind) {
-    auto& index = index_[std::size_t(kind)];
-    if (!index) index = add_gltf_mesh(glb_, mesh_data(kind), mesh_name(kind), material_);
-    return *index;
-  }
-  std::optional<int> find(MeshKind kind) const { return index_[std::size_t(kind)]; }
-
- private:
-  GlbWriter& glb_;
-  int material_;
-  std::array<std::optional<int>, kMeshKinds> index_{};
-};
+// Every MeshKind's mesh, at the index of its kind (the browser renderer takes the meshes of
+// any model from one download, by name).
+template <std::size_t... Kind>
+void add_every_mesh(GlbWriter& glb, int material, std::index_sequence<Kind...>) {
+  (add_gltf_mesh(glb, mesh_data(MeshKind(Kind)), mesh_name(MeshKind(Kind)), material), ...);
+}
+int mesh_index(MeshKind kind) { return int(kind); }  // added first: 0 .. kMeshKinds - 1
 
 json light_extension(const params::Params& p) {
   return {{"lights",
@@ -116,7 +107,7 @@ json light_extension(const params::Params& p) {
 }
 
 // The camera node (inverse view) with the light, and the marker when shown, as children.
-int add_camera(GlbWriter& glb, const params::Params& p, MeshTable& meshes) {
+int add_camera(GlbWriter& glb, const params::Params& p) {
   glb.add("cameras", {{"name", "camera"},
                       {"type", "perspective"},
                       {"perspective",
@@ -129,18 +120,13 @@ int add_camera(GlbWriter& glb, const params::Params& p, MeshTable& meshes) {
                                      {"translation", vec(lp)},
                                      {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}})};
   if (p.light.marker) {
-    const glm::vec3 at{float(lp[0]), float(lp[1]), float(lp[2])};
     const int material = add_marker_material(glb, p);
-    int mesh = 0;
-    if (const auto shared = meshes.find(MeshKind::SmallSphere)) {  // same accessors, own material
-      json copy = glb.json()["meshes"][*shared];
-      copy["name"] = "light_marker";
-      copy["primitives"][0]["material"] = material;
-      mesh = glb.add("meshes", std::move(copy));
-    } else {
-      mesh = add_gltf_mesh(glb, mesh_data(MeshKind::SmallSphere), "light_marker", material);
-    }
-    json marker = trs(glm::scale(glm::translate(glm::mat4(1.0f), at), glm::vec3(0.08f)));
+    // The small sphere's accessors with the marker's own material.
+    json copy = glb.json()["meshes"][mesh_index(MeshKind::SmallSphere)];
+    copy["name"] = "light_marker";
+    copy["primitives"][0]["material"] = material;
+    const int mesh = glb.add("meshes", std::move(copy));
+    json marker = trs(marker_model_view(p));
     marker["name"] = "light_marker";
     marker["mesh"] = mesh;
     children.push_back(glb.add("nodes", std::move(marker)));
@@ -174,16 +160,17 @@ std::vector<std::uint8_t> scene_glb(const params::Params& params, double t,
   glb.json()["asset"] = {{"version", "2.0"}, {"generator", "litstream " LITSTREAM_VERSION}};
   glb.json()["extensionsUsed"] = {"KHR_lights_punctual"};
   glb.json()["extensions"] = {{"KHR_lights_punctual", light_extension(params)}};
-  MeshTable meshes(glb, add_material(glb, params, texture_dir));
+  add_every_mesh(glb, add_material(glb, params, texture_dir),
+                 std::make_index_sequence<kMeshKinds>());
   std::vector<DrawItem> draws;
   layout_scene(params, t, draws);
   json roots = json::array();
   for (std::size_t i = 0; i < draws.size(); ++i) {
     json node = trs(draws[i].model);
-    node.update({{"name", "object_" + std::to_string(i)}, {"mesh", meshes.get(draws[i].mesh)}});
+    node.update({{"name", "object_" + std::to_string(i)}, {"mesh", mesh_index(draws[i].mesh)}});
     roots.push_back(glb.add("nodes", std::move(node)));
   }
-  roots.push_back(add_camera(glb, params, meshes));
+  roots.push_back(add_camera(glb, params));
   glb.json()["scenes"] = {
       {{"name", params.model}, {"nodes", roots}, {"extras", scene_extras(params, t)}}};
   glb.json()["scene"] = 0;

@@ -69,13 +69,18 @@ TEST(SceneGltf, HasTheMeshesNodesCameraAndLightOfTheScene) {
   // Every object and the camera hang from the scene; light and marker from the camera.
   EXPECT_EQ(doc["scenes"][0]["nodes"].size(), draws.size() + 1);
 
+  // Every mesh of every model, at the index of its kind (the browser renderer loads them once).
+  ASSERT_EQ(doc["meshes"].size(), kMeshKinds + 1);  // + the marker's
+  for (std::size_t k = 0; k < kMeshKinds; ++k)
+    EXPECT_EQ(doc["meshes"][k]["name"], mesh_name(MeshKind(k)));
   for (const json& mesh : doc["meshes"]) {
     const json& attributes = mesh["primitives"][0]["attributes"];
     for (const char* name :
          {"POSITION", "NORMAL", "TEXCOORD_0", "_TANGENT_U", "_CURVATURE", "_WAVE_WEIGHT"})
       ASSERT_TRUE(attributes.contains(name)) << mesh["name"] << " " << name;
     if (mesh["name"] == "light_marker") continue;
-    const MeshKind kinds[] = {MeshKind::MediumSphere, MeshKind::SmallCube, MeshKind::SmallSphere};
+    const MeshKind kinds[] = {MeshKind::Sphere, MeshKind::MediumSphere, MeshKind::Cube,
+                              MeshKind::Torus,  MeshKind::SmallSphere,  MeshKind::SmallCube};
     const auto kind = std::find_if(std::begin(kinds), std::end(kinds),
                                    [&](MeshKind k) { return mesh["name"] == mesh_name(k); });
     ASSERT_NE(kind, std::end(kinds)) << mesh["name"];

@@ -1,0 +1,42 @@
+// The draw list of a frame (see frame_draws.hpp).
+#include "render/frame_draws.hpp"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "render/transforms.hpp"
+
+namespace litstream::render {
+
+namespace {
+glm::vec3 to_vec3(const params::Vec3& v) { return {float(v[0]), float(v[1]), float(v[2])}; }
+}  // namespace
+
+glm::mat4 marker_model_view(const params::Params& params) {
+  const glm::mat4 at = glm::translate(glm::mat4(1.0f), to_vec3(params.light.position));
+  return glm::scale(at, glm::vec3(0.08f));
+}
+
+glm::vec3 marker_colour(const params::Params& params) {
+  return glm::mix(to_vec3(params.light.diffuse), glm::vec3(1.0f), 0.5f);
+}
+
+void frame_draws(const params::Params& params, double t, FrameDraws& out) {
+  out.width = params.stream.width;
+  out.height = params.stream.height;
+  out.projection = projection_matrix(params.camera.fov, double(out.width) / out.height);
+  out.phase = float(params.animation.speed * t);
+  out.deform = float(params.animation.deform);
+  out.background = to_vec3(params.render.background);
+  out.marker_colour = marker_colour(params);
+
+  thread_local std::vector<DrawItem> objects;
+  layout_scene(params, t, objects);
+  const glm::mat4 view = view_matrix(params.camera);
+  out.draws.clear();
+  for (const DrawItem& item : objects)
+    out.draws.push_back({item.mesh, DrawProgram::Scene, view * item.model});
+  if (params.light.marker)
+    out.draws.push_back({MeshKind::SmallSphere, DrawProgram::Marker, marker_model_view(params)});
+}
+
+}  // namespace litstream::render
