@@ -316,6 +316,46 @@ void set_frame_headers(Response& res, std::uint64_t version, double time) {
   res.set("X-Litstream-Time", text);
 }
 
+// `bytes` with a strong ETag, revalidated on every use (Cache-Control: no-cache); a matching
+// If-None-Match gets 304 without the body.
+Response cacheable_response(const Request& req, std::string_view media_type,
+                            const std::vector<std::uint8_t>& bytes) {
+  const std::string etag = strong_etag(bytes);
+  const auto match = req.find(http::field::if_none_match);
+  const bool unchanged =
+      match != req.end() &&
+      none_match_hits(std::string_view(match->value().data(), match->value().size()), etag);
+  Response res = unchanged ? empty_response(reply_to(req), http::status::not_modified)
+                           : body_response(reply_to(req), http::status::ok, media_type,
+                                           std::string(bytes.begin(), bytes.end()), "no-cache");
+  res.set(http::field::etag, etag);
+  res.set(http::field::cache_control, "no-cache");
+  return res;
+}
+
+// GET /textures/{name}: the texels the renderer samples, for the browser renderer.
+Response handle_texture(ServerState& state, const Route& route, const Request& req) {
+  if (req.method() != http::verb::get) return method_not_allowed(req, "GET");
+  std::string name;
+  if (!percent_decode(std::string_view(route.path).substr(std::string_view("/textures/").size()),
+                      name))
+    return error(req, http::status::bad_request, "bad percent-encoding in the texture name");
+  const params::ParamDef* def = state.table.find("texture");
+  const auto& known = def->choices;
+  if (std::find(known.begin(), known.end(), name) == known.end()) {
+    std::string list;
+    for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+    return error(req, http::status::not_found, "no texture '" + name + "'; known: " + list);
+  }
+  try {
+    const stream::TextureFile file = stream::texture_file(state.config.texture_dir, name);
+    return cacheable_response(req, file.media_type, file.bytes);
+  } catch (const std::exception& e) {
+    return error(req, http::status::service_unavailable,
+                 std::string("texture '") + name + "' cannot be read: " + e.what());
+  }
+}
+
 // scene.glb of `room` at ?t= (now by default), built on this thread: no GL, no render queue.
 // Strong ETag of the bytes; a matching If-None-Match gets 304.
 Response handle_scene_glb(ServerState& state, stream::Room& room, const Route& route,
@@ -332,16 +372,7 @@ Response handle_scene_glb(ServerState& state, stream::Room& room, const Route& r
     return error(req, http::status::service_unavailable,
                  std::string("scene export failed: ") + e.what());
   }
-  const std::string etag = strong_etag(glb);
-  const auto match = req.find(http::field::if_none_match);
-  const bool unchanged =
-      match != req.end() &&
-      none_match_hits(std::string_view(match->value().data(), match->value().size()), etag);
-  Response res = unchanged ? empty_response(reply_to(req), http::status::not_modified)
-                           : body_response(reply_to(req), http::status::ok, "model/gltf-binary",
-                                           std::string(glb.begin(), glb.end()), "no-cache");
-  res.set(http::field::etag, etag);
-  res.set(http::field::cache_control, "no-cache");
+  Response res = cacheable_response(req, "model/gltf-binary", glb);
   set_frame_headers(res, job.state->version, job.time);
   return res;
 }
@@ -420,6 +451,7 @@ void handle_request(ServerState& state, const Route& route, Request&& req, Send 
       return send(handle_file(
           state.config.shader_dir,
           std::string_view(route.path).substr(std::string_view("/shaders").size()), route, req));
+    case Resource::Texture: return send(handle_texture(state, route, req));
     case Resource::NotFound:
       return send(error(req, http::status::not_found, "no such resource: " + route.path));
     case Resource::WebSocket:

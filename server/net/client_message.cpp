@@ -2,6 +2,8 @@
 
 #include <array>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
 
 #include "params/param_json.hpp"
 #include "protocol/messages.hpp"
@@ -17,7 +19,18 @@ struct MessageContext {
   const params::ParamTable& table;
   stream::Room& room;
   ClientAuth* auth;
+  ClientView* view;
 };
+
+// The string member `key` of `msg` if present (nullopt when absent); not a string: an error.
+std::optional<std::string> string_member(const json& msg, const char* key) {
+  const auto it = msg.find(key);
+  if (it == msg.end()) return std::nullopt;
+  if (!it->is_string())
+    throw params::ParamError(std::string("/") + key,
+                             std::string("\"") + key + "\" must be a string");
+  return it->get<std::string>();
+}
 
 // {"type":"auth","token":"..."}: asks for write permission; the reply says whether it was given.
 void handle_auth(const json& msg, MessageContext& c) {
@@ -44,13 +57,32 @@ void handle_params(const json& msg, MessageContext& c) {
   });
 }
 
+// {"type":"view","render":"browser"|"server"[,"format":"binary"|"json"]}: JPEG frames, or
+// frame states to draw in the browser.
+void handle_view(const json& msg, MessageContext& c) {
+  const auto render = string_member(msg, "render");
+  if (!render || (*render != "browser" && *render != "server"))
+    throw params::ParamError("/render",
+                             "a view message needs \"render\": \"browser\" or \"server\"");
+  const auto format = string_member(msg, "format");
+  if (format && *render == "server")
+    throw params::ParamError("/format", "\"format\" is for \"render\": \"browser\" only");
+  if (format && *format != "binary" && *format != "json")
+    throw params::ParamError("/format", "\"format\" is \"binary\" (the default) or \"json\"");
+  if (!c.view) throw params::ParamError("/type", "view is not available on this connection");
+  c.view->requested = *render == "server" ? stream::ViewMode::Server
+                      : format == "json"  ? stream::ViewMode::BrowserJson
+                                          : stream::ViewMode::Browser;
+}
+
 // Every message type a client may send, with its handler: one entry each.
 struct Handler {
   std::string_view type;
   void (*handle)(const json& msg, MessageContext& c);
 };
 constexpr std::array kHandlers{Handler{protocol::kParamsRequest, handle_params},
-                               Handler{protocol::kAuthRequest, handle_auth}};
+                               Handler{protocol::kAuthRequest, handle_auth},
+                               Handler{protocol::kViewRequest, handle_view}};
 
 std::string known_types() {
   std::string out;
@@ -62,7 +94,7 @@ std::string known_types() {
 
 std::optional<ClientMessageError> handle_client_text(const params::ParamTable& table,
                                                      stream::Room& room, std::string_view text,
-                                                     ClientAuth* auth) {
+                                                     ClientAuth* auth, ClientView* view) {
   try {
     const json msg = params::parse_json_text(text);
     if (!msg.is_object())
@@ -70,7 +102,7 @@ std::optional<ClientMessageError> handle_client_text(const params::ParamTable& t
     const auto type = msg.find("type");
     if (type == msg.end() || !type->is_string())
       throw params::ParamError("/type", "a message needs a string \"type\"");
-    MessageContext context{table, room, auth};
+    MessageContext context{table, room, auth, view};
     for (const auto& h : kHandlers) {
       if (type->get_ref<const std::string&>() != h.type) continue;
       h.handle(msg, context);

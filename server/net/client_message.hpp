@@ -1,5 +1,6 @@
 // What a WebSocket client's text message does, without a socket: parses
-// {"type":"params","patch":{...}} and applies it to the room, or says what is wrong.
+// {"type":"params","patch":{...}} and applies it to the room, {"type":"auth",...} and
+// {"type":"view",...} for the connection, or says what is wrong.
 // WebsocketSession calls it for every text message; the fuzzer calls it directly.
 #pragma once
 
@@ -9,6 +10,7 @@
 #include <string_view>
 
 #include "params/param_table.hpp"
+#include "stream/subscriber.hpp"
 
 namespace litstream::stream {
 class Room;
@@ -29,11 +31,19 @@ struct ClientAuth {
   std::string reply;
 };
 
+// {"type":"view","render":...,"format":...} asks for JPEG frames or frame states
+// (docs/browser-rendering.md): `requested` gets the mode, for the connection to apply.
+struct ClientView {
+  std::optional<stream::ViewMode> requested;
+};
+
 // Applies the message; nullopt when it was understood and applied, else the error to send back.
 // Never throws; the room changes only when the whole message is valid. A protected room's
-// parameters change only after an accepted auth message (never without `auth`).
+// parameters change only after an accepted auth message (never without `auth`). A view
+// message needs `view` (else it is refused).
 std::optional<ClientMessageError> handle_client_text(const params::ParamTable& table,
                                                      stream::Room& room, std::string_view text,
-                                                     ClientAuth* auth = nullptr);
+                                                     ClientAuth* auth = nullptr,
+                                                     ClientView* view = nullptr);
 
 }  // namespace litstream::net

@@ -53,6 +53,8 @@ Route route(std::string_view target) {
     }
   } else if (p.starts_with("/shaders/")) {
     r.resource = Resource::Shader;
+  } else if (p.starts_with("/textures/")) {
+    r.resource = Resource::Texture;
   } else if (p == "/api" || p.starts_with("/api/")) {
     r.resource = Resource::NotFound;
   } else {

@@ -25,7 +25,8 @@ enum class Resource {
   NotFound,
   BadRoom,
   RoomItem,  // /api/rooms/{room}: GET, DELETE
-  Shader     // /shaders/{file}: the GLSL sources the renderer compiles, as they are
+  Shader,    // /shaders/{file}: the GLSL sources the renderer compiles, as they are
+  Texture    // /textures/{name}: a texture's exact texels (PNG, or the JPEG file)
 };
 
 struct Route {

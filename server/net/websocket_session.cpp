@@ -100,7 +100,9 @@ void WebsocketSession::handle_text(const std::string& text) {
       return state_.write_access(*room_, std::string(token)) == ServerState::Access::Ok;
     };
   const bool could_write = auth_.may_write;
-  auto err = handle_client_text(state_.table, *room_, text, &auth_);
+  ClientView view;
+  auto err = handle_client_text(state_.table, *room_, text, &auth_, &view);
+  if (view.requested) apply_view(*view.requested);
   if (!auth_.reply.empty()) {
     if (!auth_.may_write) state_.metrics.refuse(stream::Refusal::Forbidden);
     if (auth_.may_write != could_write || !auth_.may_write)
@@ -113,6 +115,25 @@ void WebsocketSession::handle_text(const std::string& text) {
     kick();
   }
   if (err) send_error(err->message, err->path);
+}
+
+void WebsocketSession::apply_view(stream::ViewMode mode) {
+  const bool browser = mode != stream::ViewMode::Server;
+  view_.store(mode, std::memory_order_relaxed);
+  {
+    std::lock_guard lock(mutex_);
+    if (browser) pending_frame_.reset();
+    else pending_state_.reset();
+    if (pending_text_.size() >= kMaxPendingText) pending_text_.pop_front();
+    pending_text_.push_back(protocol::wire_text(protocol::ViewReply{
+        browser ? "browser" : "server", !browser                                ? "jpeg"
+                                        : mode == stream::ViewMode::BrowserJson ? "json"
+                                                                                : "binary"}));
+    kick();
+  }
+  log::debug("ws", "viewer " + peer_ + " in room " + room_->name() + " renders in the " +
+                       (browser ? "browser" : "server"));
+  room_->redraw();  // one frame (or frame state) of the new kind now, even when paused
 }
 
 // Every message costs a token, whatever its type: junk floods the server as well as patches.
@@ -146,12 +167,23 @@ void WebsocketSession::send_error(const std::string& message, const std::string&
 
 void WebsocketSession::on_frame(stream::FramePtr frame) {
   std::lock_guard lock(mutex_);
-  if (closing_) return;
+  if (closing_ || view_mode() != stream::ViewMode::Server) return;
   if (pending_frame_) {
     state_.metrics.drop(stream::DropReason::Superseded);
     ++frames_dropped_;
   }
   pending_frame_ = std::move(frame);
+  kick();
+}
+
+void WebsocketSession::on_frame_state(stream::FrameStatePtr state) {
+  std::lock_guard lock(mutex_);
+  if (closing_ || view_mode() == stream::ViewMode::Server) return;
+  if (pending_state_) {
+    state_.metrics.drop(stream::DropReason::Superseded);
+    ++frames_dropped_;
+  }
+  pending_state_ = std::move(state);
   kick();
 }
 
@@ -200,6 +232,19 @@ void WebsocketSession::pump() {
                     beast::bind_front_handler(&WebsocketSession::on_write, shared_from_this()));
     return;
   }
+  if (pending_state_) {
+    sending_state_ = std::move(pending_state_);
+    pending_state_.reset();
+    const stream::ViewMode mode = view_mode();
+    lock.unlock();
+    // A state built before a switch to JSON has no JSON form: the next one will (the room
+    // draws again on every switch).
+    const bool as_json = mode == stream::ViewMode::BrowserJson;
+    if (mode != stream::ViewMode::Server && (!as_json || !sending_state_->json.empty()))
+      return write_state(as_json);
+    sending_state_.reset();
+    return pump();
+  }
   if (!pending_stats_.empty()) {
     sending_text_ = std::move(pending_stats_);
     pending_stats_.clear();
@@ -216,11 +261,20 @@ void WebsocketSession::write_text() {
                   beast::bind_front_handler(&WebsocketSession::on_write, shared_from_this()));
 }
 
-void WebsocketSession::on_write(beast::error_code ec, std::size_t) {
+void WebsocketSession::write_state(bool as_json) {
+  sending_ = Sending::State;
+  ws_.text(as_json);
+  const std::string& message = as_json ? sending_state_->json : sending_state_->binary;
+  ws_.async_write(asio::buffer(message),
+                  beast::bind_front_handler(&WebsocketSession::on_write, shared_from_this()));
+}
+
+void WebsocketSession::on_write(beast::error_code ec, std::size_t bytes) {
   if (ec) {
     if (ec != asio::error::operation_aborted && ec != websocket::error::closed)
       log::debug("ws", "write to " + peer_ + ": " + ec.message());
     sending_frame_.reset();
+    sending_state_.reset();
     return finish();
   }
   if (sending_ == Sending::Meta) {
@@ -231,15 +285,22 @@ void WebsocketSession::on_write(beast::error_code ec, std::size_t) {
     return;
   }
   if (sending_ == Sending::Jpeg) {
-    const std::size_t n = sending_frame_->image.size();
-    state_.metrics.frames_sent_ws.fetch_add(1, std::memory_order_relaxed);
-    state_.metrics.bytes_sent.fetch_add(n, std::memory_order_relaxed);
-    ++frames_window_;
-    ++frames_sent_;
-    bytes_window_ += n;
+    count_frame_sent(state_.metrics.frames_sent_ws, sending_frame_->image.size());
     sending_frame_.reset();
   }
+  if (sending_ == Sending::State) {
+    count_frame_sent(state_.metrics.frame_states_sent, bytes);
+    sending_state_.reset();
+  }
   pump();
+}
+
+void WebsocketSession::count_frame_sent(std::atomic<std::uint64_t>& counter, std::size_t bytes) {
+  counter.fetch_add(1, std::memory_order_relaxed);
+  state_.metrics.bytes_sent.fetch_add(bytes, std::memory_order_relaxed);
+  ++frames_window_;
+  ++frames_sent_;
+  bytes_window_ += bytes;
 }
 
 void WebsocketSession::start_stats() {
@@ -299,6 +360,7 @@ void WebsocketSession::finish() {
     closing_ = true;
     open_ = false;
     pending_frame_.reset();
+    pending_state_.reset();
     pending_params_.reset();
     pending_text_.clear();
   }

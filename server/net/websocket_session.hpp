@@ -1,10 +1,12 @@
-// One WebSocket viewer: frames (a "frame" text message, then the JPEG as a binary message),
-// params broadcasts, stats once a second, errors; reads {"type":"params","patch":...}.
-// The outbox is bounded: one pending frame (latest wins), the latest params and stats, and at
-// most a few error messages, so a slow or stalled client costs no more than that. Messages
-// beyond --patch-rate a second are dropped, answered by one "rate limited" error.
+// One WebSocket viewer: frames (a "frame" text message, then the JPEG as a binary message), or
+// in browser mode frame states instead (docs/browser-rendering.md); params broadcasts, stats
+// once a second, errors; reads {"type":"params"|"auth"|"view",...}.
+// The outbox is bounded: one pending frame or frame state (latest wins), the latest params and
+// stats, and at most a few error messages, so a slow or stalled client costs no more than that.
+// Messages beyond --patch-rate a second are dropped, answered by one "rate limited" error.
 #pragma once
 
+#include <atomic>
 #include <boost/asio/steady_timer.hpp>
 #include <deque>
 #include <memory>
@@ -27,7 +29,9 @@ class WebsocketSession : public std::enable_shared_from_this<WebsocketSession>,
   ~WebsocketSession() override;
   void run(Request req);
 
+  stream::ViewMode view_mode() const override { return view_.load(std::memory_order_relaxed); }
   void on_frame(stream::FramePtr frame) override;
+  void on_frame_state(stream::FrameStatePtr state) override;
   void on_params(stream::ParamsStatePtr state) override;
   void shutdown() override;
   void on_room_closed() override;  // the room was deleted: close (1001, "room deleted")
@@ -38,6 +42,7 @@ class WebsocketSession : public std::enable_shared_from_this<WebsocketSession>,
   void do_read();
   void on_read(beast::error_code ec, std::size_t bytes);
   void handle_text(const std::string& text);
+  void apply_view(stream::ViewMode mode);  // strand: switch, confirm, get one of the new kind
   void send_error(const std::string& message, const std::string& path,
                   std::optional<std::chrono::milliseconds> retry_after = std::nullopt);
   bool admit_message();  // strand: within the rate limit? (says so once when not)
@@ -48,6 +53,9 @@ class WebsocketSession : public std::enable_shared_from_this<WebsocketSession>,
   void finish();    // strand: leave the room, once
   void do_close();  // strand: send the close frame
   void write_text();
+  void write_state(bool as_json);
+  // A frame (JPEG) or frame state of `bytes` went out: `counter` and this viewer's stats.
+  void count_frame_sent(std::atomic<std::uint64_t>& counter, std::size_t bytes);
 
   websocket::stream<beast::tcp_stream> ws_;
   asio::any_io_executor strand_;
@@ -57,8 +65,11 @@ class WebsocketSession : public std::enable_shared_from_this<WebsocketSession>,
   asio::steady_timer stats_timer_;
   std::string peer_;
 
+  std::atomic<stream::ViewMode> view_{stream::ViewMode::Server};  // written on the strand
+
   std::mutex mutex_;  // the outbox
   stream::FramePtr pending_frame_;
+  stream::FrameStatePtr pending_state_;
   stream::ParamsStatePtr pending_params_;
   std::deque<std::string> pending_text_;
   std::string pending_stats_;
@@ -68,9 +79,10 @@ class WebsocketSession : public std::enable_shared_from_this<WebsocketSession>,
   std::uint64_t params_version_sent_ = 0;
 
   // the write in progress (strand only)
-  enum class Sending { Text, Meta, Jpeg };
+  enum class Sending { Text, Meta, Jpeg, State };
   Sending sending_ = Sending::Text;
   stream::FramePtr sending_frame_;
+  stream::FrameStatePtr sending_state_;
   std::string sending_text_;
   bool finished_ = false;
   bool close_sent_ = false;

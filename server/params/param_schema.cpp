@@ -13,6 +13,8 @@ json leaf_schema(const ParamDef& def, const json& default_value) {
             {"x-title-ja", def.title_ja},
             {"description", def.description},
             {"default", default_value}};
+  // The scene shaders' uniform it feeds: the browser renderer sets uniforms from this.
+  if (!def.uniform.empty()) s["x-uniform"] = def.uniform;
   switch (def.kind) {
     case Kind::Number:
       s["type"] = "number";

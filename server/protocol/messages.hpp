@@ -3,12 +3,14 @@
 // Keys keep the order written here ("type" first), which readers may rely on.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -58,11 +60,42 @@ struct AuthReply {
   bool ok = false;
 };
 
+// What a browser-mode viewer draws for one frame, as JSON ("format":"json"); the binary form
+// (stream/frame_state.cpp, docs/browser-rendering.md) carries the same, more compactly.
+struct StateDraw {
+  std::string_view mesh;          // "sphere", "small_cube", ...
+  std::string_view program;       // "scene" or "marker"
+  std::array<float, 16> mv{};     // uMVMatrix, column-major
+  std::array<float, 9> normal{};  // uNMatrix, column-major
+};
+struct StateMessage {
+  std::uint64_t seq = 0;      // shared with the frames of the room
+  std::uint64_t version = 0;  // the params version it was computed with
+  double time = 0.0;          // animation time, seconds
+  float phase = 0.0f;         // uPhase
+  float deform = 0.0f;        // uDeform
+  int width = 0;
+  int height = 0;
+  std::string texture;
+  std::array<float, 3> background{};
+  std::array<float, 3> marker_colour{};  // the marker program's uColor
+  std::array<float, 16> projection{};    // uPMatrix, column-major
+  std::vector<StateDraw> draws;
+};
+
+// The answer to a view request, once it applies.
+struct ViewReply {
+  std::string render;  // "server" or "browser"
+  std::string format;  // "jpeg" (server), "binary" or "json" (browser)
+};
+
 // --- client → server ---
 // {"type":"params","patch":{...}}: a JSON merge patch of the room's parameters.
 // {"type":"auth","token":"..."}: write permission for a protected room.
+// {"type":"view","render":"browser"|"server"[,"format":"binary"|"json"]}: browser rendering.
 inline constexpr std::string_view kParamsRequest = "params";
 inline constexpr std::string_view kAuthRequest = "auth";
+inline constexpr std::string_view kViewRequest = "view";
 
 // One decimal: what people read in fps figures.
 inline double tenths(double v) { return std::round(v * 10.0) / 10.0; }
@@ -93,6 +126,30 @@ inline void to_json(Json& j, const ErrorMessage& m) {
 }
 
 inline void to_json(Json& j, const AuthReply& m) { j = Json{{"type", "auth"}, {"ok", m.ok}}; }
+
+inline void to_json(Json& j, const StateDraw& d) {
+  j = Json{{"mesh", d.mesh}, {"program", d.program}, {"mv", d.mv}, {"normal", d.normal}};
+}
+
+inline void to_json(Json& j, const StateMessage& m) {
+  j = Json{{"type", "state"},
+           {"seq", m.seq},
+           {"version", m.version},
+           {"time", m.time},
+           {"phase", m.phase},
+           {"deform", m.deform},
+           {"width", m.width},
+           {"height", m.height},
+           {"texture", m.texture},
+           {"background", m.background},
+           {"marker_colour", m.marker_colour},
+           {"projection", m.projection},
+           {"draws", m.draws}};
+}
+
+inline void to_json(Json& j, const ViewReply& m) {
+  j = Json{{"type", "view"}, {"render", m.render}, {"format", m.format}};
+}
 
 // The text of a message as it goes on the wire. Invalid UTF-8 in a string (an error quoting
 // client input) is replaced, never thrown.

@@ -79,8 +79,14 @@ std::string Metrics::prometheus() const {
        "litstream_refused_total{limit=\"rate_limited\"} %llu\n",
        u(get(refused[0])), u(get(refused[1])), u(get(refused[2])), u(get(refused[3])),
        u(get(refused[4])), u(get(refused[5])), u(get(refused[6])), u(get(refused[7])));
+  counter(out, "litstream_frame_states_total",
+          "Frame states built for browser-mode viewers (one per frame, shared).",
+          get(frame_states));
+  counter(out, "litstream_frame_states_sent_total", "Frame states written to viewers.",
+          get(frame_states_sent));
   counter(out, "litstream_snapshots_total", "Single frames served (frame.jpg).", get(snapshots));
-  counter(out, "litstream_bytes_sent_total", "JPEG bytes written to viewers.", get(bytes_sent));
+  counter(out, "litstream_bytes_sent_total", "JPEG and frame-state bytes written to viewers.",
+          get(bytes_sent));
   counter(out, "litstream_params_changes_total", "Accepted parameter changes.",
           get(params_changes));
   counter(out, "litstream_http_requests_total", "HTTP requests read.", get(http_requests));

@@ -44,6 +44,8 @@ struct Metrics {
   std::atomic<std::uint64_t> frames_sent_mjpeg{0};
   std::array<std::atomic<std::uint64_t>, static_cast<int>(DropReason::kCount)> dropped{};
   std::array<std::atomic<std::uint64_t>, static_cast<int>(Refusal::kCount)> refused{};
+  std::atomic<std::uint64_t> frame_states{0};       // built, for browser-mode viewers
+  std::atomic<std::uint64_t> frame_states_sent{0};  // written to viewers
   std::atomic<std::uint64_t> snapshots{0};
   std::atomic<std::uint64_t> bytes_sent{0};
   std::atomic<std::uint64_t> params_changes{0};

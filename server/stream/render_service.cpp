@@ -11,6 +11,7 @@
 #include "render/renderer.hpp"
 #include "render/texture_catalog.hpp"
 #include "stream/frame_pool.hpp"
+#include "stream/frame_state.hpp"
 #include "stream/metrics.hpp"
 
 namespace litstream::stream {
@@ -38,7 +39,8 @@ RendererInfo renderer_info(const render::Renderer& r) {
 RenderService::RenderService(RenderServiceOptions options, Metrics& metrics)
     : options_(std::move(options)), metrics_(metrics),
       probe_frame_(std::make_unique<render::RgbaFrame>()),
-      frames_(std::make_unique<FramePool>(std::max(2, options_.rgba_buffers))) {}
+      frames_(std::make_unique<FramePool>(std::max(2, options_.rgba_buffers))),
+      texture_names_(render::texture_names(options_.texture_dir)) {}
 
 RenderService::~RenderService() { stop(); }
 
@@ -236,26 +238,44 @@ bool RenderService::draw_next(std::unique_lock<std::mutex>& lock, const DueRoom&
   const bool take_snapshot =
       have_snapshot && !snapshots_.empty() && (!live_due || !last_was_snapshot_);
   if (!take_snapshot && !live_due) return false;
-  const int buffer = *frames_->acquire();  // the loop checked that one is free
   if (take_snapshot) {
+    const int buffer = *frames_->acquire();  // the loop checked that one is free
     Snapshot s = std::move(snapshots_.front());
     snapshots_.pop_front();
     lock.unlock();
     last_was_snapshot_ = true;
     RenderJob job = s.room->snapshot_job(s.t);
     draw(buffer, std::move(s.room), std::move(job), std::move(s.done), s.encoding);
-  } else {
-    lock.unlock();
-    last_was_snapshot_ = false;
-    if (auto job = due.room->begin_render(Clock::now())) {
-      round_robin_ = due.index + 1;
-      draw(buffer, due.room, std::move(*job), nullptr);
-    } else {
-      release_buffer(buffer);
-    }
+    lock.lock();
+    return true;
+  }
+  lock.unlock();
+  last_was_snapshot_ = false;
+  auto job = due.room->begin_render(Clock::now());
+  if (job) {
+    round_robin_ = due.index + 1;
+    if (job->states) send_frame_state(*due.room, *job);
   }
   lock.lock();
+  if (job && job->pixels) {
+    // Only this thread takes buffers, so the one the loop saw free still is.
+    const int buffer = *frames_->acquire();
+    lock.unlock();
+    draw(buffer, due.room, std::move(*job), nullptr);
+    lock.lock();
+  }
   return true;
+}
+
+void RenderService::send_frame_state(Room& room, const RenderJob& job) {
+  try {
+    room.publish_state(make_frame_state(job.state->params, job.time, job.seq, job.state->version,
+                                        texture_names_, job.json_states),
+                       job.pixels);
+    metrics_.frame_states.fetch_add(1, std::memory_order_relaxed);
+  } catch (const std::exception& e) {  // a frame the format cannot carry: say so, go on
+    log_limited("room \"" + room.name() + "\": no frame state: " + e.what());
+  }
 }
 
 void RenderService::wait_for_work(std::unique_lock<std::mutex>& lock,

@@ -145,6 +145,8 @@ class RenderService {
   void draw(int buffer, std::shared_ptr<Room> room, RenderJob job, SnapshotDone done,
             ImageEncoding encoding = ImageEncoding::Jpeg);
   void hand_to_encoders(EncodeJob job);
+  // The frame state of `job` to the room's browser-mode viewers (no GL: it is computed).
+  void send_frame_state(Room& room, const RenderJob& job);
 
   // --- the encoders ---
   void encode_loop();
@@ -201,6 +203,8 @@ class RenderService {
   std::uint64_t wake_gen_ = 0;  // bumped by every wake(): the loop re-evaluates
   std::unique_ptr<FramePool> frames_;
   std::deque<Snapshot> snapshots_;
+  // The texture names in the schema's order, for the frame states' texture index. Immutable.
+  const std::vector<std::string> texture_names_;
 
   // encode_mutex_ guards encode_stopping_ and encode_jobs_ (render thread → encoders).
   std::mutex encode_mutex_;

@@ -39,6 +39,16 @@ bool Room::watched_locked() const {
   return std::any_of(viewers_.begin(), viewers_.end(), [](const auto& w) { return !w.expired(); });
 }
 
+void Room::count_published_locked(Clock::time_point now) {
+  ++fps_window_count_;
+  const double window = std::chrono::duration<double>(now - fps_window_start_).count();
+  if (window >= 1.0) {
+    fps_ = fps_window_count_ / window;
+    fps_window_count_ = 0;
+    fps_window_start_ = now;
+  }
+}
+
 void Room::mark_dirty_locked(Clock::time_point now) {
   if (!dirty_) dirty_since_ = now;
   dirty_ = true;
@@ -229,7 +239,16 @@ std::optional<RenderJob> Room::begin_render(Clock::time_point now) {
   const auto cadence = last_render_ + period;
   last_render_ = (!dirty_ && now >= cadence && now - cadence < period) ? cadence : now;
   dirty_ = false;
-  return RenderJob{state_, clock_.time(now), next_seq_++};
+  RenderJob job{state_, clock_.time(now), next_seq_++, false, false, false};
+  for (const auto& w : viewers_) {
+    const auto viewer = w.lock();
+    if (!viewer) continue;
+    const ViewMode mode = viewer->view_mode();
+    job.pixels = job.pixels || mode == ViewMode::Server;
+    job.states = job.states || mode != ViewMode::Server;
+    job.json_states = job.json_states || mode == ViewMode::BrowserJson;
+  }
+  return job;
 }
 
 RenderJob Room::snapshot_job(std::optional<double> t) const {
@@ -247,17 +266,24 @@ void Room::publish(FramePtr frame) {
       return;
     }
     last_frame_ = frame;
-    const auto now = Clock::now();
-    ++fps_window_count_;
-    const double window = std::chrono::duration<double>(now - fps_window_start_).count();
-    if (window >= 1.0) {
-      fps_ = fps_window_count_ / window;
-      fps_window_count_ = 0;
-      fps_window_start_ = now;
-    }
+    count_published_locked(Clock::now());
     live_viewers_locked(targets);
   }
-  for (const auto& s : targets) s->on_frame(frame);
+  for (const auto& s : targets)
+    if (s->view_mode() == ViewMode::Server) s->on_frame(frame);
+  targets.clear();
+}
+
+void Room::publish_state(FrameStatePtr state, bool frame_follows) {
+  thread_local std::vector<std::shared_ptr<Subscriber>> targets;
+  targets.clear();
+  {
+    std::lock_guard lock(mutex_);
+    live_viewers_locked(targets);
+    if (!frame_follows) count_published_locked(Clock::now());  // else publish() counts it
+  }
+  for (const auto& s : targets)
+    if (s->view_mode() != ViewMode::Server) s->on_frame_state(state);
   targets.clear();
 }
 

@@ -27,6 +27,11 @@ struct RenderJob {
   ParamsStatePtr state;
   double time = 0.0;
   std::uint64_t seq = 0;
+  // Who wants it, when it was claimed: a viewer of JPEG frames (then render and encode), one
+  // of frame states (then build one), one of JSON frame states (then build that form too).
+  bool pixels = true;
+  bool states = false;
+  bool json_states = false;
 };
 
 // What a room starts with besides its parameters (restored or created rooms).
@@ -93,7 +98,11 @@ class Room {
   // An encoded live frame: becomes the room's latest and goes to every viewer. Frames older
   // than the latest are dropped (reason "stale").
   void publish(FramePtr frame);
-  // Draw the picture again even if nothing changed (the renderer was rebuilt).
+  // A frame state of a live frame: goes to every browser-mode viewer. `frame_follows`: the
+  // JPEG of the same frame comes through publish() too (the frame is counted once).
+  void publish_state(FrameStatePtr state, bool frame_follows);
+  // Draw the picture again even if nothing changed (the renderer was rebuilt, or a viewer
+  // switched between JPEG frames and frame states and needs one of its new kind now).
   void redraw();
 
   // Frames of this room that fail to render, in a row (gauge litstream_rooms_render_failing).
@@ -114,6 +123,7 @@ class Room {
   // The viewers still alive, appended to `out`: called under the lock, told outside it.
   void live_viewers_locked(std::vector<std::shared_ptr<Subscriber>>& out) const;
   bool watched_locked() const;                                // any viewer alive
+  void count_published_locked(Clock::time_point now);         // for fps()
   void mark_dirty_locked(Clock::time_point now);              // the picture must be drawn again
   double tokens_at(Clock::time_point now, double fps) const;  // the bucket refilled up to now
   ParamsStatePtr make_state(std::uint64_t version, const params::Params& p) const;

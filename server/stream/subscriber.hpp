@@ -8,6 +8,7 @@
 
 #include "params/params.hpp"
 #include "stream/frame.hpp"
+#include "stream/frame_state.hpp"
 
 namespace litstream::stream {
 
@@ -20,10 +21,17 @@ struct ParamsState {
 };
 using ParamsStatePtr = std::shared_ptr<const ParamsState>;
 
+// What a viewer wants per frame: the JPEG (the default), or a frame state to draw itself
+// (docs/browser-rendering.md), binary or as JSON.
+enum class ViewMode { Server, Browser, BrowserJson };
+
 class Subscriber {
  public:
   virtual ~Subscriber() = default;
-  virtual void on_frame(FramePtr frame) = 0;
+  // Read by the render thread whenever a frame is due: must be cheap and thread safe.
+  virtual ViewMode view_mode() const { return ViewMode::Server; }
+  virtual void on_frame(FramePtr frame) = 0;               // in ViewMode::Server only
+  virtual void on_frame_state(FrameStatePtr /*state*/) {}  // in the browser modes only
   virtual void on_params(ParamsStatePtr state) = 0;
   // The room was deleted: end the connection (WebSocket close, end of the MJPEG stream).
   virtual void on_room_closed() {}

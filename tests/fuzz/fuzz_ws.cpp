@@ -1,6 +1,7 @@
 // libFuzzer target: a WebSocket client's text message -> handle_client_text (the code every
 // WebsocketSession runs for a text message), against a real Room. Checked: it never throws
-// or crashes, and a refused message leaves the room's state (version, JSON) unchanged.
+// or crashes, a refused message leaves the room's state (version, JSON) unchanged, an
+// accepted view message changes only the connection, and an accepted patch bumps the version.
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
@@ -17,10 +18,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static stream::Room room("default", table, metrics, [] {});
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   const auto before = room.state();
-  const auto err = net::handle_client_text(table, room, text);
+  net::ClientView view;
+  const auto err = net::handle_client_text(table, room, text, nullptr, &view);
   const auto after = room.state();
   if (err) {
-    if (after != before || err->message.empty()) __builtin_trap();
+    if (after != before || err->message.empty() || view.requested) __builtin_trap();
+  } else if (view.requested) {
+    if (after != before) __builtin_trap();
   } else if (after->version != before->version + 1) {
     __builtin_trap();
   }

@@ -24,8 +24,8 @@ std::string skeleton(const Message& m) {
   return out + "}";
 }
 
-std::string api_doc() {
-  std::ifstream in(std::filesystem::path(LITSTREAM_SOURCE_DIR) / "docs" / "api.md");
+std::string doc(const char* name) {
+  std::ifstream in(std::filesystem::path(LITSTREAM_SOURCE_DIR) / "docs" / name);
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
@@ -37,6 +37,8 @@ TEST(Protocol, EveryMessageStartsWithItsType) {
   EXPECT_TRUE(wire_text(StatsMessage{}).starts_with(R"({"type":"stats",)"));
   EXPECT_TRUE(wire_text(ErrorMessage{}).starts_with(R"({"type":"error",)"));
   EXPECT_TRUE(wire_text(AuthReply{}).starts_with(R"({"type":"auth",)"));
+  EXPECT_TRUE(wire_text(StateMessage{}).starts_with(R"({"type":"state",)"));
+  EXPECT_TRUE(wire_text(ViewReply{}).starts_with(R"({"type":"view",)"));
 }
 
 TEST(Protocol, ValuesAreThoseGiven) {
@@ -64,15 +66,22 @@ TEST(Protocol, ErrorsQuoteInvalidUtf8WithoutThrowing) {
 }
 
 TEST(Protocol, TheApiDocumentShowsEveryMessageAsItIs) {
-  const std::string doc = api_doc();
-  ASSERT_FALSE(doc.empty()) << "docs/api.md is missing";
+  const std::string api = doc("api.md");
+  ASSERT_FALSE(api.empty()) << "docs/api.md is missing";
   for (const std::string& s :
        {skeleton(FrameMessage{}), skeleton(ParamsMessage{}), skeleton(StatsMessage{}),
-        skeleton(ErrorMessage{}), skeleton(ErrorMessage{"", "", 1}), skeleton(AuthReply{})}) {
-    EXPECT_NE(doc.find(s), std::string::npos) << "docs/api.md does not show " << s;
+        skeleton(ErrorMessage{}), skeleton(ErrorMessage{"", "", 1}), skeleton(AuthReply{}),
+        skeleton(ViewReply{})}) {
+    EXPECT_NE(api.find(s), std::string::npos) << "docs/api.md does not show " << s;
   }
-  for (const auto type : {kParamsRequest, kAuthRequest})
-    EXPECT_NE(doc.find("{\"type\":\"" + std::string(type) + "\""), std::string::npos) << type;
+  for (const auto type : {kParamsRequest, kAuthRequest, kViewRequest})
+    EXPECT_NE(api.find("{\"type\":\"" + std::string(type) + "\""), std::string::npos) << type;
+  // The frame state's JSON form, and one of its draws, in docs/browser-rendering.md.
+  const std::string browser = doc("browser-rendering.md");
+  EXPECT_NE(browser.find(skeleton(StateMessage{})), std::string::npos)
+      << "docs/browser-rendering.md does not show " << skeleton(StateMessage{});
+  EXPECT_NE(browser.find(skeleton(StateDraw{})), std::string::npos)
+      << "docs/browser-rendering.md does not show " << skeleton(StateDraw{});
 }
 
 }  // namespace

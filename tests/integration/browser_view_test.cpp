@@ -1,0 +1,196 @@
+// Browser rendering through a real server (docs/browser-rendering.md): a viewer that asks for
+// frame states gets them instead of JPEGs, on the frame rules (at once on a change, at
+// stream.fps while animating, nothing while paused and unchanged), and a room whose viewers
+// all draw themselves renders nothing; JSON states; switching back; textures, the schema's
+// uniforms and every mesh in scene.glb, which the page loads once.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "clients.hpp"
+#include "server_process.hpp"
+
+namespace litstream::itest {
+namespace {
+
+bool is_state(const WsMessage& m) { return m.binary && m.data.substr(0, 4) == "LSF1"; }
+
+double f64_at(const std::string& bytes, std::size_t at) {
+  double v = 0.0;
+  std::memcpy(&v, bytes.data() + at, sizeof v);
+  return v;
+}
+
+// The messages that arrive within `window`, by kind.
+struct Received {
+  std::vector<std::string> states;  // binary frame states
+  std::vector<nlohmann::json> texts;
+  int jpegs = 0;
+};
+Received collect(WsClient& ws, std::chrono::milliseconds window) {
+  Received r;
+  const auto end = std::chrono::steady_clock::now() + window;
+  while (std::chrono::steady_clock::now() < end) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        end - std::chrono::steady_clock::now());
+    const auto m = ws.read(std::max(left, std::chrono::milliseconds(1)));
+    if (!m) continue;
+    if (is_state(*m)) r.states.push_back(m->data);
+    else if (m->binary) ++r.jpegs;
+    else r.texts.push_back(nlohmann::json::parse(m->data));
+  }
+  return r;
+}
+
+int count_type(const Received& r, const std::string& type) {
+  int n = 0;
+  for (const auto& t : r.texts) n += t["type"] == type;
+  return n;
+}
+
+double rendered(std::uint16_t port) {
+  return metric(http(port, "GET", "/metrics").body, "litstream_frames_rendered_total");
+}
+
+std::optional<nlohmann::json> switch_view(WsClient& ws, const std::string& request) {
+  if (!ws.send_text(request)) return std::nullopt;
+  return ws.read_type("view", 5s);
+}
+
+TEST(ServerBrowserView, StatesReplaceJpegsAndTheRoomRendersNothing) {
+  ServerProcess server;
+  WsClient ws(server.port(), "/api/rooms/bv/ws");
+  ASSERT_TRUE(ws.read_frame(10s)) << "a JPEG viewer first";
+  const auto reply = switch_view(ws, R"({"type":"view","render":"browser"})");
+  ASSERT_TRUE(reply);
+  EXPECT_EQ(*reply,
+            (nlohmann::json{{"type", "view"}, {"render", "browser"}, {"format", "binary"}}));
+  collect(ws, 300ms);  // what was on its way before the switch
+  const double before = rendered(server.port());
+  const Received r = collect(ws, 2s);
+  // 30 fps for 2 s on a loaded machine: well over half of them, and no JPEG.
+  EXPECT_GE(r.states.size(), 40u);
+  EXPECT_EQ(r.jpegs, 0);
+  EXPECT_EQ(count_type(r, "frame"), 0);
+  EXPECT_EQ(rendered(server.port()), before) << "nothing is drawn for a browser-only room";
+  for (std::size_t i = 1; i < r.states.size(); ++i)
+    EXPECT_GT(f64_at(r.states[i], 8), f64_at(r.states[i - 1], 8)) << "seq increases";
+  ASSERT_FALSE(r.states.empty());
+  EXPECT_EQ(r.states.back().size(), 132u + 32u * 24u) << "the spiral: 31 objects + the marker";
+  // The stats count what was sent: under a kilobyte a frame.
+  const auto stats = ws.read_type("stats", 3s);
+  ASSERT_TRUE(stats);
+  EXPECT_GT((*stats)["bytes_per_second"].get<double>(), 0.0);
+  EXPECT_LT((*stats)["bytes_per_second"].get<double>(), 40000.0);
+}
+
+TEST(ServerBrowserView, StatesFollowTheFrameRules) {
+  ServerProcess server;
+  WsClient ws(server.port(), "/api/rooms/rules/ws");
+  ASSERT_TRUE(switch_view(ws, R"({"type":"view","render":"browser"})"));
+  ASSERT_TRUE(ws.send_text(R"({"type":"params","patch":{"animation":{"playing":false}}})"));
+  const auto paused = ws.read_type("params", 5s);
+  ASSERT_TRUE(paused);
+  const double version = (*paused)["version"];
+  collect(ws, 500ms);  // the state of the change, and any before it
+  EXPECT_TRUE(collect(ws, 1500ms).states.empty()) << "paused and unchanged: nothing";
+
+  const auto sent = std::chrono::steady_clock::now();
+  ASSERT_TRUE(ws.send_text(R"({"type":"params","patch":{"material":{"shininess":5}}})"));
+  std::optional<WsMessage> m;
+  while ((m = ws.read(5s)) && !is_state(*m)) {
+  }
+  ASSERT_TRUE(m) << "a change sends a state at once, even paused";
+  EXPECT_EQ(f64_at(m->data, 16), version + 1);
+  EXPECT_LT(std::chrono::steady_clock::now() - sent, 1s);
+}
+
+TEST(ServerBrowserView, JsonStatesAndSwitchingBack) {
+  ServerProcess server;
+  WsClient ws(server.port(), "/api/rooms/json/ws");
+  const auto reply = switch_view(ws, R"({"type":"view","render":"browser","format":"json"})");
+  ASSERT_TRUE(reply);
+  EXPECT_EQ((*reply)["format"], "json");
+  const auto state = ws.read_type("state", 5s);
+  ASSERT_TRUE(state);
+  EXPECT_EQ((*state)["draws"].size(), 32u);
+  EXPECT_EQ((*state)["draws"][0]["mesh"], "medium_sphere");
+  EXPECT_EQ((*state)["draws"][0]["mv"].size(), 16u);
+  EXPECT_EQ((*state)["draws"][0]["normal"].size(), 9u);
+  EXPECT_EQ((*state)["projection"].size(), 16u);
+  EXPECT_EQ((*state)["texture"], "checker");
+
+  const auto back = switch_view(ws, R"({"type":"view","render":"server"})");
+  ASSERT_TRUE(back);
+  EXPECT_EQ((*back)["format"], "jpeg");
+  const auto frame = ws.read_frame(5s);
+  ASSERT_TRUE(frame) << "JPEG frames come back at once";
+  EXPECT_TRUE(decode_jpeg(frame->jpeg));
+  const Received after = collect(ws, 1s);
+  EXPECT_EQ(count_type(after, "state"), 0);
+  EXPECT_GT(after.jpegs, 10);
+}
+
+TEST(ServerBrowserView, ABadViewMessageIsAnErrorAndChangesNothing) {
+  ServerProcess server;
+  WsClient ws(server.port(), "/api/rooms/badview/ws");
+  ASSERT_TRUE(ws.read_frame(10s));
+  for (const auto& [message, path] : std::vector<std::pair<std::string, std::string>>{
+           {R"({"type":"view"})", "/render"},
+           {R"({"type":"view","render":"gpu"})", "/render"},
+           {R"({"type":"view","render":7})", "/render"},
+           {R"({"type":"view","render":"browser","format":"png"})", "/format"},
+           {R"({"type":"view","render":"server","format":"json"})", "/format"}}) {
+    ASSERT_TRUE(ws.send_text(message));
+    const auto e = ws.read_type("error", 5s);
+    ASSERT_TRUE(e) << message;
+    EXPECT_EQ((*e)["path"], path) << message;
+  }
+  EXPECT_TRUE(ws.read_frame(5s)) << "still a JPEG viewer";
+  EXPECT_FALSE(ws.closed());
+}
+
+std::string file_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(ServerBrowserView, TexturesSchemaAndMeshesForThePage) {
+  ServerProcess server;
+  const auto checker = http(server.port(), "GET", "/textures/checker");
+  ASSERT_EQ(checker.status, 200) << checker.body;
+  EXPECT_EQ(checker.header("content-type"), "image/png");
+  const auto png = decode_png(checker.body);
+  ASSERT_TRUE(png);
+  EXPECT_GT(png->width, 0);
+  const std::string etag = checker.header("etag");
+  EXPECT_EQ(http(server.port(), "GET", "/textures/checker", "", {{"If-None-Match", etag}}).status,
+            304);
+  const auto file = http(server.port(), "GET", "/textures/seigaiha");
+  ASSERT_EQ(file.status, 200);
+  EXPECT_EQ(file.header("content-type"), "image/jpeg");
+  EXPECT_EQ(file.body, file_text(LITSTREAM_SOURCE_DIR "/textures/seigaiha.jpg")) << "as it is";
+  const auto unknown = http(server.port(), "GET", "/textures/nothing");
+  EXPECT_EQ(unknown.status, 404);
+  EXPECT_NE(unknown.body.find("checker"), std::string::npos) << "names the known ones";
+  EXPECT_EQ(http(server.port(), "GET", "/textures/..%2fserver").status, 404);
+  EXPECT_EQ(http(server.port(), "POST", "/textures/checker").status, 405);
+
+  const auto schema = http(server.port(), "GET", "/api/schema").json();
+  EXPECT_EQ(schema["properties"]["light"]["properties"]["ambient"]["x-uniform"],
+            "uAmbientLightColor");
+  EXPECT_EQ(schema["properties"]["material"]["properties"]["shininess"]["x-uniform"], "uShininess");
+  EXPECT_FALSE(schema["properties"]["model"].contains("x-uniform"));
+
+  const auto glb = http(server.port(), "GET", "/api/scene.glb");  // the spiral
+  ASSERT_EQ(glb.status, 200);
+  for (const char* mesh : {"\"sphere\"", "\"cube\"", "\"torus\"", "\"small_cube\""})
+    EXPECT_NE(glb.body.find(mesh), std::string::npos) << "every mesh, for any model: " << mesh;
+}
+
+}  // namespace
+}  // namespace litstream::itest
