@@ -40,6 +40,41 @@ const CrowdPoint* find_point(const std::vector<CrowdPoint>& v, int count) {
   return nullptr;
 }
 
+const ViewerCost* find_viewer(const BrowserResult& b, const std::string& mode) {
+  for (const auto& v : b.viewers)
+    if (v.mode == mode && v.error.empty() && v.fps > 0) return &v;
+  return nullptr;
+}
+
+// Issue 12's targets: a frame-state viewer against a JPEG viewer, a crowd, the latency.
+void browser_targets(const BenchResult& r, std::vector<Target>& t) {
+  const std::string cpu = "browser viewer: server CPU <= 2% of a JPEG viewer's";
+  const std::string bytes = "browser viewer: bytes/s <= 3% of a JPEG viewer's";
+  const std::string crowd = "500 browser viewers each >= 29 frame states/s";
+  const std::string latency = "change -> frame state p50 <= 5 ms";
+  if (!r.ran("browser")) {
+    for (const auto& name : {cpu, bytes, crowd, latency}) t.push_back(not_run(name));
+    return;
+  }
+  const ViewerCost* jpeg = find_viewer(r.browser, "jpeg");
+  const ViewerCost* binary = find_viewer(r.browser, "binary");
+  const bool both = jpeg && binary && jpeg->server_cpu > 0 && jpeg->bytes_per_second > 0;
+  const double cpu_ratio = both ? binary->server_cpu / jpeg->server_cpu : 0;
+  const double bytes_ratio = both ? binary->bytes_per_second / jpeg->bytes_per_second : 0;
+  t.push_back(target(cpu, both && cpu_ratio <= 0.02,
+                     both ? fmt("%.1f%%", cpu_ratio * 100) : "not measured"));
+  t.push_back(target(bytes, both && bytes_ratio <= 0.03,
+                     both ? fmt("%.1f%%", bytes_ratio * 100) : "not measured"));
+  const CrowdPoint& c = r.browser.crowd;
+  const bool crowd_ok = c.error.empty() && c.connected == c.count && c.count >= 500;
+  t.push_back(
+      target(crowd, crowd_ok && c.min_fps >= 29,
+             crowd_ok ? fmt("lowest %.1f/s", c.min_fps) : fmt("%.0f viewers measured", c.count)));
+  const auto& l = r.browser.latency;
+  t.push_back(
+      target(latency, l.error.empty() && l.changes >= 100 && l.p50 <= 5, fmt("%.1f ms", l.p50)));
+}
+
 std::vector<Target> targets(const BenchResult& r) {
   std::vector<Target> t;
   const std::string e2e_name = "e2e fps >= 90% of bare loop";
@@ -91,6 +126,7 @@ std::vector<Target> targets(const BenchResult& r) {
     t.push_back(not_run("8 rooms at 30 fps held (each >= 29 fps)"));
     t.push_back(not_run("idle < 1% of a core"));
   }
+  browser_targets(r, t);
   return t;
 }
 
@@ -169,6 +205,27 @@ json to_json(const BenchResult& r) {
                  {"cpu_percent_of_core", r.idle.cpu_percent},
                  {"server_rss_kib", r.idle.rss_kib},
                  {"error", r.idle.error}};
+  }
+  if (r.ran("browser")) {
+    json viewers = json::array();
+    for (const auto& v : r.browser.viewers)
+      viewers.push_back({{"mode", v.mode},
+                         {"fps", v.fps},
+                         {"bytes_per_second", v.bytes_per_second},
+                         {"message_bytes", v.message_bytes},
+                         {"server_cpu_cores", v.server_cpu},
+                         {"error", v.error}});
+    const auto& l = r.browser.latency;
+    j["browser"] = {{"viewers", viewers},
+                    {"crowd", crowd({r.browser.crowd}, "viewers")[0]},
+                    {"latency",
+                     {{"changes", l.changes},
+                      {"lost", l.lost},
+                      {"p50_ms", l.p50},
+                      {"p95_ms", l.p95},
+                      {"p99_ms", l.p99},
+                      {"max_ms", l.max},
+                      {"error", l.error}}}};
   }
   j["memory"] = json::array();
   for (const auto& m : r.memory)
@@ -290,16 +347,37 @@ void print_table(const BenchResult& r, std::ostream& out) {
     p("\n   not run (--sections: part of rooms)\n");
   }
 
+  p("\n7. Browser rendering: frame states instead of JPEGs (docs/browser-rendering.md), "
+    "640x480 / 30 fps\n");
+  if (!skipped("browser")) {
+    p("%-8s %8s %12s %12s %11s\n", "viewer", "fps", "bytes/frame", "KiB/s", "server CPU");
+    for (const auto& v : r.browser.viewers) {
+      p("%-8s %8.1f %12.0f %12.1f %10.4fc\n", v.mode.c_str(), v.fps, v.message_bytes,
+        v.bytes_per_second / 1024, v.server_cpu);
+      if (!v.error.empty()) p("   error: %s\n", v.error.c_str());
+    }
+    const CrowdPoint& c = r.browser.crowd;
+    p("   %d browser viewers of one room: %d connected, lowest %.1f, mean %.1f frame states/s; "
+      "server CPU %.3fc, bench CPU %.3fc\n",
+      c.count, c.connected, c.min_fps, c.mean_fps, c.server_cpu, c.client_cpu);
+    if (!c.error.empty()) p("   error: %s\n", c.error.c_str());
+    const auto& l = r.browser.latency;
+    p("   change -> first frame state with its version: %d changes (lost %d), p50 %.2f ms, p95 "
+      "%.2f ms, p99 %.2f ms\n",
+      l.changes, l.lost, l.p50, l.p95, l.p99);
+    if (!l.error.empty()) p("   error: %s\n", l.error.c_str());
+  }
   p("\nMemory: peak RSS (VmHWM) of each section's server process\n");
   for (const auto& m : r.memory)
     p("   %-8s %7.1f MiB  (%s)\n", m.section.c_str(), m.hwm_kib / 1024.0, m.what.c_str());
-  if (!r.ran("e2e") && !r.ran("latency") && !r.ran("fanout") && !r.ran("rooms"))
+  if (!r.ran("e2e") && !r.ran("latency") && !r.ran("fanout") && !r.ran("rooms") &&
+      !r.ran("browser"))
     p("   not run (--sections: no server section)\n");
   p("   Frames are per room (a few RGBA buffers + the latest JPEG per room and size), shared by\n"
     "   every viewer (one pending frame each): memory follows rooms x sizes, not viewers or "
     "time.\n");
 
-  p("\nTargets (issue 6)\n");
+  p("\nTargets (issue 6; browser rendering: issue 12)\n");
   for (const auto& t : targets(r)) {
     const char* mark = t.outcome == Outcome::Met      ? "met "
                        : t.outcome == Outcome::Missed ? "MISS"

@@ -12,7 +12,8 @@
 namespace litstream::bench {
 
 // Every section --sections may name, in the order they run (rooms includes idle).
-inline constexpr std::string_view kSections[] = {"bare", "e2e", "latency", "fanout", "rooms"};
+inline constexpr std::string_view kSections[] = {"bare",   "e2e",   "latency",
+                                                 "fanout", "rooms", "browser"};
 
 struct Size {
   int width = 0;
@@ -33,6 +34,7 @@ struct BenchOptions {
   std::vector<Size> sizes{{640, 480}, {1280, 720}, {1920, 1080}};
   std::vector<int> fanout{1, 10, 50, 100};
   std::vector<int> rooms{1, 4, 8, 16};
+  int browser_viewers = 500;  // of one room, in browser mode
   std::string server_exe = "/proc/self/exe";
   std::string data_dir;  // holds shaders/ and textures/ for the bare loop
   std::vector<std::string> sections{std::begin(kSections), std::end(kSections)};  // --sections
@@ -89,6 +91,24 @@ struct IdleResult {
   std::string error;
 };
 
+// One viewer alone in its room at 640x480 / 30 fps: what it receives and costs the server.
+struct ViewerCost {
+  std::string mode;  // "jpeg", "binary" (frame states) or "json" (frame states)
+  double fps = 0;
+  double bytes_per_second = 0;  // received: JPEGs or frame states
+  double message_bytes = 0;     // mean per frame
+  double server_cpu = 0;        // CPU seconds per second
+  std::string error;
+};
+
+// Browser rendering (docs/browser-rendering.md): a frame-state viewer against a JPEG viewer,
+// a crowd of frame-state viewers, and change -> first frame state with that version.
+struct BrowserResult {
+  std::vector<ViewerCost> viewers;  // jpeg, binary, json
+  CrowdPoint crowd;                 // browser_viewers of one animating room
+  LatencyResult latency;
+};
+
 struct SectionMemory {
   std::string section;
   std::size_t hwm_kib = 0;  // server VmHWM (peak RSS) of the section's server process
@@ -113,6 +133,7 @@ struct BenchResult {
   std::vector<CrowdPoint> fanout;
   std::vector<CrowdPoint> rooms;
   IdleResult idle;
+  BrowserResult browser;
   std::vector<SectionMemory> memory;
 };
 

@@ -26,7 +26,9 @@ double seconds_between(Clock::time_point a, Clock::time_point b) {
 void sleep_s(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
 
 std::vector<std::string> server_args(const BenchOptions& o) {
-  return {"--max-fps", std::to_string(o.max_fps), "--max-rooms", "24", "--max-viewers", "400"};
+  return {"--max-fps",     std::to_string(o.max_fps),
+          "--max-rooms",   "24",
+          "--max-viewers", std::to_string(std::max(400, o.browser_viewers + 20))};
 }
 
 // The stream.fps maximum the server accepts (its --max-fps), from /api/schema.
@@ -116,6 +118,44 @@ std::vector<E2eResult> run_e2e(const BenchOptions& o, const std::vector<BareResu
   return out;
 }
 
+namespace {
+
+// Changes come at random phases of the frame clock, one at a time, spaced by 0..2 frame periods
+// after the previous one was seen: below the frame rate, as a user's edits are. Each is timed
+// from sending it to the first frame (JPEG or frame state) with its version at `v`.
+void measure_latency(const BenchOptions& o, Viewer& v, LatencyResult& r) {
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<double> gap(0.0, 2.0 / r.fps);
+  std::vector<double> ms;
+  const auto give_up = Clock::now() + 90s;
+  for (int i = 0; i < o.latency_changes && Clock::now() < give_up; ++i) {
+    sleep_s(gap(rng));
+    const double a = 0.1 + 0.004 * (i % 50);
+    const json msg = {{"type", "params"}, {"patch", {{"light", {{"ambient", {a, a, a}}}}}}};
+    const std::string text = msg.dump();
+    const std::uint64_t before = v.params_version();
+    const auto t0 = Clock::now();
+    v.send_text(text);
+    const auto version = v.wait_params_after(before, t0 + 2s);
+    const auto arrived = version ? v.wait_frame_version(*version, t0 + 2s) : std::nullopt;
+    if (!arrived) {
+      ++r.lost;
+      if (v.finished()) throw std::runtime_error("viewer closed: " + v.error());
+      continue;
+    }
+    ms.push_back(std::chrono::duration<double, std::milli>(*arrived - t0).count());
+  }
+  r.changes = int(ms.size());
+  r.p50 = percentile(ms, 50);
+  r.p95 = percentile(ms, 95);
+  r.p99 = percentile(ms, 99);
+  r.min = percentile(ms, 0);
+  r.max = percentile(ms, 100);
+  r.mean = mean(ms);
+}
+
+}  // namespace
+
 LatencyResult run_latency(const BenchOptions& o, std::vector<SectionMemory>& memory) {
   LatencyResult r;
   r.size = {640, 480};
@@ -127,36 +167,7 @@ LatencyResult run_latency(const BenchOptions& o, std::vector<SectionMemory>& mem
     join(*v);
     configure(*v, stream_patch(r.size.width, r.size.height, r.fps, o.quality));
     sleep_s(o.quick ? 0.5 : 1.0);
-    std::mt19937 rng(6);
-    // Changes come at random phases of the frame clock, one at a time, spaced by 0..2 frame
-    // periods after the previous one was seen: below the frame rate, as a user's edits are.
-    std::uniform_real_distribution<double> gap(0.0, 2.0 / r.fps);
-    std::vector<double> ms;
-    const auto give_up = Clock::now() + 90s;
-    for (int i = 0; i < o.latency_changes && Clock::now() < give_up; ++i) {
-      sleep_s(gap(rng));
-      const double a = 0.1 + 0.004 * (i % 50);
-      const json msg = {{"type", "params"}, {"patch", {{"light", {{"ambient", {a, a, a}}}}}}};
-      const std::string text = msg.dump();
-      const std::uint64_t before = v->params_version();
-      const auto t0 = Clock::now();
-      v->send_text(text);
-      const auto version = v->wait_params_after(before, t0 + 2s);
-      const auto arrived = version ? v->wait_frame_version(*version, t0 + 2s) : std::nullopt;
-      if (!arrived) {
-        ++r.lost;
-        if (v->finished()) throw std::runtime_error("viewer closed: " + v->error());
-        continue;
-      }
-      ms.push_back(std::chrono::duration<double, std::milli>(*arrived - t0).count());
-    }
-    r.changes = int(ms.size());
-    r.p50 = percentile(ms, 50);
-    r.p95 = percentile(ms, 95);
-    r.p99 = percentile(ms, 99);
-    r.min = percentile(ms, 0);
-    r.max = percentile(ms, 100);
-    r.mean = mean(ms);
+    measure_latency(o, *v, r);
   } catch (const std::exception& e) {
     r.error = with_stderr(e.what(), server);
   }
@@ -166,9 +177,10 @@ LatencyResult run_latency(const BenchOptions& o, std::vector<SectionMemory>& mem
 
 namespace {
 
-// Measures every viewer over one window; fills fps, CPU and memory of `p`.
-void measure_window(const BenchOptions& o, const ServerChild& server,
-                    const std::vector<std::shared_ptr<Viewer>>& viewers, CrowdPoint& p) {
+// Measures every viewer over one window; fills fps, CPU and memory of `p`. Returns the window.
+std::pair<Clock::time_point, Clock::time_point> measure_window(
+    const BenchOptions& o, const ServerChild& server,
+    const std::vector<std::shared_ptr<Viewer>>& viewers, CrowdPoint& p) {
   sleep_s(warmup_seconds(o));
   const auto t0 = Clock::now();
   const double c0 = server.cpu_seconds();
@@ -189,6 +201,7 @@ void measure_window(const BenchOptions& o, const ServerChild& server,
   p.mean_fps = mean(fps);
   p.server_cpu = (c1 - c0) / dt;
   p.rss_kib = server.rss_kib();
+  return {t0, t1};
 }
 
 }  // namespace
@@ -269,6 +282,87 @@ std::vector<CrowdPoint> run_rooms_and_idle(const BenchOptions& o, IdleResult& id
     idle.error = e.what();
   }
   return out;
+}
+
+namespace {
+
+// {"type":"view",...} for a viewer of `mode` ("binary" or "json"; "jpeg" sends nothing).
+void set_view(Viewer& v, const std::string& mode) {
+  if (mode == "jpeg") return;
+  json view = {{"type", "view"}, {"render", "browser"}};
+  if (mode == "json") view["format"] = "json";
+  v.send_text(view.dump());
+}
+
+}  // namespace
+
+BrowserResult run_browser(const BenchOptions& o, std::vector<SectionMemory>& memory) {
+  BrowserResult r;
+  ServerChild server(o.server_exe, server_args(o));
+  // One viewer at a time, each alone in its room: what one viewer of each kind costs.
+  for (const std::string mode : {"jpeg", "binary", "json"}) {
+    ViewerCost c;
+    c.mode = mode;
+    try {
+      ViewerPool pool;
+      auto v = pool.add(server.port(), room_ws("browser-" + mode));
+      join(*v);
+      set_view(*v, mode);
+      configure(*v, stream_patch(640, 480, 30, o.quality));
+      CrowdPoint p;
+      const auto [t0, t1] = measure_window(o, server, {v}, p);
+      c.fps = p.mean_fps;
+      c.message_bytes = v->mean_bytes_between(t0, t1);
+      c.bytes_per_second = c.message_bytes * c.fps;
+      c.server_cpu = p.server_cpu;
+      if (v->failed()) c.error = "viewer failed: " + v->error();
+    } catch (const std::exception& e) {
+      c.error = with_stderr(e.what(), server);
+    }
+    r.viewers.push_back(c);
+    sleep_s(0.3);  // its room has no viewer now: it stops
+  }
+  // A crowd of frame-state viewers of one animating room.
+  CrowdPoint& p = r.crowd;
+  p.count = o.browser_viewers;
+  try {
+    ViewerPool pool;
+    std::vector<std::shared_ptr<Viewer>> viewers;
+    while (int(viewers.size()) < o.browser_viewers)
+      viewers.push_back(pool.add(server.port(), room_ws("browser-crowd")));
+    for (const auto& v : viewers) {
+      join(*v);
+      set_view(*v, "binary");
+    }
+    const std::uint64_t version = configure(*viewers[0], stream_patch(640, 480, 30, o.quality));
+    const auto deadline = Clock::now() + 20s;
+    for (const auto& v : viewers)
+      if (!v->wait_frame_version(version, deadline))
+        throw std::runtime_error("a browser viewer got no frame state: " + v->error());
+    measure_window(o, server, viewers, p);
+    pool.close_all(5000ms);
+  } catch (const std::exception& e) {
+    p.error = with_stderr(e.what(), server);
+  }
+  // Change -> first frame state with that version, one browser viewer.
+  LatencyResult& l = r.latency;
+  l.size = {640, 480};
+  l.fps = 30;
+  try {
+    ViewerPool pool;
+    auto v = pool.add(server.port(), room_ws("browser-latency"));
+    join(*v);
+    set_view(*v, "binary");
+    configure(*v, stream_patch(640, 480, 30, o.quality));
+    sleep_s(o.quick ? 0.5 : 1.0);
+    measure_latency(o, *v, l);
+  } catch (const std::exception& e) {
+    l.error = with_stderr(e.what(), server);
+  }
+  memory.push_back({"browser", server.hwm_kib(),
+                    "3 rooms of 1 viewer, then 1 room of " + std::to_string(o.browser_viewers) +
+                        " browser viewers, at 640x480"});
+  return r;
 }
 
 }  // namespace litstream::bench

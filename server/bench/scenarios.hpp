@@ -18,5 +18,9 @@ std::vector<CrowdPoint> run_fanout(const BenchOptions& o, std::vector<SectionMem
 // 1, 4, 8, 16 rooms, one viewer each, at 640x480 / 30 fps; then the idle server.
 std::vector<CrowdPoint> run_rooms_and_idle(const BenchOptions& o, IdleResult& idle,
                                            std::vector<SectionMemory>& memory);
+// Browser rendering at 640x480 / 30 fps: one JPEG, one binary and one JSON frame-state viewer
+// alone (bytes, server CPU); browser_viewers frame-state viewers of one room; change -> first
+// frame state with its version.
+BrowserResult run_browser(const BenchOptions& o, std::vector<SectionMemory>& memory);
 
 }  // namespace litstream::bench

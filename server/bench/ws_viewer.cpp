@@ -83,6 +83,8 @@ void Viewer::on_read(beast::error_code ec, std::size_t bytes) {
     buffer_.consume(buffer_.size());
     if (text.starts_with("{\"type\":\"frame\"")) {
       if (auto v = quick_version(text)) meta_version_ = *v;
+    } else if (text.starts_with("{\"type\":\"state\"")) {  // a JSON frame state
+      if (auto v = quick_version(text)) record_arrival(now, bytes, *v);
     } else {
       const auto msg = nlohmann::json::parse(text, nullptr, false);
       if (msg.is_object() && msg.contains("type")) {
@@ -102,19 +104,33 @@ void Viewer::on_read(beast::error_code ec, std::size_t bytes) {
       }
     }
   } else {
+    // A binary frame state ("LSF1", its params version a double at byte 16), else a JPEG
+    // announced by the "frame" message before it.
+    std::uint64_t version = meta_version_;
+    char magic[4] = {};
+    asio::buffer_copy(asio::buffer(magic), buffer_.data());
+    if (bytes >= 24 && std::string_view(magic, 4) == "LSF1") {
+      double v = 0.0;
+      asio::buffer_copy(asio::buffer(&v, sizeof v), buffer_.data() + 16);
+      version = std::uint64_t(v);
+    }
     buffer_.consume(buffer_.size());
-    std::lock_guard lock(mutex_);
-    if (arrivals_.size() < kMaxArrivals) {
-      arrivals_.push_back(now);
-      sizes_.push_back(std::uint32_t(bytes));
-    }
-    if (meta_version_ > frame_version_) {
-      frame_version_ = meta_version_;
-      frame_version_first_ = now;
-    }
-    cv_.notify_all();
+    record_arrival(now, bytes, version);
   }
   do_read();
+}
+
+void Viewer::record_arrival(Clock::time_point now, std::size_t bytes, std::uint64_t version) {
+  std::lock_guard lock(mutex_);
+  if (arrivals_.size() < kMaxArrivals) {
+    arrivals_.push_back(now);
+    sizes_.push_back(std::uint32_t(bytes));
+  }
+  if (version > frame_version_) {
+    frame_version_ = version;
+    frame_version_first_ = now;
+  }
+  cv_.notify_all();
 }
 
 void Viewer::send_text(std::string text) {

@@ -1,5 +1,6 @@
 // Bench viewers: Beast async WebSocket clients, all on one io_context run by one thread of
-// the bench process. A viewer records when each JPEG arrives and with which params version,
+// the bench process. A viewer records when each JPEG (or, in browser mode, each frame state)
+// arrives and with which params version,
 // and can send params patches; the bench's main thread waits on it with deadlines.
 #pragma once
 
@@ -50,6 +51,8 @@ class Viewer : public std::enable_shared_from_this<Viewer> {
   void on_read(boost::beast::error_code ec, std::size_t bytes);
   void pump();
   void fail(const std::string& what, boost::beast::error_code ec);
+  // A frame (JPEG or frame state) of `bytes` with params `version` arrived.
+  void record_arrival(Clock::time_point now, std::size_t bytes, std::uint64_t version);
 
   boost::beast::websocket::stream<boost::beast::tcp_stream> ws_;
   boost::beast::flat_buffer buffer_;

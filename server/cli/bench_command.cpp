@@ -1,5 +1,6 @@
 // litstream bench: the bare render/readback/encode loop, then the real server on loopback with
-// WebSocket viewers (end to end, latency, fan-out, rooms, idle); a table, and JSON (--json).
+// WebSocket viewers (end to end, latency, fan-out, rooms, idle, browser rendering); a table, and
+// JSON (--json).
 #include <algorithm>
 #include <boost/program_options.hpp>
 #include <chrono>
@@ -57,14 +58,16 @@ int run_bench(int argc, char** argv) {
   double seconds = 0;
   po::options_description desc(
       "litstream bench: measure render, readback and encode, then the real server on loopback\n"
-      "(end to end, change-to-frame latency, fan-out, rooms, idle). Prints a table.\nOptions");
+      "(end to end, change-to-frame latency, fan-out, rooms, idle, browser rendering). Prints a "
+      "table.\nOptions");
   desc.add_options()("help,h", "show this help")("json", po::value(&o.json_path),
                                                  "also write the results as JSON to FILE")(
       "quick", po::bool_switch(&o.quick), "short windows (a smoke run, under a minute)")(
       "seconds", po::value(&seconds),
       "measuring window of each server point (default 4, --quick 1)")(
       "sections", po::value(&sections)->multitoken(),
-      "run only these: bare,e2e,latency,fanout,rooms (rooms includes idle; e2e ratios need bare)")(
+      "run only these: bare,e2e,latency,fanout,rooms,browser (rooms includes idle; e2e ratios "
+      "need bare)")(
       "sizes", po::value(&sizes)->multitoken(),
       "sizes of the bare loop and end-to-end runs, e.g. 640x480,1280x720 (default 640x480 1280x720 "
       "1920x1080)");
@@ -96,7 +99,7 @@ int run_bench(int argc, char** argv) {
     for (const auto& s : o.sections)
       if (std::ranges::find(bench::kSections, s) == std::ranges::end(bench::kSections)) {
         std::cerr << "litstream bench: unknown section '" << s
-                  << "' (bare, e2e, latency, fanout, rooms)\n";
+                  << "' (bare, e2e, latency, fanout, rooms, browser)\n";
         return 2;
       }
   }
@@ -126,6 +129,8 @@ int run_bench(int argc, char** argv) {
   if (r.ran("fanout")) section("fan-out", [&] { r.fanout = bench::run_fanout(o, r.memory); });
   if (r.ran("rooms"))
     section("rooms and idle", [&] { r.rooms = bench::run_rooms_and_idle(o, r.idle, r.memory); });
+  if (r.ran("browser"))
+    section("browser rendering", [&] { r.browser = bench::run_browser(o, r.memory); });
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.load_end = bench::load_average_1m();
 
@@ -139,6 +144,11 @@ int run_bench(int argc, char** argv) {
   for (const auto& e : r.e2e) ok = ok && e.error.empty();
   for (const auto& p : r.fanout) ok = ok && p.error.empty();
   for (const auto& p : r.rooms) ok = ok && p.error.empty();
+  if (r.ran("browser")) {
+    ok = ok && r.browser.viewers.size() == 3 && r.browser.crowd.error.empty() &&
+         r.browser.latency.error.empty() && r.browser.latency.changes > 0;
+    for (const auto& v : r.browser.viewers) ok = ok && v.error.empty();
+  }
 
   bench::print_table(r, std::cout);
   if (!o.json_path.empty()) {
