@@ -14,8 +14,15 @@ add_test(NAME web_client.modules
          COMMAND ${LITSTREAM_NODE} --test ${e2e_dir}/unit/web_modules.test.mjs
          WORKING_DIRECTORY ${e2e_dir})
 set_tests_properties(web_client.modules PROPERTIES LABELS "unit;web" TIMEOUT 60)
+# The browser renderer's DOM-free parts: GLB, frame states, shader splice, uniforms.
+add_test(NAME web_client.render_modules
+         COMMAND ${LITSTREAM_NODE} --test ${e2e_dir}/unit/render_modules.test.mjs
+         WORKING_DIRECTORY ${e2e_dir})
+set_tests_properties(web_client.render_modules PROPERTIES LABELS "unit;web" TIMEOUT 60)
 
-foreach(suite view controls recovery fallback scene_glb)
+# browser_*: the page draws the scene itself (WebGL 2 on SwiftShader): its pixels against the
+# server's, the Server / Browser / Compare switch, and the fallbacks to server frames.
+foreach(suite view controls recovery fallback scene_glb browser_render browser_modes browser_fallback)
   add_test(NAME e2e.${suite}
            COMMAND ${LITSTREAM_NODE} --test --test-concurrency=1 ${e2e_dir}/${suite}.test.mjs
            WORKING_DIRECTORY ${e2e_dir})

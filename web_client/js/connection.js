@@ -1,6 +1,9 @@
 // The WebSocket to the server: connects, pairs each "frame" text message with the binary JPEG
-// that follows it, parses the JSON messages, and reconnects by itself with exponential backoff
-// (with jitter, so a classroom does not reconnect in lockstep after a server restart).
+// that follows it, tells frame states (binary "LSF1" or JSON "state") from everything else,
+// parses the JSON messages, and reconnects by itself with exponential backoff (with jitter, so
+// a classroom does not reconnect in lockstep after a server restart).
+
+import { isFrameState } from './render/frame-state.js';
 
 /** Delay before reconnect attempt n (0-based): base·2ⁿ capped, times a jitter in [0.8, 1.2). */
 export function backoffDelay(attempt, { base = 500, cap = 8000, random = Math.random } = {}) {
@@ -81,7 +84,8 @@ export class Connection extends EventTarget {
       this.scheduleRetry(false);
       return;
     }
-    ws.binaryType = 'blob';
+    // Array buffers, so that a frame state's magic can be read at once, in message order.
+    ws.binaryType = 'arraybuffer';
     this.ws = ws;
     this.pendingMeta = null;
     let opened = false;
@@ -119,13 +123,22 @@ export class Connection extends EventTarget {
         this.pendingMeta = message;
         return;
       }
+      if (message && message.type === 'state') {
+        this.dispatchEvent(new CustomEvent('framestate', { detail: { json: message, bytes: data.length } }));
+        return;
+      }
       this.dispatchEvent(new CustomEvent('message', { detail: message }));
       return;
     }
-    // Binary: one complete JPEG, described by the "frame" message just before it (if any).
+    if (isFrameState(data)) {
+      this.dispatchEvent(new CustomEvent('framestate', { detail: { buffer: data, bytes: data.byteLength } }));
+      return;
+    }
+    // Otherwise one complete JPEG, described by the "frame" message just before it (if any).
     const meta = this.pendingMeta;
     this.pendingMeta = null;
-    this.dispatchEvent(new CustomEvent('frame', { detail: { meta, blob: data } }));
+    const blob = data instanceof ArrayBuffer ? new Blob([data], { type: 'image/jpeg' }) : data;
+    this.dispatchEvent(new CustomEvent('frame', { detail: { meta, blob } }));
   }
 
   armSilenceTimer() {

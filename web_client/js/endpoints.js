@@ -22,6 +22,10 @@ export function endpoints(location, room) {
     schema: http('api/schema'),
     params: http(room === 'default' ? 'api/params' : `${scoped}params`),
     frame: http(room === 'default' ? 'api/frame.jpg' : `${scoped}frame.jpg`),
+    framePng: http(room === 'default' ? 'api/frame.png' : `${scoped}frame.png`),
+    sceneGlb: http(room === 'default' ? 'api/scene.glb' : `${scoped}scene.glb`),
+    shaders: http('shaders/'),
+    texture: (name) => http(`textures/${encodeURIComponent(name)}`),
     mjpeg: http(room === 'default' ? 'stream.mjpg' : `${scoped}stream.mjpg`),
     websocket: ws.href,
   };

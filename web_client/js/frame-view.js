@@ -7,11 +7,13 @@ export class FrameView {
   /**
    * @param {HTMLCanvasElement} canvas
    * @param {(info: {meta: object|null, bytes: number, width: number, height: number}) => void} onDrawn
+   * @param {(meta: object|null) => boolean} [isCurrent]  false: the canvas shows something newer, skip it
    */
-  constructor(canvas, onDrawn) {
+  constructor(canvas, onDrawn, isCurrent = () => true) {
     this.canvas = canvas;
     this.ctx = canvas.getContext('2d', { alpha: false });
     this.onDrawn = onDrawn;
+    this.isCurrent = isCurrent;
     this.busy = false;
     this.waiting = null;       // the newest frame not yet started
     this.dropped = 0;          // frames replaced before being decoded
@@ -81,6 +83,10 @@ export class FrameView {
   }
 
   draw(bitmap, blob, meta) {
+    if (!this.isCurrent(meta)) {
+      if (typeof bitmap.close === 'function') bitmap.close();
+      return;
+    }
     const width = bitmap.width;
     const height = bitmap.height;
     if (this.canvas.width !== width || this.canvas.height !== height) {

@@ -1,6 +1,7 @@
 // The page's wiring: builds each part of the page and connects them. The server link feeds the
-// params store, the live view and the status; the store feeds the side panel, the play button
-// and the version; edits from the panel, the steps and the keys go back through the link.
+// params store, the live view (JPEG frames, or frame states drawn through the render modes)
+// and the status; the store feeds the side panel, the play button and the version; edits from
+// the panel, the steps and the keys go back through the link.
 
 import { Connection } from './connection.js';
 import { endpoints, roomFromLocation } from './endpoints.js';
@@ -12,6 +13,7 @@ import { MjpegView } from './mjpeg-view.js';
 import { ParamsStore } from './params-store.js';
 import { PlayButton } from './play-button.js';
 import { Preferences } from './preferences.js';
+import { RenderModes, renderModeFromLocation } from './render-modes.js';
 import { RestApi } from './rest-api.js';
 import { createRoomToken } from './room-token.js';
 import { showRoomFooter } from './room-footer.js';
@@ -54,6 +56,13 @@ const link = new ServerLink({
   onError: (message, path) => toast.show(message, path),
   onAuthRefused: () => toast.show(text('token.refused', prefs.lang)),
   onAcknowledged: (version, sentAt) => numbers.acknowledged(version, sentAt),
+  onState: (state) => modes.push(state),
+  onViewRefused: (why) => modes.refused(why),
+});
+const modes = new RenderModes(document, {
+  ep, schema: () => api.schema(), store, view, link, lang,
+  onFallback: (message) => toast.show(message, '', 'error.render'),
+  onDrawTime: (ms) => numbers.setDrawTime(ms),
 });
 const edit = (patch) => link.edit(patch);
 
@@ -77,11 +86,12 @@ prefs.onLanguage((language) => {
   panel.setLanguage(language);
   status.render();
   play.update();
+  modes.render();
 });
 
 const snapshot = createSnapshot({
   room: ep.room,
-  current: () => link.latestFrame(),
+  current: async () => (await view.renderedPicture()) ?? link.latestFrame(),
   fetchFrame: () => api.frame(),
   onError: (message) => toast.show(message),
 });
@@ -102,5 +112,6 @@ function renderNumbers() {
 prefs.apply();
 panel.load();
 link.start();
+modes.set(renderModeFromLocation(window.location));
 setInterval(renderNumbers, 500);
 renderNumbers();

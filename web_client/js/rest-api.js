@@ -19,8 +19,16 @@ export class RestApi {
     this.fetch = fetch;
   }
 
-  /** The parameter schema; throws when the answer is not one. */
-  async schema() {
+  /** The parameter schema (asked for once, for the panel and the renderer); throws when the answer is not one. */
+  schema() {
+    this.schemaAnswer ??= this.fetchSchema().catch((err) => {
+      this.schemaAnswer = null;  // asked again next time
+      throw err;
+    });
+    return this.schemaAnswer;
+  }
+
+  async fetchSchema() {
     const res = await this.fetch(this.endpoints.schema, { cache: 'no-store' });
     if (!res.ok) throw new Error(`HTTP ${res.status}`);
     const schema = await res.json();

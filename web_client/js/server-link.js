@@ -1,10 +1,13 @@
-// The page's link to its room on the server: the WebSocket (frames, params, stats, patches)
-// while it gets through, else the MJPEG stream with params polled and patched over REST.
-// DOM-free: the socket, the REST calls and both views come in from outside.
+// The page's link to its room on the server: the WebSocket (frames or frame states, params,
+// stats, patches, who renders) while it gets through, else the MJPEG stream with params polled
+// and patched over REST. DOM-free: the socket, the REST calls and both views come in from outside.
 
 import { PatchSender } from './patch-sender.js';
 
 const POLL_MS = 2000;  // how often params are read over REST while on MJPEG
+// A "view" message unanswered this long is sent again: like any message it may have been
+// dropped by the server's message rate limit (--patch-rate), with no notice within a burst.
+const VIEW_RETRY_MS = 2000;
 
 export class ServerLink {
   /**
@@ -24,15 +27,26 @@ export class ServerLink {
    * @param {(message: string, path?: string) => void} [o.onError]  the server refused a change
    * @param {() => void} [o.onAuthRefused]
    * @param {(version: number, sentAt: number) => void} [o.onAcknowledged]  a patch took effect
+   * @param {(detail: {buffer?: ArrayBuffer, json?: object, bytes: number}) => void} [o.onState]  a frame state
+   * @param {(message: {render: string, format?: string}) => void} [o.onView]  the server applied a "view"
+   * @param {(why: string) => void} [o.onViewRefused]  browser rendering cannot be had over this link
    * @param {object} [o.senderOptions]  passed to PatchSender (tests: schedule, now)
+   * @param {number} [o.viewRetryMs]  how long a "view" message waits for its answer before it goes again
    */
   constructor({
     connection, api, store, token, view, mjpeg, onStatus, onOpen = () => {}, onPicture = () => {},
     onServerStats = () => {}, onError = () => {}, onAuthRefused = () => {}, onAcknowledged = () => {},
-    senderOptions = {},
+    onState = () => {}, onView = () => {}, onViewRefused = () => {}, senderOptions = {}, viewRetryMs = VIEW_RETRY_MS,
   }) {
     Object.assign(this, { connection, api, store, token, view, mjpeg });
-    this.on = { status: onStatus, open: onOpen, picture: onPicture, serverStats: onServerStats, error: onError, authRefused: onAuthRefused };
+    this.on = {
+      status: onStatus, open: onOpen, picture: onPicture, serverStats: onServerStats, error: onError,
+      authRefused: onAuthRefused, state: onState, view: onView, viewRefused: onViewRefused,
+    };
+    this.render = 'server';    // who draws: 'server' (JPEG frames) or 'browser' (frame states)
+    this.viewPending = false;  // a "view" message sent, its answer not yet in
+    this.viewTimer = 0;
+    this.viewRetryMs = viewRetryMs;
     this.mode = 'ws';          // 'ws' | 'mjpeg'
     this.conn = 'connecting';  // what was last reported to onStatus
     this.pollTimer = 0;
@@ -45,6 +59,28 @@ export class ServerLink {
     connection.addEventListener('state', (event) => this.onSocketState(event.detail));
     connection.addEventListener('message', (event) => this.onSocketMessage(event.detail));
     connection.addEventListener('frame', (event) => this.view.push(event.detail.blob, event.detail.meta));
+    connection.addEventListener('framestate', (event) => this.on.state(event.detail));
+  }
+
+  /** Asks the server for JPEG frames ('server') or frame states ('browser'); kept across reconnects. */
+  setRender(render) {
+    this.render = render === 'browser' ? 'browser' : 'server';
+    if (this.mode === 'mjpeg' && this.render === 'browser') {
+      this.on.viewRefused('mjpeg');
+      return;
+    }
+    this.sendView();
+  }
+
+  sendView() {
+    clearTimeout(this.viewTimer);
+    this.viewPending = this.connection.send({ type: 'view', render: this.render });
+    if (this.viewPending) this.viewTimer = setTimeout(() => { if (this.viewPending) this.sendView(); }, this.viewRetryMs);
+  }
+
+  viewSettled() {
+    this.viewPending = false;
+    clearTimeout(this.viewTimer);
   }
 
   /** True while the WebSocket is open and frames arrive on it (the page's own numbers apply). */
@@ -106,11 +142,13 @@ export class ServerLink {
       this.on.open();
       this.setConn('live');
       this.sendAuth();
+      if (this.render !== 'server') this.sendView();  // a new connection starts with JPEG frames
       this.sender.flush();
     } else if (state === 'connecting') {
       if (this.mode !== 'mjpeg') this.setConn(this.conn === 'live' || this.conn === 'waiting' ? 'reconnecting' : 'connecting');
     } else if (state === 'waiting') {
       this.sender.onDisconnect();
+      this.viewSettled();  // asked again on the next connection
       if (this.mode === 'mjpeg') return;
       this.setConn('waiting', retryAt);
       // WebSockets that never open while HTTP answers (a proxy that drops upgrades): MJPEG.
@@ -130,6 +168,12 @@ export class ServerLink {
       this.on.serverStats(msg);
     } else if (msg.type === 'auth') {
       if (!msg.ok) this.on.authRefused();
+    } else if (msg.type === 'view') {
+      if (msg.render === this.render) this.viewSettled();  // else the answer to an earlier switch
+      this.on.view(msg);
+    } else if (msg.type === 'error' && this.viewPending && ['/type', '/render', '/format'].includes(msg.path)) {
+      this.viewSettled();  // a server that cannot send frame states
+      this.on.viewRefused(String(msg.error ?? ''));
     } else if (msg.type === 'error' && msg.retry_after_ms !== undefined) {
       this.sender.onRateLimited(msg.retry_after_ms);  // not the user's mistake: no message, a retry
     } else if (msg.type === 'error') {
@@ -173,6 +217,8 @@ export class ServerLink {
     });
     this.view.show(false);
     this.setConn('mjpeg');
+    this.viewSettled();
+    if (this.render !== 'server') this.on.viewRefused('mjpeg');
     clearInterval(this.pollTimer);
     this.pollTimer = setInterval(() => this.fetchParams(), POLL_MS);
     this.sender.flush();

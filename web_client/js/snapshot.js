@@ -1,23 +1,25 @@
-// Snapshot: downloads the frame on screen as a JPEG named after the room, the time and the
-// params version, so that saved pictures sort and tell what they show.
+// Snapshot: downloads the frame on screen, named after the room, the time and the params
+// version, so that saved pictures sort and tell what they show: the JPEG the server sent, or
+// the frame the page drew itself as a PNG at the stream's size.
 
-/** "litstream-ROOM-YYYYMMDD-HHMMSS[-vN].jpg" (UTC). */
-export function snapshotName(room, date, version) {
+/** "litstream-ROOM-YYYYMMDD-HHMMSS[-vN].EXT" (UTC). */
+export function snapshotName(room, date, version, ext = 'jpg') {
   const stamp = date.toISOString().replace(/[-:]/g, '').replace(/\..*/, '').replace('T', '-');
-  return `litstream-${room}-${stamp}${Number.isFinite(version) ? `-v${version}` : ''}.jpg`;
+  return `litstream-${room}-${stamp}${Number.isFinite(version) ? `-v${version}` : ''}.${ext}`;
 }
 
 /**
  * Returns the snapshot action.
  * @param {object} o
  * @param {string} o.room
- * @param {() => {blob: Blob|null, version?: number}} o.current  the picture on screen, if the page has it
+ * @param {() => Promise<{blob: Blob|null, version?: number, ext?: string}>|{blob: Blob|null, version?: number, ext?: string}} o.current
+ *        the picture on screen, if the page has it
  * @param {() => Promise<Blob>} o.fetchFrame  the server's current frame, when the page has none
  * @param {(message: string) => void} o.onError
  */
 export function createSnapshot({ room, current, fetchFrame, onError }) {
   return async function snapshot() {
-    const { blob: shown, version } = current();
+    const { blob: shown, version, ext = 'jpg' } = await current();
     let blob = shown;
     if (!blob) {
       try {
@@ -29,7 +31,7 @@ export function createSnapshot({ room, current, fetchFrame, onError }) {
     }
     const a = document.createElement('a');
     a.href = URL.createObjectURL(blob);
-    a.download = snapshotName(room, new Date(), version);
+    a.download = snapshotName(room, new Date(), version, shown ? ext : 'jpg');
     document.body.append(a);
     a.click();
     a.remove();

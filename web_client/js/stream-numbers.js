@@ -1,5 +1,6 @@
-// The numbers under the view (#stats): fps, change→frame latency, bytes per frame, bandwidth,
-// resolution, viewers and the params version, from what this page drew and the server's stats.
+// The numbers under the view (#stats): fps, change→frame latency, bytes per frame (a JPEG or a
+// frame state), bandwidth, resolution, viewers, the params version and, while the page draws
+// the scene itself, its draw time; from what this page drew and the server's stats.
 
 import { formatBitrate, formatBytes, formatNumber } from './format.js';
 import { FrameStats, LatencyTracker } from './stats.js';
@@ -12,11 +13,18 @@ export class StreamNumbers {
     this.latency = new LatencyTracker();
     this.resolution = null;    // "W×H" of the last picture shown
     this.serverStats = null;   // the server's last "stats" message
+    this.drawMs = NaN;         // the page's own (median) draw time, while it draws
   }
 
-  /** A WebSocket frame was drawn. */
-  frameDrawn({ meta, bytes, width, height }) {
+  /** The page's time to draw a frame state (NaN: it does not draw). */
+  setDrawTime(ms) {
+    this.drawMs = ms;
+  }
+
+  /** A WebSocket frame (by: 'server') or a frame state the page drew (by: 'browser') was shown. */
+  frameDrawn({ meta, bytes, width, height, by }) {
     this.frameStats.add(bytes);
+    if (by === 'server') this.drawMs = NaN;
     if (meta) this.measure(() => this.latency.drawn(meta.version));
     this.showedPicture(width, height);
   }
@@ -56,6 +64,7 @@ export class StreamNumbers {
     this.cell('resolution').textContent = this.resolution ?? '—';
     const viewers = this.serverStats?.viewers;
     this.cell('viewers').textContent = live && Number.isFinite(viewers) ? String(viewers) : '—';
+    this.cell('draw').textContent = live && Number.isFinite(this.drawMs) ? `${formatNumber(this.drawMs, 1)} ms` : '—';
   }
 
   /** Runs a latency update and shows the latency at once when it completed a measurement. */

@@ -1,5 +1,5 @@
-// The #toast box: shows what the server refused (a message and the parameter's path) for a
-// few seconds, in the page's language.
+// The #toast box: shows what the server refused (a message and the parameter's path), or why
+// the page went back to server frames, for a few seconds, in the page's language.
 
 import { text } from './i18n.js';
 
@@ -13,10 +13,11 @@ export class Toast {
     this.hideTimer = 0;
   }
 
-  show(message, path) {
+  /** titleKey: whose message it is (default: the server refused something). */
+  show(message, path, titleKey = 'error.server') {
     const el = this.el;
     el.replaceChildren(
-      Object.assign(document.createElement('strong'), { textContent: text('error.server', this.lang()) }),
+      Object.assign(document.createElement('strong'), { textContent: text(titleKey, this.lang()) }),
       ' ',
       document.createTextNode(String(message ?? '')),
     );

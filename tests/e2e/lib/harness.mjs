@@ -19,6 +19,9 @@ try {
 export const CHROMIUM = process.env.LITSTREAM_CHROMIUM || '/usr/bin/chromium';
 const CHROMIUM_ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
   '--disable-background-networking', '--disable-component-update', '--disable-sync'];
+// WebGL 2 with no GPU: ANGLE on SwiftShader, which Chromium no longer falls back to by itself
+// without the "unsafe" switch. Only the suites that draw in the browser ask for it.
+export const WEBGL_ARGS = ['--use-angle=swiftshader', '--enable-unsafe-swiftshader'];
 
 export function binary() {
   const bin = process.env.LITSTREAM_BINARY;
@@ -84,13 +87,13 @@ export async function startServer({ port = 0, timeoutMs = 30000, args = [] } = {
   };
 }
 
-/** Chromium with a fresh user-data dir. Returns {context, newPage(), close()}. */
-export async function launchBrowser({ viewport = { width: 1280, height: 800 } } = {}) {
+/** Chromium with a fresh user-data dir (plus `args`, e.g. WEBGL_ARGS). Returns {context, newPage(), close()}. */
+export async function launchBrowser({ viewport = { width: 1280, height: 800 }, args = [] } = {}) {
   const userDataDir = await mkdtemp(path.join(tmpdir(), 'litstream-e2e-'));
   const context = await chromium.launchPersistentContext(userDataDir, {
     executablePath: CHROMIUM,
     headless: true,
-    args: CHROMIUM_ARGS,
+    args: [...CHROMIUM_ARGS, ...args],
     viewport,
     acceptDownloads: true,
   });
@@ -115,12 +118,12 @@ export async function launchBrowser({ viewport = { width: 1280, height: 800 } } 
  * Runs body({server, browser, page}) with a fresh server, browser and page that has loaded the
  * client; afterwards asserts that the page threw no uncaught error and cleans everything up.
  */
-export async function withSession(body, { path: pagePath = '/', viewport, beforeLoad } = {}) {
-  const server = await startServer();
+export async function withSession(body, { path: pagePath = '/', viewport, beforeLoad, browserArgs, serverArgs } = {}) {
+  const server = await startServer({ args: serverArgs });
   let browser;
   let status;
   try {
-    browser = await launchBrowser({ viewport });
+    browser = await launchBrowser({ viewport, args: browserArgs });
     const page = await browser.newPage();
     if (beforeLoad) await beforeLoad(page);
     await page.goto(server.url + pagePath);

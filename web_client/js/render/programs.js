@@ -1,0 +1,105 @@
+// The server's own shader files, put together exactly as the server does (docs/scene.md):
+// after the #version line the variant's defines, then "#line 1 1", lighting.glsl, "#line 2 0"
+// and the rest, so that a compile error names the right file and line. Four scene variants
+// (PER_FRAGMENT × BLINN) and the light marker's program.
+
+export const SHADER_FILES = ['scene.vert', 'scene.frag', 'lighting.glsl', 'marker.vert', 'marker.frag'];
+
+/** The scene program's variants in the server's order; the index is variantIndex(). */
+export const VARIANTS = [[], ['BLINN'], ['PER_FRAGMENT'], ['PER_FRAGMENT', 'BLINN']];
+
+/** The variant for a params document: shading "fragment" → PER_FRAGMENT, specular_model "blinn" → BLINN. */
+export function variantIndex(params) {
+  return (params?.shading === 'fragment' ? 2 : 0) + (params?.material?.specular_model === 'blinn' ? 1 : 0);
+}
+
+/**
+ * One shader's text: `source` with the defines and the included files spliced in after its
+ * #version line. includes: the files' texts, in source-string order 1, 2, …
+ */
+export function spliceShader(source, defines = [], includes = []) {
+  if (!defines.length && !includes.length) return source;
+  const eol = source.indexOf('\n');  // #version must stay the first line
+  if (eol < 0) return source;
+  let out = source.slice(0, eol + 1);
+  for (const d of defines) out += `#define ${d} 1\n`;
+  includes.forEach((text, k) => {
+    out += `#line 1 ${k + 1}\n${text}`;
+    if (!out.endsWith('\n')) out += '\n';
+  });
+  return `${out}#line 2 0\n${source.slice(eol + 1)}`;
+}
+
+/**
+ * "file:line: shader compile error:" plus the driver's log, where the line is the first
+ * position in the log ("ERROR: 0:12:" from ANGLE, "0:12(5):" from Mesa) and source string k ≥ 1
+ * is includes[k - 1]. The same message as the server's.
+ */
+export function compileErrorMessage(file, includes, log) {
+  const m = /(?:^|\s|ERROR:\s*)(\d+):(\d+)[(:]/.exec(log);
+  const source = m ? Number(m[1]) : 0;
+  const culprit = source >= 1 && source <= includes.length ? includes[source - 1] : file;
+  return `${culprit}:${m ? m[2] : '?'}: shader compile error:\n${String(log).trim()}`;
+}
+
+/** Fetches the shader files from `base` (…/shaders/): {name: text}. Throws naming a file that fails. */
+export async function fetchShaderSources(base, fetchFn = (...a) => globalThis.fetch(...a)) {
+  const texts = await Promise.all(SHADER_FILES.map(async (name) => {
+    const res = await fetchFn(new URL(name, base).href);
+    if (!res.ok) throw new Error(`GET /shaders/${name}: HTTP ${res.status}`);
+    return [name, await res.text()];
+  }));
+  return Object.fromEntries(texts);
+}
+
+/**
+ * Compiles and links every program. Returns {scene: [4 programs], marker}; each program is
+ * {program, uniforms: Map(name → {location, type})}. Throws "file:line: …" on an error.
+ */
+export function createPrograms(gl, sources) {
+  const lighting = [sources['lighting.glsl']];
+  const scene = VARIANTS.map((defines) => link(gl,
+    compile(gl, gl.VERTEX_SHADER, 'scene.vert', spliceShader(sources['scene.vert'], defines, lighting), ['lighting.glsl']),
+    compile(gl, gl.FRAGMENT_SHADER, 'scene.frag', spliceShader(sources['scene.frag'], defines, lighting), ['lighting.glsl']),
+    'scene.vert + scene.frag'));
+  const marker = link(gl,
+    compile(gl, gl.VERTEX_SHADER, 'marker.vert', sources['marker.vert']),
+    compile(gl, gl.FRAGMENT_SHADER, 'marker.frag', sources['marker.frag']),
+    'marker.vert + marker.frag');
+  return { scene, marker };
+}
+
+function compile(gl, type, file, text, includes = []) {
+  const shader = gl.createShader(type);
+  gl.shaderSource(shader, text);
+  gl.compileShader(shader);
+  if (!gl.getShaderParameter(shader, gl.COMPILE_STATUS) && !gl.isContextLost()) {
+    const log = gl.getShaderInfoLog(shader) ?? '';
+    gl.deleteShader(shader);
+    throw new Error(compileErrorMessage(file, includes, log));
+  }
+  return shader;
+}
+
+function link(gl, vs, fs, what) {
+  const program = gl.createProgram();
+  gl.attachShader(program, vs);
+  gl.attachShader(program, fs);
+  gl.linkProgram(program);
+  if (!gl.getProgramParameter(program, gl.LINK_STATUS) && !gl.isContextLost()) {
+    throw new Error(`${what}: shader link error:\n${(gl.getProgramInfoLog(program) ?? '').trim()}`);
+  }
+  gl.detachShader(program, vs);
+  gl.detachShader(program, fs);
+  gl.deleteShader(vs);
+  gl.deleteShader(fs);
+  // Every active uniform with its GL type, so that a parameter's value is set by what the
+  // shader declares (float, vec3, int, bool) and a new one needs no change here.
+  const uniforms = new Map();
+  const count = gl.getProgramParameter(program, gl.ACTIVE_UNIFORMS) ?? 0;
+  for (let i = 0; i < count; i++) {
+    const info = gl.getActiveUniform(program, i);
+    if (info) uniforms.set(info.name, { location: gl.getUniformLocation(program, info.name), type: info.type });
+  }
+  return { program, uniforms };
+}
