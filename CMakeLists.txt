@@ -61,7 +61,7 @@ endif()
 if(LITSTREAM_FUZZERS)
   add_subdirectory(tests/fuzz)
 endif()
-if(LITSTREAM_BUILD_TESTS)
+if(LITSTREAM_BUILD_TESTS AND LITSTREAM_SANITIZE)
   add_subdirectory(cmake/test-order)  # after tests/: which tests ctest -j starts first
 endif()
 

@@ -5,6 +5,10 @@
 # suites start first and run one after another beside the rest, and the longest tests do not
 # come last. A name that no longer exists is ignored: then only the order gets worse.
 # After a run ctest keeps measured costs in Testing/Temporary/CTestCostData.txt and uses those.
+# Only the sanitizer builds use it (scripts/sanitize.sh; their timing checks are widened by
+# LITSTREAM_TEST_SLOWDOWN): in the plain build the browser suites starting first would run
+# beside the fps checks of the render-fault and stream tests, which there have no slack (in one
+# run on this loaded machine three of them failed so); the plain build keeps the defined order.
 #
 # The COST is set by a file ctest includes here: this folder comes after tests/, so every test
 # is defined by then (set_tests_properties in a CTestTestfile reaches every test of the run).
