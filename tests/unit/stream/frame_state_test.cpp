@@ -20,10 +20,10 @@
 namespace litstream::stream {
 namespace {
 
-const std::vector<std::string> kTextures{"checker", "white", "bricks", "earth"};
+const std::vector<std::string> kStateTextures{"checker", "white", "bricks", "earth"};
 
 template <typename T>
-T read(const std::string& bytes, std::size_t at) {
+T read_le(const std::string& bytes, std::size_t at) {
   T v;
   EXPECT_LE(at + sizeof(T), bytes.size());
   std::memcpy(&v, bytes.data() + at, sizeof(T));
@@ -31,22 +31,22 @@ T read(const std::string& bytes, std::size_t at) {
 }
 
 // One draw of the binary form, as the page builds it: MV = T * R * S, N = R.
-struct DecodedDraw {
+struct DecodedStateDraw {
   int mesh, program;
   glm::mat4 mv;
   glm::mat3 normal;
 };
 
-DecodedDraw decode_draw(const std::string& bytes, std::size_t at) {
-  const int flags = read<std::uint8_t>(bytes, at + 1);
-  DecodedDraw d{read<std::uint8_t>(bytes, at), flags & 15, {}, {}};
+DecodedStateDraw decode_state_draw(const std::string& bytes, std::size_t at) {
+  const int flags = read_le<std::uint8_t>(bytes, at + 1);
+  DecodedStateDraw d{read_le<std::uint8_t>(bytes, at), flags & 15, {}, {}};
   // x y z w with the one of index `flags >> 4` left out (the largest, >= 0)
   const int dropped = flags >> 4;
   double q[4];
   double sum = 0.0;
   for (int i = 0, k = 0; i < 4; ++i) {
     if (i == dropped) continue;
-    q[i] = read<std::int16_t>(bytes, at + 2 + 2 * k++) / 32767.0;
+    q[i] = read_le<std::int16_t>(bytes, at + 2 + 2 * k++) / 32767.0;
     sum += q[i] * q[i];
   }
   q[dropped] = std::sqrt(std::max(0.0, 1.0 - sum));
@@ -54,16 +54,16 @@ DecodedDraw decode_draw(const std::string& bytes, std::size_t at) {
   const glm::dmat3 r{{1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)},
                      {2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x)},
                      {2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)}};
-  const glm::vec3 t{read<float>(bytes, at + 8), read<float>(bytes, at + 12),
-                    read<float>(bytes, at + 16)};
-  const float s = read<float>(bytes, at + 20);
+  const glm::vec3 t{read_le<float>(bytes, at + 8), read_le<float>(bytes, at + 12),
+                    read_le<float>(bytes, at + 16)};
+  const float s = read_le<float>(bytes, at + 20);
   d.normal = glm::mat3(r);
   d.mv = glm::mat4(glm::mat3(r) * s);
   d.mv[3] = glm::vec4(t, 1.0f);
   return d;
 }
 
-params::Params with_model(const std::string& model) {
+params::Params state_params(const std::string& model) {
   params::Params p;
   p.model = model;
   p.texture = "bricks";
@@ -74,7 +74,7 @@ TEST(FrameState, EveryModelIsPlacedByRotationTranslationAndUniformScale) {
   for (const std::string model : {"sphere", "cube", "torus", "spiral"}) {
     for (const double t : {0.0, 1.7, 12.25}) {
       render::FrameDraws f;
-      render::frame_draws(with_model(model), t, f);
+      render::frame_draws(state_params(model), t, f);
       for (const auto& d : f.draws) {
         const glm::mat3 m(d.model_view);
         const float s = glm::length(m[0]);
@@ -92,29 +92,30 @@ TEST(FrameState, EveryModelIsPlacedByRotationTranslationAndUniformScale) {
 
 TEST(FrameState, BinaryFormGivesTheRenderersMatricesByItsDocumentedLayout) {
   for (const std::string model : {"sphere", "cube", "torus", "spiral"}) {
-    const params::Params p = with_model(model);
+    const params::Params p = state_params(model);
     const double t = 3.3;
-    const auto state = make_frame_state(p, t, 41, 7, kTextures, false);
+    const auto state = make_frame_state(p, t, 41, 7, kStateTextures, false);
     render::FrameDraws f;
     render::frame_draws(p, t, f);
     const std::string& b = state->binary;
     ASSERT_EQ(b.size(), kFrameStateHeaderBytes + f.draws.size() * kFrameStateDrawBytes);
     EXPECT_EQ(b.substr(0, 4), "LSF1");
-    EXPECT_EQ(read<std::uint16_t>(b, 4), f.draws.size());
-    EXPECT_EQ(read<std::uint16_t>(b, 6), 2);  // "bricks"
-    EXPECT_EQ(read<double>(b, 8), 41.0);
-    EXPECT_EQ(read<double>(b, 16), 7.0);
-    EXPECT_EQ(read<double>(b, 24), t);
-    EXPECT_FLOAT_EQ(read<float>(b, 32), float(p.animation.speed * t));
-    EXPECT_FLOAT_EQ(read<float>(b, 36), float(p.animation.deform));
-    EXPECT_EQ(read<std::uint16_t>(b, 40), p.stream.width);
-    EXPECT_EQ(read<std::uint16_t>(b, 42), p.stream.height);
-    EXPECT_FLOAT_EQ(read<float>(b, 44), float(p.render.background[0]));
-    EXPECT_FLOAT_EQ(read<float>(b, 56), f.marker_colour.r);
+    EXPECT_EQ(read_le<std::uint16_t>(b, 4), f.draws.size());
+    EXPECT_EQ(read_le<std::uint16_t>(b, 6), 2);  // "bricks"
+    EXPECT_EQ(read_le<double>(b, 8), 41.0);
+    EXPECT_EQ(read_le<double>(b, 16), 7.0);
+    EXPECT_EQ(read_le<double>(b, 24), t);
+    EXPECT_FLOAT_EQ(read_le<float>(b, 32), float(p.animation.speed * t));
+    EXPECT_FLOAT_EQ(read_le<float>(b, 36), float(p.animation.deform));
+    EXPECT_EQ(read_le<std::uint16_t>(b, 40), p.stream.width);
+    EXPECT_EQ(read_le<std::uint16_t>(b, 42), p.stream.height);
+    EXPECT_FLOAT_EQ(read_le<float>(b, 44), float(p.render.background[0]));
+    EXPECT_FLOAT_EQ(read_le<float>(b, 56), f.marker_colour.r);
     for (int i = 0; i < 16; ++i)
-      EXPECT_EQ(read<float>(b, 68 + 4 * i), glm::value_ptr(f.projection)[i]);
+      EXPECT_EQ(read_le<float>(b, 68 + 4 * i), glm::value_ptr(f.projection)[i]);
     for (std::size_t k = 0; k < f.draws.size(); ++k) {
-      const DecodedDraw d = decode_draw(b, kFrameStateHeaderBytes + k * kFrameStateDrawBytes);
+      const DecodedStateDraw d =
+          decode_state_draw(b, kFrameStateHeaderBytes + k * kFrameStateDrawBytes);
       EXPECT_EQ(d.mesh, int(f.draws[k].mesh));
       EXPECT_EQ(d.program, int(f.draws[k].program));
       // A vertex at the object's radius lands within 1e-4 units of where the renderer puts it
@@ -142,8 +143,8 @@ TEST(FrameState, BinaryFormGivesTheRenderersMatricesByItsDocumentedLayout) {
 }
 
 TEST(FrameState, JsonFormHasTheSameDrawsWithFullMatrices) {
-  const params::Params p = with_model("spiral");
-  const auto state = make_frame_state(p, 2.0, 5, 3, kTextures, true);
+  const params::Params p = state_params("spiral");
+  const auto state = make_frame_state(p, 2.0, 5, 3, kStateTextures, true);
   render::FrameDraws f;
   render::frame_draws(p, 2.0, f);
   const auto j = nlohmann::json::parse(state->json);
@@ -156,22 +157,22 @@ TEST(FrameState, JsonFormHasTheSameDrawsWithFullMatrices) {
   EXPECT_EQ(j["draws"].back()["program"], "marker");
   for (int i = 0; i < 16; ++i)
     EXPECT_EQ(j["draws"][3]["mv"][i].get<float>(), glm::value_ptr(f.draws[3].model_view)[i]);
-  EXPECT_TRUE(make_frame_state(p, 2.0, 5, 3, kTextures, false)->json.empty());
+  EXPECT_TRUE(make_frame_state(p, 2.0, 5, 3, kStateTextures, false)->json.empty());
 }
 
 TEST(FrameState, WhatTheBinaryFormCannotCarryIsRefusedWithTheReason) {
   params::Params p;
   p.texture = "seigaiha";
   try {
-    make_frame_state(p, 0.0, 1, 1, kTextures, false);
+    make_frame_state(p, 0.0, 1, 1, kStateTextures, false);
     FAIL() << "an unknown texture was accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("seigaiha"), std::string::npos);
   }
 }
 
-struct Viewer : Subscriber {
-  explicit Viewer(ViewMode m) : mode(m) {}
+struct ModeViewer : Subscriber {
+  explicit ModeViewer(ViewMode m) : mode(m) {}
   ViewMode mode;
   std::vector<FramePtr> frames;
   std::vector<FrameStatePtr> states;
@@ -185,8 +186,8 @@ TEST(FrameState, ARoomOfBrowserViewersAsksForNoPixels) {
   params::ParamTable table;
   Metrics metrics;
   Room room("r", table, metrics, [] {});
-  auto browser = std::make_shared<Viewer>(ViewMode::Browser);
-  auto json = std::make_shared<Viewer>(ViewMode::BrowserJson);
+  auto browser = std::make_shared<ModeViewer>(ViewMode::Browser);
+  auto json = std::make_shared<ModeViewer>(ViewMode::BrowserJson);
   room.subscribe(browser);
   room.subscribe(json);
   auto job = room.begin_render(std::chrono::steady_clock::now());
@@ -195,7 +196,7 @@ TEST(FrameState, ARoomOfBrowserViewersAsksForNoPixels) {
   EXPECT_TRUE(job->states);
   EXPECT_TRUE(job->json_states);
 
-  auto jpeg = std::make_shared<Viewer>(ViewMode::Server);
+  auto jpeg = std::make_shared<ModeViewer>(ViewMode::Server);
   room.subscribe(jpeg);
   room.redraw();
   job = room.begin_render(std::chrono::steady_clock::now() + std::chrono::seconds(1));
