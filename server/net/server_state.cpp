@@ -47,10 +47,12 @@ params::TableOptions table_options(const ServeConfig& cfg) {
   return o;
 }
 
-stream::RenderServiceOptions render_options(const ServeConfig& cfg) {
+stream::RenderServiceOptions render_options(const ServeConfig& cfg,
+                                            const params::ParamTable& table) {
   stream::RenderServiceOptions o;
   o.shader_dir = cfg.shader_dir;
   o.texture_dir = cfg.texture_dir;
+  o.textures = table.find("texture")->choices;  // the schema's list, read once
   o.encoder_threads = cfg.encoder_threads;
   return o;
 }
@@ -67,10 +69,11 @@ stream::RegistryOptions registry_options(const ServeConfig& cfg, stream::RoomSto
 
 ServerState::ServerState(ServeConfig cfg)
     : config(std::move(cfg)), table(table_options(config)),
-      schema_text(params::json_schema(table).dump()), render(render_options(config), metrics),
-      store(config.state_dir), rooms(
-                                   table, metrics, config.max_rooms, [this] { render.wake(); },
-                                   registry_options(config, store)) {
+      schema_text(params::json_schema(table).dump()),
+      render(render_options(config, table), metrics), store(config.state_dir),
+      rooms(
+          table, metrics, config.max_rooms, [this] { render.wake(); },
+          registry_options(config, store)) {
   for (const auto& saved : store.load()) {
     params::Params p;
     try {

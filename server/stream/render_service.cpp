@@ -39,8 +39,7 @@ RendererInfo renderer_info(const render::Renderer& r) {
 RenderService::RenderService(RenderServiceOptions options, Metrics& metrics)
     : options_(std::move(options)), metrics_(metrics),
       probe_frame_(std::make_unique<render::RgbaFrame>()),
-      frames_(std::make_unique<FramePool>(std::max(2, options_.rgba_buffers))),
-      texture_names_(render::texture_names(options_.texture_dir)) {}
+      frames_(std::make_unique<FramePool>(std::max(2, options_.rgba_buffers))) {}
 
 RenderService::~RenderService() { stop(); }
 
@@ -270,7 +269,7 @@ bool RenderService::draw_next(std::unique_lock<std::mutex>& lock, const DueRoom&
 void RenderService::send_frame_state(Room& room, const RenderJob& job) {
   try {
     room.publish_state(make_frame_state(job.state->params, job.time, job.seq, job.state->version,
-                                        texture_names_, job.json_states),
+                                        options_.textures, job.json_states),
                        job.pixels);
     metrics_.frame_states.fetch_add(1, std::memory_order_relaxed);
   } catch (const std::exception& e) {  // a frame the format cannot carry: say so, go on

@@ -63,6 +63,8 @@ struct RendererInfo {
 struct RenderServiceOptions {
   std::filesystem::path shader_dir;   // GLSL ES 3.00 sources
   std::filesystem::path texture_dir;  // *.jpg textures; may be missing (built-ins only)
+  // The texture names in the schema's order: a frame state sends the index of its texture.
+  std::vector<std::string> textures;
   int encoder_threads = 2;
   int rgba_buffers = 3;            // frames in flight between render and encode
   std::size_t max_snapshots = 16;  // queued one-off frames before refusing
@@ -203,8 +205,6 @@ class RenderService {
   std::uint64_t wake_gen_ = 0;  // bumped by every wake(): the loop re-evaluates
   std::unique_ptr<FramePool> frames_;
   std::deque<Snapshot> snapshots_;
-  // The texture names in the schema's order, for the frame states' texture index. Immutable.
-  const std::vector<std::string> texture_names_;
 
   // encode_mutex_ guards encode_stopping_ and encode_jobs_ (render thread → encoders).
   std::mutex encode_mutex_;
