@@ -137,15 +137,13 @@ void WebsocketSession::apply_view(stream::ViewMode mode) {
 }
 
 // Every message costs a token, whatever its type: junk floods the server as well as patches.
+// At most one error a second tells the client that it is over the limit.
 bool WebsocketSession::admit_message() {
   const auto now = RateLimiter::Clock::now();
-  if (limiter_.try_take(now)) {
-    rate_notice_sent_ = false;
-    return true;
-  }
+  if (limiter_.try_take(now)) return true;
   state_.metrics.refuse(stream::Refusal::RateLimited);
-  if (!rate_notice_sent_) {
-    rate_notice_sent_ = true;
+  if (now >= next_rate_notice_) {
+    next_rate_notice_ = now + std::chrono::seconds(1);
     log::debug("ws", "viewer " + peer_ + " is over the message rate limit");
     send_error(rate_limit_message(state_.config.patch_rate, "messages") +
                    "; this one and the next until then are dropped",

@@ -87,9 +87,11 @@ class WebsocketSession : public std::enable_shared_from_this<WebsocketSession>,
   bool finished_ = false;
   bool close_sent_ = false;
   std::string close_reason_ = "server shutting down";  // strand only
-  ClientAuth auth_;                // write permission from an auth message (strand only)
-  RateLimiter limiter_;            // client messages (strand only)
-  bool rate_notice_sent_ = false;  // the "rate limited" error of the current excess is sent
+  ClientAuth auth_;      // write permission from an auth message (strand only)
+  RateLimiter limiter_;  // client messages (strand only)
+  // No second "rate limited" error before this: a flood that the server takes longer than one
+  // refill tick to read still gets one error, not one per refilled token (strand only).
+  RateLimiter::Clock::time_point next_rate_notice_{};
 
   // per-second stats (strand only)
   std::uint64_t frames_window_ = 0;

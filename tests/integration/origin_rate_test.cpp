@@ -201,7 +201,13 @@ TEST(RateLimit, WebSocketFloodIsDroppedWithOneErrorAndTheConnectionStaysUsable) 
   const auto metrics = http(port, "GET", "/metrics").body;
   EXPECT_EQ(metric(metrics, "litstream_refused_total{limit=\"rate_limited\"}"), kFlood - applied);
 
-  std::this_thread::sleep_for(200ms);
+  // A second flood more than a second later is told again.
+  std::this_thread::sleep_for(1100ms);
+  for (int i = 0; i < kFlood; ++i)
+    ASSERT_TRUE(ws.send_text(R"({"type":"params","patch":)" + shininess_patch(200 + i) + "}"));
+  ASSERT_TRUE(ws.read_type("error", 5s)) << "a later flood gets its own error";
+
+  std::this_thread::sleep_for(1100ms);
   ASSERT_TRUE(ws.send_text(R"({"type":"params","patch":{"material":{"shininess":7}}})"));
   for (;;) {  // broadcasts of the flood's accepted changes come first
     const auto p = ws.read_type("params", 5s);
