@@ -36,6 +36,10 @@ void WebsocketSession::run(Request req) {
   ws_.set_option(websocket::stream_base::decorator(
       [](websocket::response_type& res) { set_common_headers(res); }));
   ws_.read_message_max(state_.config.ws_message_limit);
+  // One WebSocket frame per message: with auto_fragment on, Beast cuts every message at its
+  // 4 KiB write buffer, so a 32 KiB JPEG took 8 frames and 8 sendmsg calls. Unfragmented, a
+  // server frame (never masked) goes out as header + payload in one gathered write.
+  ws_.auto_fragment(false);
   ws_.async_accept(req,
                    beast::bind_front_handler(&WebsocketSession::on_accept, shared_from_this()));
 }

@@ -191,6 +191,47 @@ HttpResult http_raw(std::uint16_t port, const std::string& request,
       timeout);
 }
 
+std::vector<WsFrameHeader> ws_frame_headers(std::uint16_t port, const std::string& target,
+                                            int count, std::chrono::milliseconds timeout) {
+  asio::io_context ioc;
+  beast::tcp_stream stream(ioc);
+  stream.expires_after(timeout);
+  stream.connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port));
+  const std::string upgrade = "GET " + target +
+                              " HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\n"
+                              "Connection: Upgrade\r\nSec-WebSocket-Version: 13\r\n"
+                              "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n\r\n";
+  asio::write(stream, asio::buffer(upgrade));
+  std::string data;
+  beast::error_code ec;
+  const auto fill = [&](std::size_t at_least) {  // false on timeout or close
+    while (!ec && data.size() < at_least) {
+      char chunk[65536];
+      const std::size_t n = stream.read_some(asio::buffer(chunk), ec);
+      data.append(chunk, n);
+    }
+    return data.size() >= at_least;
+  };
+  while (data.find("\r\n\r\n") == std::string::npos)
+    if (!fill(data.size() + 1)) throw std::runtime_error("no WebSocket handshake answer");
+  if (data.rfind("HTTP/1.1 101", 0) != 0) throw std::runtime_error("handshake refused: " + data);
+  data.erase(0, data.find("\r\n\r\n") + 4);
+
+  std::vector<WsFrameHeader> headers;
+  while (int(headers.size()) < count && fill(2)) {
+    const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(data[i]); };
+    WsFrameHeader h{(byte(0) & 0x80) != 0, byte(0) & 0x0f, std::uint64_t(byte(1) & 0x7f)};
+    const std::size_t extra = h.length == 126 ? 2 : h.length == 127 ? 8 : 0;
+    if (!fill(2 + extra)) break;
+    if (extra) h.length = 0;
+    for (std::size_t i = 0; i < extra; ++i) h.length = (h.length << 8) | byte(2 + i);
+    if (!fill(2 + extra + h.length)) break;  // a server's frames are never masked
+    data.erase(0, 2 + extra + h.length);
+    headers.push_back(h);
+  }
+  return headers;
+}
+
 struct WsClient::Impl {
   asio::io_context ioc;
   websocket::stream<beast::tcp_stream> ws{ioc};

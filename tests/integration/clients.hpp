@@ -100,6 +100,17 @@ class WsClient {
   std::unique_ptr<Impl> impl_;
 };
 
+// The WebSocket frames of a connection as the server cut them, read raw off the socket (a
+// WsClient sees whole messages only). The first `count` frame headers after the handshake,
+// fewer if `timeout` passes first; payloads are skipped.
+struct WsFrameHeader {
+  bool fin = false;
+  int opcode = 0;  // 0 continuation, 1 text, 2 binary, 8 close
+  std::uint64_t length = 0;
+};
+std::vector<WsFrameHeader> ws_frame_headers(std::uint16_t port, const std::string& target,
+                                            int count, std::chrono::milliseconds timeout);
+
 // GET of a multipart/x-mixed-replace stream; parts are read one at a time.
 class MjpegClient {
  public:

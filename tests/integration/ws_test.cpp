@@ -49,6 +49,24 @@ TEST(ServerWebSocket, BadMessagesGetAnErrorAndTheConnectionStaysOpen) {
   EXPECT_FALSE(ws.closed());
 }
 
+// Each message goes out as one WebSocket frame, so a frame costs the server one gathered
+// write per message (a fragmented 32 KiB JPEG took 8 frames and 8 system calls).
+TEST(ServerWebSocket, EveryMessageIsOneUnfragmentedFrame) {
+  ServerProcess server;
+  const auto frames = ws_frame_headers(server.port(), "/ws", 12, 10s);
+  ASSERT_EQ(frames.size(), 12u);
+  int jpegs = 0;
+  for (const auto& f : frames) {
+    EXPECT_TRUE(f.fin) << "opcode " << f.opcode << ", " << f.length << " bytes";
+    EXPECT_NE(f.opcode, 0) << "a continuation frame";
+    if (f.opcode == 2) {
+      ++jpegs;
+      EXPECT_GT(f.length, 8192u) << "a whole 640x480 JPEG in this frame";
+    }
+  }
+  EXPECT_GE(jpegs, 4);
+}
+
 TEST(ServerWebSocket, StatsArriveOnceASecond) {
   ServerProcess server;
   WsClient ws(server.port(), "/api/rooms/stats/ws");
