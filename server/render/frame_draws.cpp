@@ -1,8 +1,11 @@
 // The draw list of a frame (see frame_draws.hpp).
 #include "render/frame_draws.hpp"
 
+#include <algorithm>
+
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "render/draw_culling.hpp"
 #include "render/transforms.hpp"
 
 namespace litstream::render {
@@ -32,9 +35,19 @@ void frame_draws(const params::Params& params, double t, FrameDraws& out) {
   thread_local std::vector<DrawItem> objects;
   layout_scene(params, t, objects);
   const glm::mat4 view = view_matrix(params.camera);
+  const CullView cull{out.projection, out.height, out.deform};
   out.draws.clear();
-  for (const DrawItem& item : objects)
-    out.draws.push_back({item.mesh, DrawProgram::Scene, view * item.model});
+  for (const DrawItem& item : objects) {
+    const glm::mat4 model_view = view * item.model;
+    if (culled(item.mesh, model_view, cull)) continue;
+    out.draws.push_back(
+        {level_of_detail(item.mesh, model_view, cull), DrawProgram::Scene, model_view});
+  }
+  // Front to back (eye-space z of each centre, nearest first): the depth test then rejects
+  // hidden pixels before they are shaded. Depth decides the picture, not the order.
+  std::stable_sort(out.draws.begin(), out.draws.end(), [](const Draw& a, const Draw& b) {
+    return a.model_view[3][2] > b.model_view[3][2];
+  });
   if (params.light.marker)
     out.draws.push_back({MeshKind::SmallSphere, DrawProgram::Marker, marker_model_view(params)});
 }

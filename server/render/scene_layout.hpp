@@ -11,8 +11,19 @@
 
 namespace litstream::render {
 
-enum class MeshKind { Sphere, MediumSphere, Cube, Torus, SmallSphere, SmallCube };
-inline constexpr std::size_t kMeshKinds = std::size_t(MeshKind::SmallCube) + 1;
+// The numbers are those of the frame state's mesh byte: new meshes go at the end.
+// SmallerSphere and SmallestSphere are coarser levels of detail (draw_culling.hpp).
+enum class MeshKind {
+  Sphere,
+  MediumSphere,
+  Cube,
+  Torus,
+  SmallSphere,
+  SmallCube,
+  SmallerSphere,
+  SmallestSphere
+};
+inline constexpr std::size_t kMeshKinds = std::size_t(MeshKind::SmallestSphere) + 1;
 
 struct DrawItem {
   MeshKind mesh;

@@ -11,5 +11,7 @@ namespace litstream::render {
 
 MeshData mesh_data(MeshKind kind);
 std::string_view mesh_name(MeshKind kind);  // "sphere", "small_cube", ...
+// The slices round a sphere mesh's axis, as mesh_data() makes it; 0 for the other meshes.
+int sphere_slices(MeshKind kind);
 
 }  // namespace litstream::render

@@ -5,6 +5,7 @@
 // uniforms and every mesh in scene.glb, which the page loads once.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -115,8 +116,14 @@ TEST(ServerBrowserView, JsonStatesAndSwitchingBack) {
   EXPECT_EQ((*reply)["format"], "json");
   const auto state = ws.read_type("state", 5s);
   ASSERT_TRUE(state);
-  EXPECT_EQ((*state)["draws"].size(), 32u);
-  EXPECT_EQ((*state)["draws"][0]["mesh"], "medium_sphere");
+  // The spiral's 31 objects and the marker, less those too small to show at that moment.
+  const auto& draws = (*state)["draws"];
+  EXPECT_GE(draws.size(), 28u);
+  EXPECT_LE(draws.size(), 32u);
+  EXPECT_EQ(std::count_if(draws.begin(), draws.end(),
+                          [](const auto& d) { return d["mesh"] == "medium_sphere"; }),
+            1);
+  EXPECT_EQ(draws.back()["program"], "marker");
   EXPECT_EQ((*state)["draws"][0]["mv"].size(), 16u);
   EXPECT_EQ((*state)["draws"][0]["normal"].size(), 9u);
   EXPECT_EQ((*state)["projection"].size(), 16u);

@@ -1,6 +1,6 @@
 # Renderer tests: math without GL, pixels against a CPU Phong, behaviour, the CLI binary.
 litstream_test(render_math_test SOURCES render_math_test.cpp mesh_data_test.cpp
-               LIBS litstream_render LABELS unit)
+               draw_culling_test.cpp LIBS litstream_render LABELS unit)
 litstream_test(render_pixels_test SOURCES render_pixels_test.cpp render_deform_test.cpp
                phong_reference.cpp
                LIBS litstream_render LABELS unit)

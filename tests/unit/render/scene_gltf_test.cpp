@@ -79,12 +79,10 @@ TEST(SceneGltf, HasTheMeshesNodesCameraAndLightOfTheScene) {
          {"POSITION", "NORMAL", "TEXCOORD_0", "_TANGENT_U", "_CURVATURE", "_WAVE_WEIGHT"})
       ASSERT_TRUE(attributes.contains(name)) << mesh["name"] << " " << name;
     if (mesh["name"] == "light_marker") continue;
-    const MeshKind kinds[] = {MeshKind::Sphere, MeshKind::MediumSphere, MeshKind::Cube,
-                              MeshKind::Torus,  MeshKind::SmallSphere,  MeshKind::SmallCube};
-    const auto kind = std::find_if(std::begin(kinds), std::end(kinds),
-                                   [&](MeshKind k) { return mesh["name"] == mesh_name(k); });
-    ASSERT_NE(kind, std::end(kinds)) << mesh["name"];
-    const MeshData data = mesh_data(*kind);
+    std::size_t kind = 0;
+    while (kind < kMeshKinds && mesh["name"] != mesh_name(MeshKind(kind))) ++kind;
+    ASSERT_LT(kind, kMeshKinds) << mesh["name"];
+    const MeshData data = mesh_data(MeshKind(kind));
     const json& position = doc["accessors"][attributes["POSITION"].get<int>()];
     EXPECT_EQ(position["count"], data.vertices.size());
     EXPECT_TRUE(position.contains("min") && position.contains("max"));

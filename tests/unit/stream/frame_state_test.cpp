@@ -12,6 +12,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "render/frame_draws.hpp"
+#include "render/scene_meshes.hpp"
 #include "render/transforms.hpp"
 #include "stream/frame_state.hpp"
 #include "stream/metrics.hpp"
@@ -153,7 +154,8 @@ TEST(FrameState, JsonFormHasTheSameDrawsWithFullMatrices) {
   EXPECT_EQ(j["version"], 3);
   EXPECT_EQ(j["texture"], "bricks");
   ASSERT_EQ(j["draws"].size(), f.draws.size());
-  EXPECT_EQ(j["draws"][0]["mesh"], "medium_sphere");
+  for (std::size_t i = 0; i < f.draws.size(); ++i)
+    EXPECT_EQ(j["draws"][i]["mesh"], render::mesh_name(f.draws[i].mesh)) << i;
   EXPECT_EQ(j["draws"].back()["program"], "marker");
   for (int i = 0; i < 16; ++i)
     EXPECT_EQ(j["draws"][3]["mv"][i].get<float>(), glm::value_ptr(f.draws[3].model_view)[i]);

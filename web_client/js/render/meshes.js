@@ -3,7 +3,10 @@
 // location 0 only), and the UNSIGNED_INT indices.
 
 /** Mesh names by their number in a binary frame state (the server's MeshKind order). */
-export const MESH_NAMES = ['sphere', 'medium_sphere', 'cube', 'torus', 'small_sphere', 'small_cube'];
+export const MESH_NAMES = [
+  'sphere', 'medium_sphere', 'cube', 'torus', 'small_sphere', 'small_cube',
+  'smaller_sphere', 'smallest_sphere',  // coarser spheres for small ones on screen
+];
 
 /** glTF attribute → [shader location, components], as in shaders/scene.vert. */
 export const ATTRIBUTES = {
