@@ -60,10 +60,11 @@ int add_material(GlbWriter& glb, const params::Params& p,
   const int view = glb.add_buffer_view(jpeg);
   const int image =
       glb.add("images", {{"name", p.texture}, {"bufferView", view}, {"mimeType", "image/jpeg"}});
-  // As the renderer samples it: trilinear, repeating in u, clamped in v.
+  // As the renderer samples it: bilinear in the nearest mipmap level (LINEAR_MIPMAP_NEAREST),
+  // repeating in u, clamped in v.
   const int sampler =
       glb.add("samplers",
-              {{"magFilter", 9729}, {"minFilter", 9987}, {"wrapS", 10497}, {"wrapT", 33071}});
+              {{"magFilter", 9729}, {"minFilter", 9985}, {"wrapS", 10497}, {"wrapT", 33071}});
   const int texture = glb.add("textures", {{"sampler", sampler}, {"source", image}});
   return glb.add("materials", {{"name", "phong"},
                                {"pbrMetallicRoughness",

@@ -1,7 +1,8 @@
 // The scene's textures, the exact texels the server samples: GET /textures/{name} (a built-in
 // texture as PNG, a file as it is), decoded with no colour-space conversion, no premultiplied
 // alpha and no flip (row 0 of the image is t = 0, as the server uploads it), then mipmapped
-// and sampled like the server: trilinear, repeat in s, clamp in t. Cached by name.
+// and sampled like the server: bilinear in the nearest mipmap level, repeat in s, clamp in t.
+// Cached by name.
 
 export class TextureCache {
   /**
@@ -55,7 +56,7 @@ function upload(gl, image) {
   gl.pixelStorei(gl.UNPACK_COLORSPACE_CONVERSION_WEBGL, gl.NONE);
   gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA8, gl.RGBA, gl.UNSIGNED_BYTE, image);
   gl.generateMipmap(gl.TEXTURE_2D);
-  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.LINEAR_MIPMAP_LINEAR);
+  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.LINEAR_MIPMAP_NEAREST);  // as the server
   gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
   gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl.REPEAT);
   gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
