@@ -1,6 +1,7 @@
 // Bench table and JSON (see report.hpp).
 #include "bench/report.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -75,6 +76,54 @@ void browser_targets(const BenchResult& r, std::vector<Target>& t) {
       target(latency, l.error.empty() && l.changes >= 100 && l.p50 <= 5, fmt("%.1f ms", l.p50)));
 }
 
+// A crowd of `count` viewers (or rooms) each at >= `fps`.
+Target each_at_least(const std::vector<CrowdPoint>& points, int count, double fps,
+                     const std::string& name) {
+  const CrowdPoint* p = find_point(points, count);
+  return target(name, p && p->connected == count && p->min_fps >= fps,
+                p ? fmt("lowest %.1f fps", p->min_fps) : "not measured");
+}
+
+// Issue 6 and 14: one room's viewers.
+void fanout_targets(const BenchResult& r, std::vector<Target>& t) {
+  const std::string hundred_fps = "100 viewers each >= 29 fps";
+  const std::string two_hundred_fps = "200 viewers each >= 29 fps";
+  const std::string cpu = "100 viewers: server CPU <= 1.3x one viewer";
+  if (!r.ran("fanout")) {
+    for (const auto& name : {hundred_fps, two_hundred_fps, cpu}) t.push_back(not_run(name));
+    return;
+  }
+  t.push_back(each_at_least(r.fanout, 100, 29, hundred_fps));
+  t.push_back(each_at_least(r.fanout, 200, 29, two_hundred_fps));
+  const CrowdPoint* one = find_point(r.fanout, 1);
+  const CrowdPoint* hundred = find_point(r.fanout, 100);
+  const double ratio =
+      (one && hundred && one->server_cpu > 0) ? hundred->server_cpu / one->server_cpu : 0;
+  t.push_back(target(cpu, one && hundred && ratio <= 1.3,
+                     one && hundred ? fmt("%.2fx", ratio) : "not measured"));
+}
+
+// Issue 6 and 14: rooms of one viewer each, against a bare loop of one sphere; idle.
+void rooms_targets(const BenchResult& r, std::vector<Target>& t) {
+  const std::string eight = "8 rooms at 30 fps held (each >= 29 fps)";
+  const std::string sixteen = "16 rooms each >= 20 fps";
+  const std::string together = "16 rooms serve >= 1.2x a bare loop of one sphere";
+  const std::string idle = "idle < 1% of a core";
+  if (!r.ran("rooms")) {
+    for (const auto& name : {eight, sixteen, together, idle}) t.push_back(not_run(name));
+    return;
+  }
+  t.push_back(each_at_least(r.rooms, 8, 29, eight));
+  t.push_back(each_at_least(r.rooms, 16, 20, sixteen));
+  const CrowdPoint* p = find_point(r.rooms, 16);
+  const double bare = r.sphere_reference.fps;
+  const double ratio = p && bare > 0 ? p->mean_fps * p->count / bare : 0;
+  t.push_back(target(together, p && bare > 0 && ratio >= 1.2,
+                     p && bare > 0 ? fmt("%.2fx", ratio) : "not measured"));
+  t.push_back(target(idle, r.idle.error.empty() && r.idle.seconds > 0 && r.idle.cpu_percent < 1.0,
+                     fmt("%.2f%%", r.idle.cpu_percent)));
+}
+
 std::vector<Target> targets(const BenchResult& r) {
   std::vector<Target> t;
   const std::string e2e_name = "e2e fps >= 90% of bare loop";
@@ -89,6 +138,15 @@ std::vector<Target> targets(const BenchResult& r) {
       t.push_back(target(e2e_name + " at " + e.size.label(), e.error.empty() && e.ratio >= 0.9,
                          e.error.empty() ? fmt("%.0f%%", e.ratio * 100) : "error"));
   }
+  const std::string full_hd = "1920x1080 end to end >= 80 fps";
+  const auto hd = std::find_if(r.e2e.begin(), r.e2e.end(), [](const E2eResult& e) {
+    return e.size.width == 1920 && e.size.height == 1080;
+  });
+  if (hd == r.e2e.end())
+    t.push_back(not_run(full_hd, r.ran("e2e") ? "not run (--sizes)" : "not run"));
+  else
+    t.push_back(target(full_hd, hd->error.empty() && hd->fps >= 80,
+                       hd->error.empty() ? fmt("%.1f fps", hd->fps) : "error"));
 
   const auto& l = r.latency;
   if (r.ran("latency")) {
@@ -100,38 +158,29 @@ std::vector<Target> targets(const BenchResult& r) {
     t.push_back(not_run("latency p95 <= 30 ms"));
   }
 
-  if (r.ran("fanout")) {
-    const CrowdPoint* one = find_point(r.fanout, 1);
-    const CrowdPoint* hundred = find_point(r.fanout, 100);
-    t.push_back(target("100 viewers each >= 29 fps",
-                       hundred && hundred->min_fps >= 29 && hundred->connected == 100,
-                       hundred ? fmt("lowest %.1f fps", hundred->min_fps) : "not measured"));
-    const double ratio =
-        (one && hundred && one->server_cpu > 0) ? hundred->server_cpu / one->server_cpu : 0;
-    t.push_back(target("100 viewers: server CPU <= 1.3x one viewer", one && hundred && ratio <= 1.3,
-                       one && hundred ? fmt("%.2fx", ratio) : "not measured"));
-  } else {
-    t.push_back(not_run("100 viewers each >= 29 fps"));
-    t.push_back(not_run("100 viewers: server CPU <= 1.3x one viewer"));
-  }
-
-  if (r.ran("rooms")) {
-    const CrowdPoint* eight = find_point(r.rooms, 8);
-    t.push_back(target("8 rooms at 30 fps held (each >= 29 fps)", eight && eight->min_fps >= 29,
-                       eight ? fmt("lowest %.1f fps", eight->min_fps) : "not measured"));
-    t.push_back(target("idle < 1% of a core",
-                       r.idle.error.empty() && r.idle.seconds > 0 && r.idle.cpu_percent < 1.0,
-                       fmt("%.2f%%", r.idle.cpu_percent)));
-  } else {
-    t.push_back(not_run("8 rooms at 30 fps held (each >= 29 fps)"));
-    t.push_back(not_run("idle < 1% of a core"));
-  }
+  fanout_targets(r, t);
+  rooms_targets(r, t);
   browser_targets(r, t);
   return t;
 }
 
 json stage(const StageStats& s) {
   return {{"median_ms", s.median_ms}, {"p99_ms", s.p99_ms}, {"mean_ms", s.mean_ms}};
+}
+
+json bare_point(const BareResult& b) {
+  return {{"size", b.size.label()},
+          {"width", b.size.width},
+          {"height", b.size.height},
+          {"frames", b.frames},
+          {"draw_readback_split", b.split},
+          {b.split ? "draw" : "draw_readback", stage(b.draw)},
+          {"readback", b.split ? stage(b.readback) : json(nullptr)},
+          {"encode", stage(b.encode)},
+          {"total", stage(b.total)},
+          {"jpeg_bytes", b.jpeg_bytes},
+          {"fps", b.fps},
+          {"cpu_ms_per_frame", b.cpu_ms}};
 }
 
 json crowd(const std::vector<CrowdPoint>& v, const char* count_name) {
@@ -165,19 +214,7 @@ json to_json(const BenchResult& r) {
   for (const auto s : kSections) j["sections"][std::string(s)] = r.ran(s);
   if (r.ran("bare")) {
     j["bare"] = json::array();
-    for (const auto& b : r.bare)
-      j["bare"].push_back({{"size", b.size.label()},
-                           {"width", b.size.width},
-                           {"height", b.size.height},
-                           {"frames", b.frames},
-                           {"draw_readback_split", b.split},
-                           {b.split ? "draw" : "draw_readback", stage(b.draw)},
-                           {"readback", b.split ? stage(b.readback) : json(nullptr)},
-                           {"encode", stage(b.encode)},
-                           {"total", stage(b.total)},
-                           {"jpeg_bytes", b.jpeg_bytes},
-                           {"fps", b.fps},
-                           {"cpu_ms_per_frame", b.cpu_ms}});
+    for (const auto& b : r.bare) j["bare"].push_back(bare_point(b));
   }
   if (r.ran("e2e")) {
     j["e2e"] = json::array();
@@ -201,6 +238,7 @@ json to_json(const BenchResult& r) {
   if (r.ran("fanout")) j["fanout"] = crowd(r.fanout, "viewers");
   if (r.ran("rooms")) {
     j["rooms"] = crowd(r.rooms, "rooms");
+    j["rooms_sphere_reference"] = bare_point(r.sphere_reference);
     j["idle"] = {{"seconds", r.idle.seconds},
                  {"cpu_percent_of_core", r.idle.cpu_percent},
                  {"server_rss_kib", r.idle.rss_kib},
@@ -336,7 +374,10 @@ void print_table(const BenchResult& r, std::ostream& out) {
         f.rss_kib / 1024.0, f.client_cpu);
       if (!f.error.empty()) p("   error: %s\n", f.error.c_str());
     }
-    p("\n");
+    const BareResult& s = r.sphere_reference;
+    p("   yardstick, same run: bare loop of one textured sphere at 640x480, %.1f fps, %.2f CPU ms "
+      "per frame\n\n",
+      s.fps, s.cpu_ms);
   }
   p("6. Idle (the rooms server after every viewer left)");
   if (r.ran("rooms")) {
@@ -377,7 +418,7 @@ void print_table(const BenchResult& r, std::ostream& out) {
     "   every viewer (one pending frame each): memory follows rooms x sizes, not viewers or "
     "time.\n");
 
-  p("\nTargets (issue 6; browser rendering: issue 12)\n");
+  p("\nTargets (issue 6; browser rendering: issue 12; rooms, fan-out, 1080p: issue 14)\n");
   for (const auto& t : targets(r)) {
     const char* mark = t.outcome == Outcome::Met      ? "met "
                        : t.outcome == Outcome::Missed ? "MISS"

@@ -32,7 +32,7 @@ struct BenchOptions {
   int quality = 80;
   int max_fps = 1000;  // the server's --max-fps for the bench
   std::vector<Size> sizes{{640, 480}, {1280, 720}, {1920, 1080}};
-  std::vector<int> fanout{1, 10, 50, 100};
+  std::vector<int> fanout{1, 10, 50, 100, 200};
   std::vector<int> rooms{1, 4, 8, 16};
   int browser_viewers = 500;  // of one room, in browser mode
   std::string server_exe = "/proc/self/exe";
@@ -132,6 +132,7 @@ struct BenchResult {
   LatencyResult latency;
   std::vector<CrowdPoint> fanout;
   std::vector<CrowdPoint> rooms;
+  BareResult sphere_reference;  // of the rooms section: one textured sphere, bare loop, 640x480
   IdleResult idle;
   BrowserResult browser;
   std::vector<SectionMemory> memory;

@@ -128,7 +128,10 @@ int run_bench(int argc, char** argv) {
   if (r.ran("latency")) section("latency", [&] { r.latency = bench::run_latency(o, r.memory); });
   if (r.ran("fanout")) section("fan-out", [&] { r.fanout = bench::run_fanout(o, r.memory); });
   if (r.ran("rooms"))
-    section("rooms and idle", [&] { r.rooms = bench::run_rooms_and_idle(o, r.idle, r.memory); });
+    section("rooms and idle", [&] {
+      r.sphere_reference = bench::run_sphere_reference(o);
+      r.rooms = bench::run_rooms_and_idle(o, r.idle, r.memory);
+    });
   if (r.ran("browser"))
     section("browser rendering", [&] { r.browser = bench::run_browser(o, r.memory); });
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -140,7 +143,8 @@ int run_bench(int argc, char** argv) {
   if (r.ran("latency")) ok = ok && r.latency.error.empty() && r.latency.changes > 0;
   if (r.ran("fanout")) ok = ok && r.fanout.size() == o.fanout.size();
   if (r.ran("rooms"))
-    ok = ok && r.rooms.size() == o.rooms.size() && r.idle.error.empty() && r.idle.seconds > 0;
+    ok = ok && r.rooms.size() == o.rooms.size() && r.idle.error.empty() && r.idle.seconds > 0 &&
+         r.sphere_reference.frames > 0;
   for (const auto& e : r.e2e) ok = ok && e.error.empty();
   for (const auto& p : r.fanout) ok = ok && p.error.empty();
   for (const auto& p : r.rooms) ok = ok && p.error.empty();
