@@ -14,22 +14,23 @@ void SessionSet::add(const std::shared_ptr<Closable>& s) {
   sessions_.push_back(s);
 }
 
-void SessionSet::remove(const Closable* s) {
+// Called from a session's destructor: its own entry has expired already. No weak_ptr is
+// locked while mutex_ is held, here or in add(): a strong reference made under the lock could
+// be the last one when it goes, and the destructor it runs would take mutex_ again (seen: the
+// server hung when hundreds of viewers left at once).
+void SessionSet::remove(const Closable*) {
   std::lock_guard lock(mutex_);
-  std::erase_if(sessions_, [s](const auto& w) {
-    const auto p = w.lock();
-    return !p || p.get() == s;
-  });
+  std::erase_if(sessions_, [](const auto& w) { return w.expired(); });
 }
 
 void SessionSet::shutdown_all() {
-  std::vector<std::shared_ptr<Closable>> live;
+  std::vector<std::weak_ptr<Closable>> copy;
   {
     std::lock_guard lock(mutex_);
-    for (const auto& w : sessions_)
-      if (auto p = w.lock()) live.push_back(std::move(p));
+    copy = sessions_;
   }
-  for (const auto& s : live) s->shutdown();
+  for (const auto& w : copy)  // locked outside mutex_ (see remove())
+    if (const auto s = w.lock()) s->shutdown();
 }
 
 std::size_t SessionSet::size() const {

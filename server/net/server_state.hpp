@@ -56,7 +56,7 @@ class Closable {
 class SessionSet {
  public:
   void add(const std::shared_ptr<Closable>& s);
-  void remove(const Closable* s);
+  void remove(const Closable* s);  // from s's destructor
   void shutdown_all();
   std::size_t size() const;
 
