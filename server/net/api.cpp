@@ -7,7 +7,9 @@
 #include <nlohmann/json.hpp>
 
 #include "log.hpp"
+#include "net/class_api.hpp"
 #include "net/etag.hpp"
+#include "net/request_auth.hpp"
 #include "net/responses.hpp"
 #include "net/static_files.hpp"
 #include "params/param_json.hpp"
@@ -29,88 +31,19 @@ Response json_ok(const Request& req, const json& body, http::status status = htt
   return json_response(reply_to(req), status, body);
 }
 
-Response method_not_allowed(const Request& req, std::string_view allow) {
-  Response res = error(req, http::status::method_not_allowed,
-                       std::string(req.method_string()) +
-                           " is not allowed here; allowed: " + std::string(allow));
-  res.set(http::field::allow, bsv(allow));
-  return res;
-}
-
-// The media type of Content-Type, lower case, without parameters.
-std::string media_type(const Request& req) {
-  const auto it = req.find(http::field::content_type);
-  if (it == req.end()) return {};
-  std::string_view v(it->value().data(), it->value().size());
-  v = v.substr(0, v.find(';'));
-  while (!v.empty() && (v.back() == ' ' || v.back() == '\t')) v.remove_suffix(1);
-  while (!v.empty() && (v.front() == ' ' || v.front() == '\t')) v.remove_prefix(1);
-  std::string out(v);
-  std::transform(out.begin(), out.end(), out.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return out;
-}
-
 Response params_response(const Request& req, const stream::ParamsState& s) {
   Response res = body_response(reply_to(req), http::status::ok, "application/json", s.json);
   res.set("X-Litstream-Version", std::to_string(s.version));
   return res;
 }
 
-// The token of "Authorization: Bearer <token>"; nullopt when there is none.
-std::optional<std::string> bearer_token(const Request& req) {
-  const auto it = req.find(http::field::authorization);
-  if (it == req.end()) return std::nullopt;
-  std::string_view v(it->value().data(), it->value().size());
-  if (v.size() < 7 || !beast::iequals(bsv(v.substr(0, 7)), "Bearer ")) return std::nullopt;
-  v.remove_prefix(7);
-  while (!v.empty() && v.front() == ' ') v.remove_prefix(1);
-  while (!v.empty() && (v.back() == ' ' || v.back() == '\t')) v.remove_suffix(1);
-  if (v.empty()) return std::nullopt;
-  return std::string(v);
-}
-
-// 401 (no token) or 403 (a wrong one); the token itself is never part of the answer.
-Response auth_error(ServerState& state, const Request& req, bool no_token,
-                    const std::string& what) {
-  state.metrics.refuse(no_token ? stream::Refusal::Unauthorized : stream::Refusal::Forbidden);
-  Response res = error(req, no_token ? http::status::unauthorized : http::status::forbidden,
-                       no_token ? what + " needs Authorization: Bearer <token>"
-                                : "the token does not allow " + what);
-  if (no_token) res.set(http::field::www_authenticate, "Bearer realm=\"litstream\"");
-  return res;
-}
-
-// Room writes: nullopt when allowed, else the 401/403 answer.
-std::optional<Response> check_write(ServerState& state, const stream::Room& room,
-                                    const Request& req) {
-  const auto token = bearer_token(req);
-  switch (state.write_access(room, token)) {
-    case ServerState::Access::Ok: return std::nullopt;
-    case ServerState::Access::NoToken:
-      return auth_error(state, req, true, "changing room '" + room.name() + "' (it is protected)");
-    case ServerState::Access::WrongToken:
-      return auth_error(state, req, false, "changing room '" + room.name() + "'");
-  }
-  return std::nullopt;
-}
-
-// Creating or deleting rooms in admin mode: nullopt when allowed, else the 401/403 answer.
-std::optional<Response> check_admin(ServerState& state, const Request& req,
-                                    const std::string& what) {
-  if (!state.admin_mode()) return std::nullopt;
-  const auto token = bearer_token(req);
-  if (!token) return auth_error(state, req, true, what);
-  if (!state.is_admin(*token)) return auth_error(state, req, false, what);
-  return std::nullopt;
-}
-
-Response handle_params(ServerState& state, stream::Room& room, const Request& req) {
+Response handle_params(ServerState& state, stream::Room& room, const Request& req,
+                       std::string_view client) {
   const auto method = req.method();
   if (method == http::verb::get) return params_response(req, *room.state());
   if (method != http::verb::patch && method != http::verb::put)
     return method_not_allowed(req, "GET, PATCH, PUT");
-  if (auto refused = check_write(state, room, req)) return std::move(*refused);
+  if (auto refused = check_write(state, room, req, client)) return std::move(*refused);
   const std::string type = media_type(req);
   const bool patch = method == http::verb::patch;
   const bool type_ok =
@@ -166,17 +99,20 @@ Response handle_healthz(ServerState& state, const Request& req) {
 // What anyone may know of a room (never its token).
 json room_json(const stream::Room& r) {
   const double cap = r.fps_cap();
+  const stream::ClassState held = r.class_state();
   return {{"name", r.name()},
           {"viewers", r.viewers()},
           {"fps", std::round(r.fps() * 10.0) / 10.0},
           {"version", r.state()->version},
           {"protected", r.is_protected()},
+          {"locked", held.locked},
+          {"spotlight", held.spotlight.empty() ? json(nullptr) : json(held.spotlight)},
           {"fps_cap", cap > 0.0 ? json(std::round(cap * 10.0) / 10.0) : json(nullptr)}};
 }
 
 // POST /api/rooms {"name": ..., "token": ...?}
-Response create_room(ServerState& state, const Request& req) {
-  if (auto refused = check_admin(state, req, "creating a room")) return std::move(*refused);
+Response create_room(ServerState& state, const Request& req, std::string_view client) {
+  if (auto refused = check_admin(state, req, client, "creating a room")) return std::move(*refused);
   if (media_type(req) != "application/json")
     return error(req, http::status::unsupported_media_type,
                  "POST /api/rooms needs Content-Type application/json");
@@ -224,21 +160,34 @@ Response create_room(ServerState& state, const Request& req) {
   return res;
 }
 
-Response handle_rooms(ServerState& state, const Request& req) {
-  if (req.method() == http::verb::post) return create_room(state, req);
+Response handle_rooms(ServerState& state, const Route& route, const Request& req,
+                      std::string_view client) {
+  if (req.method() == http::verb::post) return create_room(state, req, client);
   if (req.method() != http::verb::get) return method_not_allowed(req, "GET, POST");
   std::vector<std::shared_ptr<stream::Room>> rooms;
   state.rooms.list(rooms);
   json list = json::array();
-  for (const auto& r : rooms) list.push_back(room_json(*r));
+  // ?class=NAME: that class's rooms, and its spotlight (else the server's).
+  std::string klass;
+  if (const auto q = query_value(route.query, "class")) {
+    if (!percent_decode(*q, klass) || !stream::valid_class_name(klass))
+      return error(req, http::status::bad_request,
+                   "class names are " + std::string(stream::kRoomNameRule) + ", at most " +
+                       std::to_string(stream::kMaxClassName));
+  }
+  for (const auto& r : rooms)
+    if (klass.empty() || stream::class_of(r->name()) == klass) list.push_back(room_json(*r));
+  const auto spot = state.spotlights.of_class(klass);
   return json_ok(req, json{{"rooms", list},
                            {"max_rooms", state.rooms.max_rooms()},
                            {"admin_mode", state.admin_mode()},
-                           {"frame_budget", state.rooms.frame_budget()}});
+                           {"frame_budget", state.rooms.frame_budget()},
+                           {"spotlight", spot ? json(*spot) : json(nullptr)}});
 }
 
 // GET or DELETE /api/rooms/{room}
-Response handle_room_item(ServerState& state, const Route& route, const Request& req) {
+Response handle_room_item(ServerState& state, const Route& route, const Request& req,
+                          std::string_view client) {
   if (req.method() != http::verb::get && req.method() != http::verb::delete_)
     return method_not_allowed(req, "GET, DELETE");
   const auto room = state.rooms.find(route.room);
@@ -247,9 +196,10 @@ Response handle_room_item(ServerState& state, const Route& route, const Request&
     return json_ok(req, room_json(*room));
   }
   if (state.admin_mode()) {
-    if (auto refused = check_admin(state, req, "deleting a room")) return std::move(*refused);
+    if (auto refused = check_admin(state, req, client, "deleting a room"))
+      return std::move(*refused);
   } else if (room) {
-    if (auto refused = check_write(state, *room, req)) return std::move(*refused);
+    if (auto refused = check_write(state, *room, req, client)) return std::move(*refused);
   }
   if (route.room == stream::kDefaultRoom)
     return error(req, http::status::conflict,
@@ -261,6 +211,7 @@ Response handle_room_item(ServerState& state, const Route& route, const Request&
       return error(req, http::status::not_found, "no room '" + route.room + "'");
     default: return error(req, http::status::bad_request, "bad room name");
   }
+  state.room_deleted(route.room);
   log::info("api", "room " + route.room + " deleted");
   return empty_response(reply_to(req), http::status::no_content);
 }
@@ -433,7 +384,8 @@ std::shared_ptr<stream::Room> room_for(ServerState& state, const Route& route, c
   return found.room;
 }
 
-void handle_request(ServerState& state, const Route& route, Request&& req, Send send) {
+void handle_request(ServerState& state, const Route& route, Request&& req, Send send,
+                    std::string_view client) {
   switch (route.resource) {
     case Resource::Healthz:
       if (req.method() != http::verb::get) return send(method_not_allowed(req, "GET"));
@@ -444,8 +396,10 @@ void handle_request(ServerState& state, const Route& route, Request&& req, Send 
                                 "text/plain; version=0.0.4; charset=utf-8",
                                 state.metrics.prometheus()));
     }
-    case Resource::RoomList: return send(handle_rooms(state, req));
-    case Resource::RoomItem: return send(handle_room_item(state, route, req));
+    case Resource::RoomList: return send(handle_rooms(state, route, req, client));
+    case Resource::RoomItem: return send(handle_room_item(state, route, req, client));
+    case Resource::RoomLock: return send(handle_room_lock(state, route, req, client));
+    case Resource::Class: return send(handle_class(state, route, req, client));
     case Resource::Static: return send(handle_file(state.config.web_root, route.path, route, req));
     case Resource::Shader:
       return send(handle_file(
@@ -475,7 +429,7 @@ void handle_request(ServerState& state, const Route& route, Request&& req, Send 
     return send(body_response(reply_to(req), http::status::ok, "application/json",
                               state.schema_text, "no-cache"));
   }
-  if (route.resource == Resource::Params) return send(handle_params(state, *room, req));
+  if (route.resource == Resource::Params) return send(handle_params(state, *room, req, client));
   if (route.resource == Resource::SceneGlb) return send(handle_scene_glb(state, *room, route, req));
   handle_frame(state, std::move(room), route, req, std::move(send));
 }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <functional>
+#include <string_view>
 
 #include "net/http_types.hpp"
 #include "net/routes.hpp"
@@ -12,7 +13,9 @@ namespace litstream::net {
 
 using Send = std::function<void(Response&&)>;
 
-void handle_request(ServerState& state, const Route& route, Request&& req, Send send);
+// `client`: the address the request came from (the auth throttle counts per address).
+void handle_request(ServerState& state, const Route& route, Request&& req, Send send,
+                    std::string_view client);
 
 // 400 for a bad room name, 429 when no room can be created; nullptr then, with `error` set.
 std::shared_ptr<stream::Room> room_for(ServerState& state, const Route& route, const Request& req,

@@ -38,12 +38,23 @@ void handle_auth(const json& msg, MessageContext& c) {
   if (token == msg.end() || !token->is_string())
     throw params::ParamError("/token", "an auth message needs a string \"token\"");
   if (!c.auth) throw params::ParamError("/type", "auth is not available on this connection");
-  c.auth->may_write = c.auth->check && c.auth->check(token->get_ref<const std::string&>());
-  c.auth->reply = protocol::wire_text(protocol::AuthReply{c.auth->may_write});
+  const ClientAuth::Verdict v =
+      c.auth->check ? c.auth->check(token->get_ref<const std::string&>()) : ClientAuth::Verdict{};
+  c.auth->may_write = v.ok;
+  c.auth->admin = v.ok && v.admin;
+  c.auth->retry_after = v.retry_after;
+  protocol::AuthReply reply;
+  reply.ok = v.ok;
+  if (v.retry_after) reply.retry_after_ms = v.retry_after->count();
+  c.auth->reply = protocol::wire_text(reply);
 }
 
 // {"type":"params","patch":{...}}: a merge patch of the room's parameters, all or nothing.
 void handle_params(const json& msg, MessageContext& c) {
+  if (c.room.locked() && !(c.auth && c.auth->admin))
+    throw params::ParamError("", "room '" + c.room.name() +
+                                     "' is locked by the teacher: its parameters cannot be "
+                                     "changed now (watching goes on)");
   if (c.room.is_protected() && !(c.auth && c.auth->may_write))
     throw params::ParamError(
         "", "room '" + c.room.name() +

@@ -4,6 +4,7 @@
 // WebsocketSession calls it for every text message; the fuzzer calls it directly.
 #pragma once
 
+#include <chrono>
 #include <functional>
 #include <optional>
 #include <string>
@@ -24,10 +25,19 @@ struct ClientMessageError {
 };
 
 // The connection's write permission for a protected room: {"type":"auth","token":...} asks
-// `check` and sets `may_write`; `reply` gets the {"type":"auth","ok":...} answer to send.
+// `check` and sets `may_write` (and `admin`: the admin's token, which writes locked rooms
+// too); `reply` gets the {"type":"auth","ok":...} answer to send. A check refused because
+// the address tried too many wrong tokens sets `retry_after`.
 struct ClientAuth {
-  std::function<bool(std::string_view token)> check;
+  struct Verdict {
+    bool ok = false;
+    bool admin = false;
+    std::optional<std::chrono::milliseconds> retry_after;
+  };
+  std::function<Verdict(std::string_view token)> check;
   bool may_write = false;
+  bool admin = false;
+  std::optional<std::chrono::milliseconds> retry_after;
   std::string reply;
 };
 

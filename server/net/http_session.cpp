@@ -15,7 +15,11 @@ constexpr ReplyTo kUnreadRequest{11, false};
 
 HttpSession::HttpSession(tcp::socket&& socket, ServerState& state)
     : stream_(std::move(socket)), strand_(stream_.get_executor()), state_(state),
-      limiter_(state.config.patch_rate, state.config.patch_rate) {}
+      limiter_(state.config.patch_rate, state.config.patch_rate) {
+  beast::error_code ec;
+  const auto ep = stream_.socket().remote_endpoint(ec);
+  if (!ec) client_ = ep.address().to_string();
+}
 
 HttpSession::~HttpSession() { state_.sessions.remove(this); }
 
@@ -76,12 +80,13 @@ void HttpSession::dispatch(Request&& req) {
   const bool streaming = (r.resource == Resource::WebSocket && websocket::is_upgrade(req)) ||
                          (r.resource == Resource::Mjpeg && req.method() == http::verb::get);
   if (!streaming) {
-    return handle_request(state_, r, std::move(req),
-                          [self = shared_from_this(),
-                           cors = std::move(guard.cors_origin)](Response&& res) {
-                            add_cors_headers(res, cors);
-                            self->send(std::move(res));
-                          });
+    return handle_request(
+        state_, r, std::move(req),
+        [self = shared_from_this(), cors = std::move(guard.cors_origin)](Response&& res) {
+          add_cors_headers(res, cors);
+          self->send(std::move(res));
+        },
+        client_);
   }
   std::optional<Response> err;
   auto room = room_for(state_, r, req, err);

@@ -38,6 +38,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession>, public Clo
   std::shared_ptr<Response> writing_;
   std::array<char, 4096> drain_{};
   RateLimiter limiter_;    // state changes on this connection
+  std::string client_;     // the peer's address (the auth throttle counts per address)
   bool detached_ = false;  // the socket went to a WebSocket or MJPEG session
 };
 

@@ -1,5 +1,8 @@
 #include "net/responses.hpp"
 
+#include <algorithm>
+#include <cctype>
+
 namespace litstream::net {
 
 Response body_response(ReplyTo to, http::status status, std::string_view content_type,
@@ -29,6 +32,27 @@ Response empty_response(ReplyTo to, http::status status) {
   res.keep_alive(to.keep_alive);
   res.prepare_payload();
   return res;
+}
+
+Response method_not_allowed(const Request& req, std::string_view allow) {
+  Response res = json_error(reply_to(req), http::status::method_not_allowed,
+                            std::string(req.method_string()) +
+                                " is not allowed here; allowed: " + std::string(allow));
+  res.set(http::field::allow, bsv(allow));
+  return res;
+}
+
+std::string media_type(const Request& req) {
+  const auto it = req.find(http::field::content_type);
+  if (it == req.end()) return {};
+  std::string_view v(it->value().data(), it->value().size());
+  v = v.substr(0, v.find(';'));
+  while (!v.empty() && (v.back() == ' ' || v.back() == '\t')) v.remove_suffix(1);
+  while (!v.empty() && (v.front() == ' ' || v.front() == '\t')) v.remove_prefix(1);
+  std::string out(v);
+  std::transform(out.begin(), out.end(), out.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return out;
 }
 
 void set_common_headers(http::fields& headers) {

@@ -29,6 +29,11 @@ Response json_error(ReplyTo to, http::status status, std::string_view message,
 // No body (204, or a preflight answer).
 Response empty_response(ReplyTo to, http::status status);
 
+// 405 with Allow: `allow`.
+Response method_not_allowed(const Request& req, std::string_view allow);
+// The media type of the request's Content-Type, lower case, without parameters ("" if none).
+std::string media_type(const Request& req);
+
 // What every answer carries, whichever way it leaves (HttpSession::write, the MJPEG header,
 // the WebSocket handshake): Server, a Content-Security-Policy that allows only this origin
 // (and its WebSocket), no MIME sniffing, no referrer, no framing of the page elsewhere.

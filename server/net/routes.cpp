@@ -14,6 +14,7 @@ Resource room_resource(std::string_view rest) {
   if (rest == "stream.mjpg") return Resource::Mjpeg;
   if (rest == "ws") return Resource::WebSocket;
   if (rest == "schema") return Resource::Schema;
+  if (rest == "lock") return Resource::RoomLock;
   return Resource::NotFound;
 }
 
@@ -51,6 +52,8 @@ Route route(std::string_view target) {
       r.resource = res;
       r.room = std::string(name);
     }
+  } else if (p == "/api/class/patch" || p == "/api/class/spotlight" || p == "/api/class/rooms") {
+    r.resource = Resource::Class;
   } else if (p.starts_with("/shaders/")) {
     r.resource = Resource::Shader;
   } else if (p.starts_with("/textures/")) {

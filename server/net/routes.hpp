@@ -25,6 +25,8 @@ enum class Resource {
   NotFound,
   BadRoom,
   RoomItem,  // /api/rooms/{room}: GET, DELETE
+  RoomLock,  // /api/rooms/{room}/lock: POST, DELETE (the teacher)
+  Class,     // /api/class/{patch,spotlight,rooms} (the teacher; the action in `path`)
   Shader,    // /shaders/{file}: the GLSL sources the renderer compiles, as they are
   Texture    // /textures/{name}: a texture's exact texels (PNG, or the JPEG file)
 };

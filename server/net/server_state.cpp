@@ -58,11 +58,13 @@ stream::RenderServiceOptions render_options(const ServeConfig& cfg,
   return o;
 }
 
-stream::RegistryOptions registry_options(const ServeConfig& cfg, stream::RoomStore& store) {
+stream::RegistryOptions registry_options(const ServeConfig& cfg, stream::RoomStore& store,
+                                         const stream::Spotlights& spotlights) {
   stream::RegistryOptions o;
   o.auto_create = !cfg.admin_token;
   o.frame_budget = cfg.frame_budget;
   o.on_change = [&store] { store.schedule(); };
+  o.spotlight_for = [&spotlights](std::string_view room) { return spotlights.for_room(room); };
   return o;
 }
 
@@ -74,8 +76,9 @@ ServerState::ServerState(ServeConfig cfg)
       render(render_options(config, table), metrics), store(config.state_dir),
       rooms(
           table, metrics, config.max_rooms, [this] { render.wake(); },
-          registry_options(config, store)) {
-  for (const auto& saved : store.load()) {
+          registry_options(config, store, spotlights)) {
+  const stream::StoredState saved_state = store.load();
+  for (const auto& saved : saved_state.rooms) {
     params::Params p;
     try {
       p = params::from_json(table, params::parse_json_text(saved.params_json), params::Params{});
@@ -87,17 +90,26 @@ ServerState::ServerState(ServeConfig cfg)
       log::warn("store", "skipped a saved room with an invalid name");
       continue;
     }
-    rooms.restore(saved.name, p, saved.version, saved.token);
+    stream::RoomInit init;
+    init.version = saved.version;
+    init.token = saved.token;
+    init.locked = saved.locked;
+    rooms.restore(saved.name, p, std::move(init));
   }
+  spotlights.restore(saved_state.spotlights);
+  for (const auto& [klass, room] : spotlights.all())  // a spotlight on a room that is gone ends
+    if (!rooms.find(room)) spotlights.clear(klass);
+  apply_spotlights();
   store.start([this] {
     std::vector<std::shared_ptr<stream::Room>> list;
     rooms.list(list);
-    std::vector<stream::StoredRoom> out;
-    out.reserve(list.size());
+    stream::StoredState out;
+    out.rooms.reserve(list.size());
     for (const auto& r : list) {
       const auto st = r->state();
-      out.push_back({r->name(), st->json, st->version, r->token_hash()});
+      out.rooms.push_back({r->name(), st->json, st->version, r->token_hash(), r->locked()});
     }
+    out.spotlights = spotlights.all();
     return out;
   });
 }
@@ -129,14 +141,69 @@ bool ServerState::is_admin(std::string_view token) const {
   return config.admin_token && stream::token_matches(*config.admin_token, token);
 }
 
-ServerState::Access ServerState::write_access(const stream::Room& room,
-                                              const std::optional<std::string>& token) const {
-  if (!room.is_protected()) return Access::Ok;
-  if (!token) return Access::NoToken;
+ServerState::AccessCheck ServerState::throttled(std::string_view client, bool ok, bool admin) {
+  if (ok) {
+    auth_throttle.succeeded(client);
+    return {Access::Ok, admin};
+  }
+  if (auth_throttle.failed(client))  // once per burst, never with the token
+    log::warn("auth", "client " + std::string(client) + ": " +
+                          std::to_string(AuthThrottle::kFreeFailures + 1) +
+                          " wrong tokens in a row; its further attempts are slowed down");
+  return {Access::WrongToken};
+}
+
+ServerState::AccessCheck ServerState::token_access(const stream::Room& room, std::string_view token,
+                                                   std::string_view client) {
+  if (const auto wait = auth_throttle.wait(client); wait.count() > 0) {
+    metrics.refuse(stream::Refusal::AuthSlowdown);
+    return {Access::Throttled, false, wait};
+  }
   // Both checks always run: the answer takes as long for the admin as for the room's owner.
+  const bool admin = is_admin(token);
+  const bool owner = room.token_matches(token);
+  return throttled(client, admin || owner, admin);
+}
+
+ServerState::AccessCheck ServerState::write_access(const stream::Room& room,
+                                                   const std::optional<std::string>& token,
+                                                   std::string_view client) {
+  const bool locked = room.locked();
+  if (!room.is_protected() && !locked) return {};
+  if (!token) return {locked ? Access::Locked : Access::NoToken};
+  AccessCheck check = token_access(room, *token, client);
+  if (check.access == Access::Ok && locked && !check.admin) check.access = Access::Locked;
+  return check;
+}
+
+ServerState::AccessCheck ServerState::admin_access(const std::optional<std::string>& token,
+                                                   std::string_view client) {
+  if (!token) return {Access::NoToken};
+  if (const auto wait = auth_throttle.wait(client); wait.count() > 0) {
+    metrics.refuse(stream::Refusal::AuthSlowdown);
+    return {Access::Throttled, false, wait};
+  }
   const bool admin = is_admin(*token);
-  const bool owner = room.token_matches(*token);
-  return admin || owner ? Access::Ok : Access::WrongToken;
+  return throttled(client, admin, admin);
+}
+
+void ServerState::apply_spotlights() {
+  std::vector<std::shared_ptr<stream::Room>> list;
+  rooms.list(list);
+  for (const auto& r : list) r->set_spotlight(spotlights.for_room(r->name()));
+}
+
+void ServerState::spotlight(std::string_view klass, std::optional<std::string_view> room) {
+  if (room) spotlights.set(klass, *room);
+  else spotlights.clear(klass);
+  apply_spotlights();
+  store.schedule();
+}
+
+void ServerState::room_deleted(std::string_view room) {
+  if (!spotlights.clear_room(room)) return;
+  apply_spotlights();
+  store.schedule();
 }
 
 }  // namespace litstream::net

@@ -12,12 +12,14 @@
 #include <string>
 #include <vector>
 
+#include "net/auth_throttle.hpp"
 #include "net/origin_policy.hpp"
 #include "params/param_table.hpp"
 #include "stream/metrics.hpp"
 #include "stream/render_service.hpp"
 #include "stream/room_registry.hpp"
 #include "stream/room_store.hpp"
+#include "stream/spotlights.hpp"
 #include "stream/token.hpp"
 
 namespace litstream::net {
@@ -74,11 +76,30 @@ struct ServerState {
   Admit try_add_viewer(stream::Room& room);
   void remove_viewer(stream::Room& room);
 
-  // May this token (nullopt: none given) change `room`'s parameters? Open rooms: always.
-  enum class Access { Ok, NoToken, WrongToken };
-  Access write_access(const stream::Room& room, const std::optional<std::string>& token) const;
-  bool is_admin(std::string_view token) const;
+  // The answer to "may this caller do it?". Every check of a token goes through the auth
+  // throttle of the caller's address (`client`): a wrong token counts as a failure, and a
+  // caller slowed down gets Throttled without its token being looked at.
+  enum class Access { Ok, NoToken, WrongToken, Throttled, Locked };
+  struct AccessCheck {
+    Access access = Access::Ok;
+    bool admin = false;                        // the token was the admin's
+    std::chrono::milliseconds retry_after{0};  // Throttled: when to try again
+  };
+  // May this token (nullopt: none given) change `room`'s parameters? Open, unlocked rooms:
+  // anyone; protected rooms: its token or the admin's; locked rooms: the admin only.
+  AccessCheck write_access(const stream::Room& room, const std::optional<std::string>& token,
+                           std::string_view client);
+  // Is `token` the room's or the admin's (a WebSocket auth message)? The lock is not asked.
+  AccessCheck token_access(const stream::Room& room, std::string_view token,
+                           std::string_view client);
+  // Is `token` (nullopt: none given) the admin's? NoToken outside admin mode too.
+  AccessCheck admin_access(const std::optional<std::string>& token, std::string_view client);
   bool admin_mode() const { return config.admin_token.has_value(); }
+
+  // Sets or ends a spotlight (class "" : the whole server) and tells every room it changes.
+  void spotlight(std::string_view klass, std::optional<std::string_view> room);
+  // A deleted room: the spotlights on it end.
+  void room_deleted(std::string_view room);
 
   const ServeConfig config;
   const params::ParamTable table;
@@ -86,12 +107,19 @@ struct ServerState {
   const std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
   stream::Metrics metrics;
   stream::RenderService render;
-  stream::RoomStore store;  // before rooms: the registry's change callback schedules saves
+  stream::RoomStore store;        // before rooms: the registry's change callback schedules saves
+  stream::Spotlights spotlights;  // before rooms: a new room asks for its spotlight
+  AuthThrottle auth_throttle;
   stream::RoomRegistry rooms;
   SessionSet sessions;
   std::atomic<bool> stopping{false};
 
  private:
+  bool is_admin(std::string_view token) const;
+  // The throttle's part of a token check: Throttled, or the verdict (`ok`) counted.
+  AccessCheck throttled(std::string_view client, bool ok, bool admin);
+  void apply_spotlights();  // every room's spotlight from `spotlights`
+
   std::atomic<std::size_t> viewers_{0};
 };
 

@@ -21,7 +21,10 @@ WebsocketSession::WebsocketSession(tcp::socket&& socket, ServerState& state,
       stats_timer_(strand_), limiter_(state.config.patch_rate, state.config.patch_rate) {
   beast::error_code ec;
   const auto ep = ws_.next_layer().socket().remote_endpoint(ec);
-  if (!ec) peer_ = ep.address().to_string() + ":" + std::to_string(ep.port());
+  if (!ec) {
+    client_ = ep.address().to_string();
+    peer_ = client_ + ":" + std::to_string(ep.port());
+  }
 }
 
 WebsocketSession::~WebsocketSession() {
@@ -101,22 +104,27 @@ void WebsocketSession::on_read(beast::error_code ec, std::size_t) {
 void WebsocketSession::handle_text(const std::string& text) {
   if (!auth_.check)
     auth_.check = [this](std::string_view token) {
-      return state_.write_access(*room_, std::string(token)) == ServerState::Access::Ok;
+      const auto check = state_.token_access(*room_, token, client_);
+      ClientAuth::Verdict v;
+      // An open room takes anyone's changes (unless locked): any token but the admin's still
+      // counts as a wrong one, so that the lock cannot be used to guess the admin token.
+      v.ok = check.access == ServerState::Access::Ok ||
+             (!room_->is_protected() && check.access == ServerState::Access::WrongToken);
+      v.admin = check.admin;
+      if (check.access == ServerState::Access::Throttled) v.retry_after = check.retry_after;
+      return v;
     };
   const bool could_write = auth_.may_write;
   ClientView view;
   auto err = handle_client_text(state_.table, *room_, text, &auth_, &view);
   if (view.requested) apply_view(*view.requested);
   if (!auth_.reply.empty()) {
-    if (!auth_.may_write) state_.metrics.refuse(stream::Refusal::Forbidden);
+    if (!auth_.may_write && !auth_.retry_after) state_.metrics.refuse(stream::Refusal::Forbidden);
     if (auth_.may_write != could_write || !auth_.may_write)
       log::info("ws", "viewer " + peer_ + " in room " + room_->name() +
                           (auth_.may_write ? ": auth accepted" : ": auth refused"));
-    std::lock_guard lock(mutex_);
-    if (pending_text_.size() >= kMaxPendingText) pending_text_.pop_front();
-    pending_text_.push_back(std::move(auth_.reply));
+    queue_text(std::move(auth_.reply));
     auth_.reply.clear();
-    kick();
   }
   if (err) send_error(err->message, err->path);
 }
@@ -128,12 +136,10 @@ void WebsocketSession::apply_view(stream::ViewMode mode) {
     std::lock_guard lock(mutex_);
     if (browser) pending_frame_.reset();
     else pending_state_.reset();
-    if (pending_text_.size() >= kMaxPendingText) pending_text_.pop_front();
-    pending_text_.push_back(protocol::wire_text(protocol::ViewReply{
+    queue_text_locked(protocol::wire_text(protocol::ViewReply{
         browser ? "browser" : "server", !browser                                ? "jpeg"
                                         : mode == stream::ViewMode::BrowserJson ? "json"
                                                                                 : "binary"}));
-    kick();
   }
   log::debug("ws", "viewer " + peer_ + " in room " + room_->name() + " renders in the " +
                        (browser ? "browser" : "server"));
@@ -160,11 +166,22 @@ void WebsocketSession::send_error(const std::string& message, const std::string&
                                   std::optional<std::chrono::milliseconds> retry_after) {
   std::optional<long long> retry_ms;
   if (retry_after) retry_ms = retry_after->count();
-  std::string text = protocol::wire_text(protocol::ErrorMessage{message, path, retry_ms});
+  queue_text(protocol::wire_text(protocol::ErrorMessage{message, path, retry_ms}));
+}
+
+void WebsocketSession::queue_text(std::string text) {
   std::lock_guard lock(mutex_);
+  queue_text_locked(std::move(text));
+}
+
+void WebsocketSession::queue_text_locked(std::string text) {
   if (pending_text_.size() >= kMaxPendingText) pending_text_.pop_front();
   pending_text_.push_back(std::move(text));
   kick();
+}
+
+void WebsocketSession::on_class_state(const stream::ClassState& held) {
+  queue_text(protocol::wire_text(protocol::ClassMessage{held.locked, held.spotlight}));
 }
 
 void WebsocketSession::on_frame(stream::FramePtr frame) {

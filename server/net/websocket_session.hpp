@@ -35,7 +35,8 @@ class WebsocketSession : public std::enable_shared_from_this<WebsocketSession>,
   void on_params(stream::ParamsStatePtr state) override;
   void shutdown() override;
   void on_room_closed() override;  // the room was deleted: close (1001, "room deleted")
-  void on_render_error(const std::string& message) override;  // one "error" message, path ""
+  void on_render_error(const std::string& message) override;     // one "error" message, path ""
+  void on_class_state(const stream::ClassState& held) override;  // one "class" message
 
  private:
   void on_accept(beast::error_code ec);
@@ -47,7 +48,10 @@ class WebsocketSession : public std::enable_shared_from_this<WebsocketSession>,
                   std::optional<std::chrono::milliseconds> retry_after = std::nullopt);
   bool admit_message();  // strand: within the rate limit? (says so once when not)
   void kick();           // any thread, mutex_ held
-  void pump();           // strand: start the next write
+  // A text message to send (the oldest dropped beyond kMaxPendingText); any thread.
+  void queue_text(std::string text);
+  void queue_text_locked(std::string text);  // mutex_ held
+  void pump();                               // strand: start the next write
   void on_write(beast::error_code ec, std::size_t bytes);
   void start_stats();
   void finish();    // strand: leave the room, once
@@ -63,7 +67,8 @@ class WebsocketSession : public std::enable_shared_from_this<WebsocketSession>,
   std::shared_ptr<stream::Room> room_;
   beast::flat_buffer read_buffer_;
   asio::steady_timer stats_timer_;
-  std::string peer_;
+  std::string peer_;    // address:port, for the log
+  std::string client_;  // address, for the auth throttle
 
   std::atomic<stream::ViewMode> view_{stream::ViewMode::Server};  // written on the strand
 

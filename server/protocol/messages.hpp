@@ -58,6 +58,14 @@ struct ErrorMessage {
 // The answer to an auth request.
 struct AuthReply {
   bool ok = false;
+  std::optional<long long> retry_after_ms;  // refused unread: too many wrong tokens lately
+};
+
+// How the teacher holds the viewer's room: sent when it changes, and on joining while either
+// holds. `spotlight`: the room whose scene the class is shown (null: none).
+struct ClassMessage {
+  bool locked = false;
+  std::string spotlight;
 };
 
 // What a browser-mode viewer draws for one frame, as JSON ("format":"json"); the binary form
@@ -125,7 +133,16 @@ inline void to_json(Json& j, const ErrorMessage& m) {
   if (m.retry_after_ms) j["retry_after_ms"] = *m.retry_after_ms;
 }
 
-inline void to_json(Json& j, const AuthReply& m) { j = Json{{"type", "auth"}, {"ok", m.ok}}; }
+inline void to_json(Json& j, const AuthReply& m) {
+  j = Json{{"type", "auth"}, {"ok", m.ok}};
+  if (m.retry_after_ms) j["retry_after_ms"] = *m.retry_after_ms;
+}
+
+inline void to_json(Json& j, const ClassMessage& m) {
+  j = Json{{"type", "class"},
+           {"locked", m.locked},
+           {"spotlight", m.spotlight.empty() ? Json(nullptr) : Json(m.spotlight)}};
+}
 
 inline void to_json(Json& j, const StateDraw& d) {
   j = Json{{"mesh", d.mesh}, {"program", d.program}, {"mv", d.mv}, {"normal", d.normal}};

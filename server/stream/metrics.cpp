@@ -76,9 +76,12 @@ std::string Metrics::prometheus() const {
        "litstream_refused_total{limit=\"unauthorized\"} %llu\n"
        "litstream_refused_total{limit=\"forbidden\"} %llu\n"
        "litstream_refused_total{limit=\"cross_origin\"} %llu\n"
-       "litstream_refused_total{limit=\"rate_limited\"} %llu\n",
+       "litstream_refused_total{limit=\"rate_limited\"} %llu\n"
+       "litstream_refused_total{limit=\"auth_slowdown\"} %llu\n"
+       "litstream_refused_total{limit=\"locked\"} %llu\n",
        u(get(refused[0])), u(get(refused[1])), u(get(refused[2])), u(get(refused[3])),
-       u(get(refused[4])), u(get(refused[5])), u(get(refused[6])), u(get(refused[7])));
+       u(get(refused[4])), u(get(refused[5])), u(get(refused[6])), u(get(refused[7])),
+       u(get(refused[8])), u(get(refused[9])));
   counter(out, "litstream_frame_states_total",
           "Frame states built for browser-mode viewers (one per frame, shared).",
           get(frame_states));

@@ -30,8 +30,10 @@ enum class Refusal {
   MaxViewersPerRoom,
   Unauthorized,
   Forbidden,
-  CrossOrigin,  // a page of another origin, not allowed by --allow-origin
-  RateLimited,  // over --patch-rate on one connection
+  CrossOrigin,   // a page of another origin, not allowed by --allow-origin
+  RateLimited,   // over --patch-rate on one connection
+  AuthSlowdown,  // a token tried too soon after wrong ones from the same address
+  Locked,        // a change to a room the teacher locked
   kCount
 };
 // Why a frame failed to render (labels of litstream_render_failures_total).

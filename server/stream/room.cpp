@@ -16,7 +16,7 @@ constexpr double kBurst = 2.0;
 Room::Room(std::string name, const params::ParamTable& table, Metrics& metrics, Wake wake,
            const params::Params& initial, RoomInit init)
     : name_(std::move(name)), table_(table), metrics_(metrics), wake_(std::move(wake)),
-      token_(std::move(init.token)), on_change_(std::move(init.on_change)) {
+      token_(std::move(init.token)), on_change_(std::move(init.on_change)), locked_(init.locked) {
   const auto now = Clock::now();
   state_ = make_state(std::max<std::uint64_t>(1, init.version), initial);
   clock_ = AnimationClock(now);
@@ -24,6 +24,7 @@ Room::Room(std::string name, const params::ParamTable& table, Metrics& metrics, 
   dirty_since_ = now;
   tokens_at_ = now;
   fps_window_start_ = now;
+  spotlight_ = std::move(init.spotlight);
 }
 
 Room::~Room() {
@@ -137,14 +138,46 @@ double Room::rate_locked() const {
   return cap > 0.0 ? std::max(0.1, std::min(fps, cap)) : fps;
 }
 
+ClassState Room::class_state() const {
+  std::lock_guard lock(mutex_);
+  return {locked_.load(std::memory_order_relaxed), spotlight_};
+}
+
+void Room::tell_class_state(std::unique_lock<std::mutex>& lock) {
+  const ClassState now{locked_.load(std::memory_order_relaxed), spotlight_};
+  std::vector<std::shared_ptr<Subscriber>> targets;
+  live_viewers_locked(targets);
+  lock.unlock();
+  for (const auto& s : targets) s->on_class_state(now);
+}
+
+bool Room::set_locked(bool locked) {
+  std::unique_lock lock(mutex_);
+  if (locked_.load(std::memory_order_relaxed) == locked) return false;
+  locked_.store(locked, std::memory_order_relaxed);
+  tell_class_state(lock);
+  if (on_change_) on_change_();
+  return true;
+}
+
+bool Room::set_spotlight(const std::string& room) {
+  std::unique_lock lock(mutex_);
+  if (spotlight_ == room) return false;
+  spotlight_ = room;
+  tell_class_state(lock);
+  return true;
+}
+
 void Room::subscribe(const std::shared_ptr<Subscriber>& viewer) {
   bool closed = false;
   FramePtr current;
   ParamsStatePtr state;
   std::string render_error;
+  ClassState held;
   {
     std::lock_guard lock(mutex_);
     std::erase_if(viewers_, [](const std::weak_ptr<Subscriber>& w) { return w.expired(); });
+    held = {locked_.load(std::memory_order_relaxed), spotlight_};
     if (closed_) {
       closed = true;
     } else {
@@ -162,6 +195,7 @@ void Room::subscribe(const std::shared_ptr<Subscriber>& viewer) {
   viewer->on_params(state);
   if (current) viewer->on_frame(current);
   if (!render_error.empty()) viewer->on_render_error("render failed: " + render_error);
+  if (held != ClassState{}) viewer->on_class_state(held);
   if (wake_) wake_();
 }
 

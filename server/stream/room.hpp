@@ -38,6 +38,8 @@ struct RenderJob {
 struct RoomInit {
   std::uint64_t version = 1;        // params version of the initial parameters
   std::optional<TokenHash> token;   // set: only this token (or the admin's) may write
+  bool locked = false;              // only the admin may write (the teacher locked it)
+  std::string spotlight;            // the room its viewers are shown ("": their own)
   std::function<void()> on_change;  // after every accepted parameter change (persistence)
 };
 
@@ -56,6 +58,14 @@ class Room {
   bool is_protected() const { return token_.has_value(); }
   const std::optional<TokenHash>& token_hash() const { return token_; }
   bool token_matches(std::string_view candidate) const;  // constant time; false if unprotected
+
+  // Locked: only the admin may change the parameters. The spotlight: the room whose scene the
+  // viewers are shown now. A change goes to every viewer (Subscriber::on_class_state) and, for
+  // the lock, to the saved state; false when nothing changed.
+  bool locked() const { return locked_.load(std::memory_order_relaxed); }
+  stream::ClassState class_state() const;
+  bool set_locked(bool locked);
+  bool set_spotlight(const std::string& room);
 
   // Viewer slots (admission control, before the viewer subscribes): false when `limit`
   // (0: none) are taken. Every admitted viewer calls release_slot() once.
@@ -123,6 +133,7 @@ class Room {
   // The viewers still alive, appended to `out`: called under the lock, told outside it.
   void live_viewers_locked(std::vector<std::shared_ptr<Subscriber>>& out) const;
   bool watched_locked() const;                                // any viewer alive
+  void tell_class_state(std::unique_lock<std::mutex>& lock);  // to every viewer, unlocked
   void count_published_locked(Clock::time_point now);         // for fps()
   void mark_dirty_locked(Clock::time_point now);              // the picture must be drawn again
   double tokens_at(Clock::time_point now, double fps) const;  // the bucket refilled up to now
@@ -137,6 +148,7 @@ class Room {
   const std::function<void()> on_change_;
   std::atomic<double> fps_cap_{0.0};
   std::atomic<std::size_t> slots_{0};
+  std::atomic<bool> locked_{false};  // written under mutex_, read anywhere
 
   mutable std::mutex mutex_;
   ParamsStatePtr state_;
@@ -144,6 +156,7 @@ class Room {
   std::vector<std::weak_ptr<Subscriber>> viewers_;
   FramePtr last_frame_;
   bool closed_ = false;
+  std::string spotlight_;
   std::optional<RenderFailure> failure_;
   std::uint64_t next_seq_ = 1;
   // Render schedule: a token bucket (rate stream.fps, burst 2) so a change renders at once yet

@@ -6,13 +6,6 @@
 
 namespace litstream::stream {
 
-bool valid_room_name(std::string_view name) {
-  if (name.empty() || name.size() > 32) return false;
-  for (const char c : name)
-    if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-')) return false;
-  return true;
-}
-
 RoomRegistry::RoomRegistry(const params::ParamTable& table, Metrics& metrics, std::size_t max_rooms,
                            Room::Wake wake, RegistryOptions options)
     : table_(table), metrics_(metrics), max_rooms_(std::max<std::size_t>(1, max_rooms)),
@@ -26,6 +19,7 @@ RoomRegistry::RoomRegistry(const params::ParamTable& table, Metrics& metrics, st
 std::shared_ptr<Room> RoomRegistry::make_room(std::string name, const params::Params& p,
                                               RoomInit init) {
   init.on_change = options_.on_change;
+  if (options_.spotlight_for) init.spotlight = options_.spotlight_for(name);
   return std::make_shared<Room>(
       std::move(name), table_, metrics_, [this] { on_room_event(); }, p, std::move(init));
 }
@@ -62,6 +56,32 @@ RoomRegistry::Lookup RoomRegistry::create(std::string_view name, std::optional<T
   return {room, Status::Ok};
 }
 
+RoomRegistry::Status RoomRegistry::create_all(const std::vector<NewRoom>& rooms,
+                                              std::string* conflict) {
+  for (const auto& r : rooms)
+    if (!valid_room_name(r.name)) return Status::BadName;
+  {
+    std::lock_guard lock(mutex_);
+    for (const auto& r : rooms) {
+      if (!rooms_.contains(r.name)) continue;
+      if (conflict) *conflict = r.name;
+      return Status::Exists;
+    }
+    if (rooms_.size() + rooms.size() > max_rooms_) {
+      metrics_.refuse(Refusal::MaxRooms);
+      return Status::Full;
+    }
+    for (const auto& r : rooms) {
+      RoomInit init;
+      init.token = r.token;
+      rooms_.emplace(r.name, make_room(r.name, {}, std::move(init)));
+    }
+    metrics_.rooms.store(static_cast<std::int64_t>(rooms_.size()));
+  }
+  if (options_.on_change) options_.on_change();
+  return Status::Ok;
+}
+
 RoomRegistry::Status RoomRegistry::remove(std::string_view name) {
   if (!valid_room_name(name)) return Status::BadName;
   if (name == kDefaultRoom) return Status::IsDefault;
@@ -79,12 +99,8 @@ RoomRegistry::Status RoomRegistry::remove(std::string_view name) {
   return Status::Ok;
 }
 
-void RoomRegistry::restore(const std::string& name, const params::Params& params,
-                           std::uint64_t version, std::optional<TokenHash> token) {
+void RoomRegistry::restore(const std::string& name, const params::Params& params, RoomInit init) {
   if (!valid_room_name(name)) return;
-  RoomInit init;
-  init.version = version;
-  init.token = std::move(token);
   auto room = make_room(name, params, std::move(init));
   std::lock_guard lock(mutex_);
   if (name == kDefaultRoom) default_ = room;

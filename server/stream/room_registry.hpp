@@ -21,6 +21,8 @@ struct RegistryOptions {
   bool auto_create = true;          // false: an unknown room is NotFound
   double frame_budget = 0.0;        // frames per second, all rooms together; 0: none
   std::function<void()> on_change;  // a room was created, deleted or changed its parameters
+  // The spotlight a new room starts with (Spotlights::for_room); none when unset.
+  std::function<std::string(std::string_view room)> spotlight_for;
 };
 
 class RoomRegistry {
@@ -38,11 +40,17 @@ class RoomRegistry {
   Lookup get_or_create(std::string_view name);
   // A new room (Exists, Full or BadName otherwise).
   Lookup create(std::string_view name, std::optional<TokenHash> token);
+  // Several new rooms, all or none (a class): Exists (the first such name in `conflict`),
+  // Full (they would not all fit) or BadName otherwise.
+  struct NewRoom {
+    std::string name;
+    std::optional<TokenHash> token;
+  };
+  Status create_all(const std::vector<NewRoom>& rooms, std::string* conflict = nullptr);
   // Deletes a room and tells its viewers; "default" cannot be deleted (IsDefault).
   Status remove(std::string_view name);
   // A saved room at start (any limit notwithstanding; "default" gets its saved parameters).
-  void restore(const std::string& name, const params::Params& params, std::uint64_t version,
-               std::optional<TokenHash> token);
+  void restore(const std::string& name, const params::Params& params, RoomInit init);
   std::shared_ptr<Room> find(std::string_view name) const;
   std::shared_ptr<Room> default_room() const;
   // Every room, in name order; `out` is reused.

@@ -33,7 +33,7 @@ std::string utc_stamp() {
 }
 
 // Throws std::runtime_error with the reason when the document is not a valid state file.
-std::vector<StoredRoom> parse(const std::string& text) {
+StoredState parse(const std::string& text) {
   json doc;
   try {
     doc = json::parse(text);
@@ -44,7 +44,7 @@ std::vector<StoredRoom> parse(const std::string& text) {
     throw std::runtime_error("no \"rooms\" array");
   if (doc.value("format", 0) != kFormat)
     throw std::runtime_error("unknown format " + doc.value("format", json()).dump());
-  std::vector<StoredRoom> out;
+  StoredState out;
   for (const auto& r : doc["rooms"]) {
     if (!r.is_object() || !r.contains("name") || !r["name"].is_string() || !r.contains("params") ||
         !r["params"].is_object() || !r.contains("version") || !r["version"].is_number_unsigned())
@@ -64,7 +64,21 @@ std::vector<StoredRoom> parse(const std::string& text) {
         throw std::runtime_error("room '" + s.name + "' has a malformed token hash");
       s.token = h;
     }
-    out.push_back(std::move(s));
+    if (r.contains("locked")) {
+      if (!r["locked"].is_boolean())
+        throw std::runtime_error("room '" + s.name + "' has a \"locked\" that is not true/false");
+      s.locked = r["locked"].get<bool>();
+    }
+    out.rooms.push_back(std::move(s));
+  }
+  if (doc.contains("spotlights")) {  // absent in files from before the teacher's page
+    const auto& spots = doc["spotlights"];
+    if (!spots.is_object()) throw std::runtime_error("\"spotlights\" is not an object");
+    for (const auto& [klass, room] : spots.items()) {
+      if (!room.is_string())
+        throw std::runtime_error("the spotlight of '" + klass + "' is not a room name");
+      out.spotlights[klass] = room.get<std::string>();
+    }
   }
   return out;
 }
@@ -89,7 +103,7 @@ RoomStore::RoomStore(fs::path dir)
 
 RoomStore::~RoomStore() { stop(); }
 
-std::vector<StoredRoom> RoomStore::load() {
+StoredState RoomStore::load() {
   if (!enabled()) return {};
   std::error_code ec;
   fs::create_directories(dir_, ec);
@@ -104,9 +118,10 @@ std::vector<StoredRoom> RoomStore::load() {
   text << in.rdbuf();
   try {
     if (!in) throw std::runtime_error("cannot read the file");
-    auto rooms = parse(text.str());
-    log::info("store", "loaded " + std::to_string(rooms.size()) + " rooms from " + file_.string());
-    return rooms;
+    auto state = parse(text.str());
+    log::info("store",
+              "loaded " + std::to_string(state.rooms.size()) + " rooms from " + file_.string());
+    return state;
   } catch (const std::exception& e) {
     const fs::path aside = file_.string() + ".corrupt-" + utc_stamp();
     fs::rename(file_, aside, ec);
@@ -157,16 +172,19 @@ void RoomStore::run() {
   }
 }
 
-bool RoomStore::write(const std::vector<StoredRoom>& rooms) {
+bool RoomStore::write(const StoredState& state) {
   json list = json::array();
-  for (const auto& r : rooms) {
+  for (const auto& r : state.rooms) {
     json entry{{"name", r.name}, {"params", json::parse(r.params_json)}, {"version", r.version}};
     if (r.token)
       entry["token"] = {{"salt", to_hex(r.token->salt.data(), r.token->salt.size())},
                         {"sha256", to_hex(r.token->hash.data(), r.token->hash.size())}};
+    if (r.locked) entry["locked"] = true;
     list.push_back(std::move(entry));
   }
-  const std::string text = json{{"format", kFormat}, {"rooms", list}}.dump(1) + "\n";
+  json doc{{"format", kFormat}, {"rooms", list}};
+  if (!state.spotlights.empty()) doc["spotlights"] = state.spotlights;
+  const std::string text = doc.dump(1) + "\n";
   const fs::path tmp = file_.string() + ".tmp-" + std::to_string(::getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
   if (fd < 0) {
@@ -185,7 +203,7 @@ bool RoomStore::write(const std::vector<StoredRoom>& rooms) {
     ::fsync(dfd);
     ::close(dfd);
   }
-  log::debug("store", "saved " + std::to_string(rooms.size()) + " rooms");
+  log::debug("store", "saved " + std::to_string(state.rooms.size()) + " rooms");
   return true;
 }
 

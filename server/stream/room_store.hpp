@@ -1,4 +1,5 @@
-// Saves rooms (name, parameters, params version, salted token hash) to DIR/rooms.json and loads
+// Saves rooms (name, parameters, params version, salted token hash, lock) and the teacher's
+// spotlights to DIR/rooms.json and loads
 // them at start. Writes are atomic (temp file + fsync + rename), debounced on a writer thread,
 // and flushed by stop(). A file that cannot be read is moved aside (rooms.json.corrupt-<time>).
 #pragma once
@@ -7,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -22,11 +24,19 @@ struct StoredRoom {
   std::string params_json;  // the parameter document as JSON text
   std::uint64_t version = 1;
   std::optional<TokenHash> token;
+  bool locked = false;
+};
+
+// Everything saved: the rooms, and the spotlights (class name, "" for the whole server → the
+// room shown).
+struct StoredState {
+  std::vector<StoredRoom> rooms;
+  std::map<std::string, std::string> spotlights;
 };
 
 class RoomStore {
  public:
-  using Snapshot = std::function<std::vector<StoredRoom>()>;
+  using Snapshot = std::function<StoredState()>;
 
   // `dir` empty: persistence off (load() returns nothing, schedule() does nothing).
   explicit RoomStore(std::filesystem::path dir);
@@ -38,7 +48,7 @@ class RoomStore {
   const std::filesystem::path& file() const { return file_; }
 
   // The saved rooms; a corrupt file is logged with the reason, renamed aside, and yields none.
-  std::vector<StoredRoom> load();
+  StoredState load();
   // Starts the writer thread; `snapshot` is called on it to get what to save.
   void start(Snapshot snapshot);
   // Something changed: saved within the debounce delay.
@@ -48,7 +58,7 @@ class RoomStore {
 
  private:
   void run();
-  bool write(const std::vector<StoredRoom>& rooms);  // atomic; logs failures
+  bool write(const StoredState& state);  // atomic; logs failures
 
   const std::filesystem::path dir_;
   const std::filesystem::path file_;

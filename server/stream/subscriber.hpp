@@ -25,6 +25,14 @@ using ParamsStatePtr = std::shared_ptr<const ParamsState>;
 // (docs/browser-rendering.md), binary or as JSON.
 enum class ViewMode { Server, Browser, BrowserJson };
 
+// How the teacher holds a room (docs/classroom.md): locked (only the admin may change its
+// parameters) and the room whose scene its students are shown now (empty: their own).
+struct ClassState {
+  bool locked = false;
+  std::string spotlight;
+  bool operator==(const ClassState&) const = default;
+};
+
 class Subscriber {
  public:
   virtual ~Subscriber() = default;
@@ -38,6 +46,9 @@ class Subscriber {
   // The room's frames stopped rendering ("render failed: why"): told once when that starts,
   // and to a viewer joining while it lasts. Frames simply resume when they render again.
   virtual void on_render_error(const std::string& /*message*/) {}
+  // The room was locked or unlocked, or a spotlight began or ended; told to a viewer joining
+  // while either holds.
+  virtual void on_class_state(const ClassState& /*state*/) {}
 };
 
 }  // namespace litstream::stream

@@ -102,6 +102,14 @@ TokenHash hash_token(std::string_view token) {
   return hash_token(token, salt);
 }
 
+std::string new_token() {
+  static constexpr char kAlphabet[] = "abcdefghijklmnopqrstuvwxyz234567";
+  std::random_device rd;
+  std::string out;
+  for (int i = 0; i < 16; ++i) out.push_back(kAlphabet[rd() % 32]);  // 32 divides 2^32: no bias
+  return out;
+}
+
 bool token_matches(const TokenHash& h, std::string_view candidate) {
   const Digest d = hash_token(candidate, h.salt).hash;
   volatile std::uint8_t diff = 0;

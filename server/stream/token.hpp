@@ -23,6 +23,8 @@ struct TokenHash {
 // A fresh random salt (std::random_device) and the hash of `token` with it.
 TokenHash hash_token(std::string_view token);
 TokenHash hash_token(std::string_view token, const Salt& salt);
+// A new token for someone to type: 16 characters of a-z and 2-7 (base32), 80 random bits.
+std::string new_token();
 // Hashes `candidate` with h's salt and compares all 32 bytes without an early exit.
 bool token_matches(const TokenHash& h, std::string_view candidate);
 

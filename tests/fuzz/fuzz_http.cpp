@@ -22,17 +22,36 @@ using namespace litstream::net;
 
 namespace {
 
-ServerState& server_state() {
+ServeConfig fuzz_config() {
+  ServeConfig c;
+  c.web_root = LITSTREAM_SOURCE_DIR "/web_client";
+  c.shader_dir = LITSTREAM_SOURCE_DIR "/shaders";
+  c.texture_dir = LITSTREAM_SOURCE_DIR "/textures";
+  c.origins = OriginPolicy({"https://lecture.example", "null"});
+  c.patch_rate = 3;  // low, so that pipelined changes reach the limit
+  return c;
+}
+
+ServerState& open_server() {
+  static ServerState state(fuzz_config());
+  return state;
+}
+
+// In admin mode (token "fuzz-admin"): the teacher's actions, tokens, locks.
+ServerState& admin_server() {
   static ServerState state([] {
-    ServeConfig c;
-    c.web_root = LITSTREAM_SOURCE_DIR "/web_client";
-    c.shader_dir = LITSTREAM_SOURCE_DIR "/shaders";
-    c.texture_dir = LITSTREAM_SOURCE_DIR "/textures";
-    c.origins = OriginPolicy({"https://lecture.example", "null"});
-    c.patch_rate = 3;  // low, so that pipelined changes reach the limit
+    ServeConfig c = fuzz_config();
+    c.admin_token = stream::hash_token("fuzz-admin");
     return c;
   }());
   return state;
+}
+
+// Requests with a token, and the teacher's paths, go to the server in admin mode.
+ServerState& server_for(const Route& r, const Request& req) {
+  const bool teacher = r.resource == Resource::Class || r.resource == Resource::RoomLock ||
+                       req.count(http::field::authorization) > 0;
+  return teacher ? admin_server() : open_server();
 }
 
 // The status HttpSession answers for a parser error, or 0 when it just closes.
@@ -46,13 +65,13 @@ int refusal_status(beast::error_code ec) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  ServerState& state = server_state();
   asio::const_buffer in(data, size);
-  RateLimiter limiter(state.config.patch_rate, state.config.patch_rate);  // one connection
-  for (int n = 0; n < 4 && in.size() > 0; ++n) {  // up to four pipelined requests
+  const ServeConfig& limits = open_server().config;           // the same in both
+  RateLimiter limiter(limits.patch_rate, limits.patch_rate);  // one connection
+  for (int n = 0; n < 4 && in.size() > 0; ++n) {              // up to four pipelined requests
     http::request_parser<http::string_body> parser;
-    parser.header_limit(static_cast<std::uint32_t>(state.config.header_limit));
-    parser.body_limit(state.config.body_limit);
+    parser.header_limit(static_cast<std::uint32_t>(limits.header_limit));
+    parser.body_limit(limits.body_limit);
     parser.eager(true);
     beast::error_code ec;
     while (in.size() > 0 && !parser.is_done()) {
@@ -70,6 +89,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     Request req = parser.release();
     const Route r = route(std::string_view(req.target().data(), req.target().size()));
+    ServerState& state = server_for(r, req);
     std::uint64_t version_before = 0;
     if (auto room = state.rooms.find(r.room)) version_before = room->state()->version;
     const bool has_room = version_before != 0;
@@ -78,10 +98,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (guard.answer) {
       *out = std::move(*guard.answer);
     } else {
-      handle_request(state, r, std::move(req), [out, cors = guard.cors_origin](Response&& res) {
-        add_cors_headers(res, cors);
-        *out = std::move(res);
-      });
+      handle_request(
+          state, r, std::move(req),
+          [out, cors = guard.cors_origin](Response&& res) {
+            add_cors_headers(res, cors);
+            *out = std::move(res);
+          },
+          "192.0.2.1");
     }
     if (!*out) {
       // Only a frame request (JPEG or PNG) may answer later: it is queued for the render

@@ -23,6 +23,24 @@ using tcp = asio::ip::tcp;
 
 namespace {
 
+thread_local std::string client_address;  // "" : the system's choice (127.0.0.1)
+
+// Binds `socket` to the ClientAddress in force, if any (opening it first).
+void bind_client_address(tcp::socket& socket) {
+  if (client_address.empty()) return;
+  if (!socket.is_open()) socket.open(tcp::v4());
+  socket.bind(tcp::endpoint(asio::ip::make_address(client_address), 0));
+}
+
+}  // namespace
+
+ClientAddress::ClientAddress(std::string address) : previous_(std::move(client_address)) {
+  client_address = std::move(address);
+}
+ClientAddress::~ClientAddress() { client_address = std::move(previous_); }
+
+namespace {
+
 // Runs the context until `done` or the deadline.
 bool run_until(asio::io_context& ioc, const bool& done,
                std::chrono::steady_clock::time_point deadline) {
@@ -51,6 +69,7 @@ HttpResult exchange(std::uint16_t port,
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   bool connected = false;
   beast::error_code ec;
+  bind_client_address(stream.socket());
   stream.async_connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port),
                        [&](beast::error_code e) {
                          ec = e;
@@ -148,6 +167,7 @@ struct HttpConnection::Impl {
 HttpConnection::HttpConnection(std::uint16_t port) : impl_(std::make_unique<Impl>()) {
   bool done = false;
   beast::error_code ec;
+  bind_client_address(impl_->stream.socket());
   impl_->stream.async_connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port),
                               [&](beast::error_code e) {
                                 ec = e;
@@ -247,6 +267,7 @@ WsClient::WsClient(std::uint16_t port, const std::string& target, int receive_bu
     : impl_(std::make_unique<Impl>()) {
   auto& sock = beast::get_lowest_layer(impl_->ws).socket();
   sock.open(tcp::v4());
+  bind_client_address(sock);
   if (receive_buffer > 0) sock.set_option(asio::socket_base::receive_buffer_size(receive_buffer));
   const auto deadline = std::chrono::steady_clock::now() + 10s;
   bool done = false;

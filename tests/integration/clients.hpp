@@ -27,6 +27,20 @@ struct HttpResult {
   nlohmann::json json() const { return nlohmann::json::parse(body); }
 };
 
+// While one lives, the HTTP and WebSocket clients of this thread connect from `address` (any
+// of 127.0.0.0/8 reaches the server on 127.0.0.1): a second machine, as the server sees it
+// (the auth throttle counts per address).
+class ClientAddress {
+ public:
+  explicit ClientAddress(std::string address);
+  ~ClientAddress();
+  ClientAddress(const ClientAddress&) = delete;
+  ClientAddress& operator=(const ClientAddress&) = delete;
+
+ private:
+  std::string previous_;
+};
+
 HttpResult http(std::uint16_t port, const std::string& method, const std::string& target,
                 const std::string& body = "",
                 const std::vector<std::pair<std::string, std::string>>& headers = {},

@@ -253,6 +253,84 @@ const std::vector<Row>& rows() {
   return table;
 }
 
+// The teacher's endpoints, on a server in admin mode: every bad request refused whole.
+const char kHostileAdmin[] = "hostile-Admin-4f2e";
+
+std::string teacher_request(const std::string& method, const std::string& target,
+                            const std::string& body, const std::string& token = kHostileAdmin,
+                            const std::string& type = "application/json") {
+  std::string r = method + " " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\n";
+  if (!token.empty()) r += "Authorization: Bearer " + token + "\r\n";
+  if (!body.empty())
+    r += "Content-Type: " + type + "\r\nContent-Length: " + std::to_string(body.size()) + "\r\n";
+  return r + "Connection: close\r\n\r\n" + body;
+}
+
+std::string class_patch(const std::string& body) {
+  return teacher_request("POST", "/api/class/patch", body);
+}
+
+const std::vector<Row>& teacher_rows() {
+  static const std::vector<Row> table = {
+      {"ClassPatchNoToken", Kind::Http,
+       teacher_request("POST", "/api/class/patch", R"({"rooms":"*","reset":true})", ""), 401},
+      {"ClassPatchWrongToken", Kind::Http,
+       teacher_request("POST", "/api/class/patch", R"({"rooms":"*","reset":true})", "guess"), 403},
+      {"ClassPatchNotJson", Kind::Http, class_patch("{rooms"), 400},
+      {"ClassPatchTopLevelArray", Kind::Http, class_patch(R"([{"rooms":"*"}])"), 400},
+      {"ClassPatchNoRooms", Kind::Http, class_patch(R"({"patch":{"shading":"fragment"}})"), 400},
+      {"ClassPatchRoomsNotAList", Kind::Http, class_patch(R"({"rooms":"all","reset":true})"), 400},
+      {"ClassPatchEmptyRooms", Kind::Http, class_patch(R"({"rooms":[],"reset":true})"), 400},
+      {"ClassPatchBadRoomName", Kind::Http,
+       class_patch(R"({"rooms":["default","../etc"],"reset":true})"), 400},
+      {"ClassPatchPatchAndReset", Kind::Http,
+       class_patch(R"({"rooms":"*","patch":{"shading":"fragment"},"reset":true})"), 400},
+      {"ClassPatchResetFalse", Kind::Http, class_patch(R"({"rooms":"*","reset":false})"), 400},
+      {"ClassPatchBadValue", Kind::Http,
+       class_patch(R"({"rooms":"*","patch":{"material":{"shininess":1e400}}})"), 400},
+      {"ClassPatchHalfValid", Kind::Http,
+       class_patch(R"({"rooms":"*","patch":{"shading":"fragment","light":{"position":"up"}}})"),
+       400},
+      {"ClassPatchDeepNesting", Kind::Http,
+       class_patch(R"({"rooms":"*","patch":)" + nested(1000) + "}"), 400},
+      {"ClassPatchUnknownField", Kind::Http, class_patch(R"({"rooms":"*","reset":true,"x":1})"),
+       400},
+      {"ClassPatchWrongType", Kind::Http,
+       teacher_request("POST", "/api/class/patch", R"({"rooms":"*","reset":true})", kHostileAdmin,
+                       "text/plain"),
+       415},
+      {"ClassPatchBadClass", Kind::Http,
+       teacher_request("POST", "/api/class/patch?class=%2e%2e", R"({"rooms":"*","reset":true})"),
+       400},
+      {"ClassPatchWrongMethod", Kind::Http, teacher_request("GET", "/api/class/patch", ""), 405},
+      {"ClassRoomsBadPrefix", Kind::Http,
+       teacher_request("POST", "/api/class/rooms", R"({"prefix":"A B","count":2})"), 400},
+      {"ClassRoomsPrefixTooLong", Kind::Http,
+       teacher_request("POST", "/api/class/rooms",
+                       R"({"prefix":")" + std::string(30, 'p') + R"(","count":2})"),
+       400},
+      {"ClassRoomsCountTooBig", Kind::Http,
+       teacher_request("POST", "/api/class/rooms", R"({"prefix":"p","count":1000000})"), 400},
+      {"ClassRoomsCountNotInteger", Kind::Http,
+       teacher_request("POST", "/api/class/rooms", R"({"prefix":"p","count":"30"})"), 400},
+      {"ClassRoomsDoNotFit", Kind::Http,
+       teacher_request("POST", "/api/class/rooms", R"({"prefix":"p","count":500})"), 409},
+      {"SpotlightUnknownRoom", Kind::Http,
+       teacher_request("POST", "/api/class/spotlight", R"({"room":"nobody"})"), 404},
+      {"SpotlightBadRoom", Kind::Http,
+       teacher_request("POST", "/api/class/spotlight", R"({"room":["default"]})"), 400},
+      {"SpotlightWrongMethod", Kind::Http,
+       teacher_request("PUT", "/api/class/spotlight", R"({"room":"default"})"), 405},
+      {"LockUnknownRoom", Kind::Http, teacher_request("POST", "/api/rooms/nobody/lock", ""), 404},
+      {"LockBadRoomName", Kind::Http, teacher_request("POST", "/api/rooms/No_Good/lock", ""), 400},
+      {"LockWrongMethod", Kind::Http, teacher_request("PATCH", "/api/rooms/default/lock", "{}"),
+       405},
+      {"WsAuthNoToken", Kind::WsText, R"({"type":"auth"})", 0},
+      {"WsAuthTokenNotString", Kind::WsText, R"({"type":"auth","token":4821})", 0},
+  };
+  return table;
+}
+
 void PrintTo(const Row& row, std::ostream* os) { *os << row.name; }
 
 class HostileInput : public ::testing::TestWithParam<Row> {
@@ -263,9 +341,8 @@ class HostileInput : public ::testing::TestWithParam<Row> {
 };
 std::unique_ptr<ServerProcess> HostileInput::server_;
 
-TEST_P(HostileInput, IsRefusedAndChangesNothing) {
-  const Row& row = GetParam();
-  const std::uint16_t port = server_->port();
+// The row sent to the server at `port`: refused as it says, nothing changed, still serving.
+void check_row(std::uint16_t port, const Row& row) {
   const HttpResult before = http(port, "GET", "/api/params");
   ASSERT_EQ(before.status, 200);
   const std::string version = before.header("x-litstream-version");
@@ -309,7 +386,25 @@ TEST_P(HostileInput, IsRefusedAndChangesNothing) {
   EXPECT_EQ(health.status, 200) << "the server stopped serving after " << row.name;
 }
 
+TEST_P(HostileInput, IsRefusedAndChangesNothing) { check_row(server_->port(), GetParam()); }
+
+class HostileTeacherInput : public ::testing::TestWithParam<Row> {
+ protected:
+  static void SetUpTestSuite() {
+    server_ = std::make_unique<ServerProcess>(std::vector<std::string>{},
+                                              std::vector<std::pair<std::string, std::string>>{
+                                                  {"LITSTREAM_ADMIN_TOKEN", kHostileAdmin}});
+  }
+  static void TearDownTestSuite() { server_.reset(); }
+  static std::unique_ptr<ServerProcess> server_;
+};
+std::unique_ptr<ServerProcess> HostileTeacherInput::server_;
+
+TEST_P(HostileTeacherInput, IsRefusedAndChangesNothing) { check_row(server_->port(), GetParam()); }
+
 INSTANTIATE_TEST_SUITE_P(Table, HostileInput, ::testing::ValuesIn(rows()),
+                         [](const ::testing::TestParamInfo<Row>& info) { return info.param.name; });
+INSTANTIATE_TEST_SUITE_P(Teacher, HostileTeacherInput, ::testing::ValuesIn(teacher_rows()),
                          [](const ::testing::TestParamInfo<Row>& info) { return info.param.name; });
 
 }  // namespace

@@ -77,8 +77,10 @@ TEST(Rooms, ThirtyStudentsEachControlOnlyTheirOwnRoomAndEveryoneWatchesAny) {
     EXPECT_EQ(http(port, "POST", "/api/rooms", R"({"name":"x","token":5})", kJson).status, 400);
     EXPECT_EQ(http(port, "POST", "/api/rooms", R"({"name":"x"})").status, 415);
 
-    // every student writes their own room; nobody else may
+    // every student writes their own room; nobody else may (each student on a machine of
+    // their own: the wrong tokens of one address do not slow the others down)
     for (int i = 1; i <= 30; ++i) {
+      const ClientAddress machine("127.0.1." + std::to_string(i));
       const std::string room = student_room(i);
       const std::string body = R"({"material":{"shininess":)" + std::to_string(i) + "}}";
       const auto none = patch(port, room, body);

@@ -39,6 +39,18 @@ TEST(Protocol, EveryMessageStartsWithItsType) {
   EXPECT_TRUE(wire_text(AuthReply{}).starts_with(R"({"type":"auth",)"));
   EXPECT_TRUE(wire_text(StateMessage{}).starts_with(R"({"type":"state",)"));
   EXPECT_TRUE(wire_text(ViewReply{}).starts_with(R"({"type":"view",)"));
+  EXPECT_TRUE(wire_text(ClassMessage{}).starts_with(R"({"type":"class",)"));
+}
+
+TEST(Protocol, TheClassMessageSaysNullForNoSpotlight) {
+  const Json none = Json::parse(wire_text(ClassMessage{true, ""}));
+  EXPECT_EQ(none["locked"], true);
+  EXPECT_TRUE(none["spotlight"].is_null());
+  EXPECT_EQ(Json::parse(wire_text(ClassMessage{false, "p-07"}))["spotlight"], "p-07");
+  AuthReply slowed;
+  slowed.retry_after_ms = 1500;
+  EXPECT_EQ(Json::parse(wire_text(slowed))["retry_after_ms"], 1500);
+  EXPECT_FALSE(Json::parse(wire_text(AuthReply{})).contains("retry_after_ms"));
 }
 
 TEST(Protocol, ValuesAreThoseGiven) {
@@ -71,7 +83,7 @@ TEST(Protocol, TheApiDocumentShowsEveryMessageAsItIs) {
   for (const std::string& s :
        {skeleton(FrameMessage{}), skeleton(ParamsMessage{}), skeleton(StatsMessage{}),
         skeleton(ErrorMessage{}), skeleton(ErrorMessage{"", "", 1}), skeleton(AuthReply{}),
-        skeleton(ViewReply{})}) {
+        skeleton(AuthReply{false, 1}), skeleton(ViewReply{}), skeleton(ClassMessage{})}) {
     EXPECT_NE(api.find(s), std::string::npos) << "docs/api.md does not show " << s;
   }
   for (const auto type : {kParamsRequest, kAuthRequest, kViewRequest})

@@ -1,0 +1,258 @@
+#include "net/class_api.hpp"
+
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "log.hpp"
+#include "net/request_auth.hpp"
+#include "net/responses.hpp"
+#include "params/param_json.hpp"
+#include "stream/room_name.hpp"
+
+namespace litstream::net {
+
+namespace {
+
+using nlohmann::json;
+
+// A refusal of the whole request; nothing has changed.
+struct BadRequest {
+  http::status status = http::status::bad_request;
+  std::string message;
+  std::string path;
+};
+
+// The class of ?class= ("" when absent: the whole server).
+std::string class_query(const Route& route) {
+  const auto q = query_value(route.query, "class");
+  if (!q) return {};
+  std::string name;
+  if (!percent_decode(*q, name) || !stream::valid_class_name(name))
+    throw BadRequest{http::status::bad_request,
+                     "?class= is " + std::string(stream::kRoomNameRule) + ", at most " +
+                         std::to_string(stream::kMaxClassName) + " characters",
+                     ""};
+  return name;
+}
+
+// The JSON object of a POST body, with only the `allowed` fields.
+json object_body(const Request& req, std::initializer_list<std::string_view> allowed,
+                 std::string_view shape) {
+  if (media_type(req) != "application/json")
+    throw BadRequest{http::status::unsupported_media_type,
+                     "the body needs Content-Type application/json", ""};
+  json doc;
+  try {
+    doc = params::parse_json_text(req.body());
+  } catch (const std::exception& e) {
+    throw BadRequest{http::status::bad_request, e.what(), ""};
+  }
+  if (!doc.is_object())
+    throw BadRequest{http::status::bad_request, "the body is a JSON object " + std::string(shape),
+                     ""};
+  for (const auto& [key, value] : doc.items())
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+      throw BadRequest{http::status::bad_request,
+                       "unknown field '" + key + "'; the body is " + std::string(shape), "/" + key};
+  return doc;
+}
+
+bool in_class(std::string_view room, const std::string& klass) {
+  return klass.empty() || stream::class_of(room) == klass;
+}
+
+// The rooms of "rooms": "*" (every room of the class, or of the server) or a list of names.
+std::vector<std::string> target_rooms(ServerState& state, const json& doc,
+                                      const std::string& klass) {
+  const auto it = doc.find("rooms");
+  std::vector<std::string> names;
+  if (it != doc.end() && it->is_string() && *it == "*") {
+    std::vector<std::shared_ptr<stream::Room>> all;
+    state.rooms.list(all);
+    for (const auto& r : all)
+      if (in_class(r->name(), klass)) names.push_back(r->name());
+    return names;
+  }
+  if (it == doc.end() || !it->is_array() || it->empty())
+    throw BadRequest{http::status::bad_request, "\"rooms\" is \"*\" or a list of room names",
+                     "/rooms"};
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < it->size(); ++i) {
+    const json& name = (*it)[i];
+    if (!name.is_string() || !stream::valid_room_name(name.get_ref<const std::string&>()))
+      throw BadRequest{http::status::bad_request,
+                       "room names are " + std::string(stream::kRoomNameRule),
+                       "/rooms/" + std::to_string(i)};
+    if (seen.insert(name.get<std::string>()).second) names.push_back(name.get<std::string>());
+  }
+  return names;
+}
+
+// POST /api/class/patch: the same change to each room, atomic and versioned per room.
+Response class_patch(ServerState& state, const Request& req, const std::string& klass) {
+  constexpr std::string_view kShape =
+      "{\"rooms\": \"*\" or [names], \"patch\": {...}} or {\"rooms\": ..., \"reset\": true}";
+  const json doc = object_body(req, {"rooms", "patch", "reset"}, kShape);
+  const auto patch = doc.find("patch");
+  const auto reset = doc.find("reset");
+  const bool resetting = reset != doc.end() && *reset == true;
+  if ((patch == doc.end()) == !resetting || (reset != doc.end() && !resetting))
+    throw BadRequest{http::status::bad_request,
+                     "give either \"patch\" (a JSON merge patch) or \"reset\": true", ""};
+  if (!resetting) {  // a patch that no room could take is refused before any room is touched
+    try {
+      params::apply_merge_patch(state.table, params::Params{}, *patch);
+    } catch (const params::ParamError& e) {
+      throw BadRequest{http::status::bad_request, e.what(), "/patch" + e.path()};
+    }
+  }
+  const auto names = target_rooms(state, doc, klass);
+  json results = json::array();
+  int applied = 0;
+  for (const auto& name : names) {
+    const auto room = state.rooms.find(name);
+    if (!room || !in_class(name, klass)) {
+      results.push_back({{"room", name},
+                         {"ok", false},
+                         {"status", 404},
+                         {"error", room ? "room '" + name + "' is not in class '" + klass + "'"
+                                        : "no room '" + name + "'"}});
+      continue;
+    }
+    try {
+      const auto next = room->update([&](const params::Params& current) {
+        return resetting ? params::from_json(state.table, json::object(), params::Params{})
+                         : params::apply_merge_patch(state.table, current, *patch);
+      });
+      results.push_back({{"room", name}, {"ok", true}, {"version", next->version}});
+      ++applied;
+    } catch (const std::exception& e) {
+      results.push_back({{"room", name}, {"ok", false}, {"status", 400}, {"error", e.what()}});
+    }
+  }
+  log::info("class", std::string(resetting ? "reset" : "patch") + " applied to " +
+                         std::to_string(applied) + " of " + std::to_string(names.size()) +
+                         " rooms" + (klass.empty() ? "" : " of class " + klass));
+  return json_response(reply_to(req), http::status::ok,
+                       json{{"results", results},
+                            {"applied", applied},
+                            {"refused", static_cast<int>(names.size()) - applied}});
+}
+
+// POST|DELETE /api/class/spotlight
+Response class_spotlight(ServerState& state, const Request& req, const std::string& klass) {
+  const json class_field = klass.empty() ? json(nullptr) : json(klass);
+  if (req.method() == http::verb::delete_) {
+    const bool had = state.spotlights.of_class(klass).has_value();
+    state.spotlight(klass, std::nullopt);
+    if (had) log::info("class", "spotlight ended" + (klass.empty() ? "" : " for class " + klass));
+    return json_response(reply_to(req), http::status::ok,
+                         json{{"class", class_field}, {"spotlight", nullptr}, {"ended", had}});
+  }
+  const json doc = object_body(req, {"room"}, "{\"room\": name}");
+  const auto room = doc.find("room");
+  if (room == doc.end() || !room->is_string() ||
+      !stream::valid_room_name(room->get_ref<const std::string&>()))
+    throw BadRequest{http::status::bad_request,
+                     "\"room\" is a room name: " + std::string(stream::kRoomNameRule), "/room"};
+  const std::string name = room->get<std::string>();
+  if (!state.rooms.find(name))
+    throw BadRequest{http::status::not_found, "no room '" + name + "'", "/room"};
+  state.spotlight(klass, name);
+  log::info("class", "spotlight on room " + name + (klass.empty() ? "" : " for class " + klass));
+  return json_response(reply_to(req), http::status::ok,
+                       json{{"class", class_field}, {"spotlight", name}});
+}
+
+// POST /api/class/rooms: NAME-01 ... NAME-NN, a fresh token each, shown only in this answer.
+Response class_rooms(ServerState& state, const Request& req, const std::string& klass) {
+  const json doc = object_body(req, {"prefix", "count"}, "{\"prefix\": name, \"count\": N}");
+  const auto prefix = doc.find("prefix");
+  if (prefix == doc.end() || !prefix->is_string() ||
+      !stream::valid_class_name(prefix->get_ref<const std::string&>()))
+    throw BadRequest{http::status::bad_request,
+                     "\"prefix\" is " + std::string(stream::kRoomNameRule) + ", at most " +
+                         std::to_string(stream::kMaxClassName) + " characters",
+                     "/prefix"};
+  const std::string name = prefix->get<std::string>();
+  if (!klass.empty() && klass != name)
+    throw BadRequest{http::status::bad_request,
+                     "\"prefix\" must be the class of ?class= ('" + klass + "')", "/prefix"};
+  const auto count = doc.find("count");
+  if (count == doc.end() || !count->is_number_integer() || *count < 1 || *count > 999)
+    throw BadRequest{http::status::bad_request, "\"count\" is a whole number from 1 to 999",
+                     "/count"};
+  const int n = count->get<int>();
+  const int digits = n >= 100 ? 3 : 2;
+  if (name.size() + 1 + static_cast<std::size_t>(digits) > 32)
+    throw BadRequest{http::status::bad_request,
+                     "\"prefix\" is too long for " + std::to_string(n) +
+                         " rooms: room names have at most 32 characters",
+                     "/prefix"};
+  std::vector<stream::RoomRegistry::NewRoom> rooms;
+  json sheet = json::array();
+  for (int i = 1; i <= n; ++i) {
+    std::string number = std::to_string(i);
+    number.insert(0, static_cast<std::size_t>(digits) - number.size(), '0');
+    const std::string room = name + "-" + number;
+    const std::string token = stream::new_token();
+    rooms.push_back({room, stream::hash_token(token)});
+    sheet.push_back({{"name", room}, {"token", token}, {"url", "/?room=" + room}});
+  }
+  std::string conflict;
+  using S = stream::RoomRegistry::Status;
+  switch (state.rooms.create_all(rooms, &conflict)) {
+    case S::Ok: break;
+    case S::Exists:
+      throw BadRequest{http::status::conflict,
+                       "room '" + conflict + "' exists already; no room was created", "/prefix"};
+    case S::Full:
+      throw BadRequest{
+          http::status::conflict,
+          "a class of " + std::to_string(n) + " does not fit: the server holds at most " +
+              std::to_string(state.rooms.max_rooms()) + " rooms (--max-rooms); no room was created",
+          "/count"};
+    default: throw BadRequest{http::status::bad_request, "bad room name", "/prefix"};
+  }
+  log::info("class", "class " + name + ": " + std::to_string(n) + " rooms created");
+  return json_response(reply_to(req), http::status::created,
+                       json{{"class", name}, {"rooms", sheet}});
+}
+
+}  // namespace
+
+Response handle_room_lock(ServerState& state, const Route& route, const Request& req,
+                          std::string_view client) {
+  const bool lock = req.method() == http::verb::post;
+  if (!lock && req.method() != http::verb::delete_) return method_not_allowed(req, "POST, DELETE");
+  if (auto refused =
+          check_teacher(state, req, client, lock ? "locking a room" : "unlocking a room"))
+    return std::move(*refused);
+  const auto room = state.rooms.find(route.room);
+  if (!room)
+    return json_error(reply_to(req), http::status::not_found, "no room '" + route.room + "'");
+  if (room->set_locked(lock))
+    log::info("class", "room " + route.room + (lock ? " locked" : " unlocked"));
+  return json_response(reply_to(req), http::status::ok,
+                       json{{"room", route.room}, {"locked", lock}});
+}
+
+Response handle_class(ServerState& state, const Route& route, const Request& req,
+                      std::string_view client) {
+  const bool spotlight = route.path == "/api/class/spotlight";
+  const bool post = req.method() == http::verb::post;
+  if (!post && !(spotlight && req.method() == http::verb::delete_))
+    return method_not_allowed(req, spotlight ? "POST, DELETE" : "POST");
+  if (auto refused = check_teacher(state, req, client, "a class action"))
+    return std::move(*refused);
+  try {
+    const std::string klass = class_query(route);
+    if (spotlight) return class_spotlight(state, req, klass);
+    if (route.path == "/api/class/patch") return class_patch(state, req, klass);
+    return class_rooms(state, req, klass);
+  } catch (const BadRequest& e) {
+    return json_error(reply_to(req), e.status, e.message, e.path);
+  }
+}
+
+}  // namespace litstream::net

@@ -1,0 +1,411 @@
+// The teacher's API through a real server (docs/classroom.md): a class of rooms in one step,
+// locks, one change to many rooms, the spotlight, what survives a restart, and guessing
+// tokens made useless by the per-address auth throttle. Every status of these endpoints.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <filesystem>
+#include <thread>
+
+#include "clients.hpp"
+#include "server_process.hpp"
+
+namespace litstream::itest {
+namespace {
+
+namespace fs = std::filesystem;
+using Headers = std::vector<std::pair<std::string, std::string>>;
+using nlohmann::json;
+
+const std::string kAdmin = "teacher-Admin-7c1f9e";
+const Headers kJsonBody{{"Content-Type", "application/json"}};
+
+Headers as(const std::string& token, Headers more = kJsonBody) {
+  more.emplace_back("Authorization", "Bearer " + token);
+  return more;
+}
+
+HttpResult post(std::uint16_t port, const std::string& target, const json& body,
+                const Headers& headers = as(kAdmin)) {
+  return http(port, "POST", target, body.dump(), headers);
+}
+
+HttpResult patch_room(std::uint16_t port, const std::string& room, const std::string& body,
+                      const Headers& headers = kJsonBody) {
+  return http(port, "PATCH", "/api/rooms/" + room + "/params", body, headers);
+}
+
+double shininess(std::uint16_t port, const std::string& room) {
+  return http(port, "GET", "/api/rooms/" + room + "/params")
+      .json()["material"]["shininess"]
+      .get<double>();
+}
+
+json room_entry(std::uint16_t port, const std::string& room) {
+  for (const auto& r : http(port, "GET", "/api/rooms").json()["rooms"])
+    if (r["name"] == room) return r;
+  return nullptr;
+}
+
+// The class sheet: room name → token.
+std::map<std::string, std::string> make_class(std::uint16_t port, const std::string& prefix,
+                                              int count) {
+  const auto r = post(port, "/api/class/rooms", {{"prefix", prefix}, {"count", count}});
+  EXPECT_EQ(r.status, 201) << r.body;
+  std::map<std::string, std::string> sheet;
+  if (r.status != 201) return sheet;
+  for (const auto& room : r.json()["rooms"])
+    sheet[room["name"].get<std::string>()] = room["token"].get<std::string>();
+  return sheet;
+}
+
+struct TempDir {
+  fs::path path;
+  explicit TempDir(const std::string& tag)
+      : path(fs::temp_directory_path() /
+             ("litstream-class-" + tag + "-" + std::to_string(::getpid()))) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() { fs::remove_all(path); }
+};
+
+TEST(Class, RoomsInOneStepEachWithAStrongTokenAllOrNothing) {
+  ServerProcess server({"--max-rooms", "12"}, {{"LITSTREAM_ADMIN_TOKEN", kAdmin}});
+  const auto port = server.port();
+  const auto made = post(port, "/api/class/rooms", {{"prefix", "physics"}, {"count", 10}});
+  ASSERT_EQ(made.status, 201) << made.body;
+  const auto doc = made.json();
+  EXPECT_EQ(doc["class"], "physics");
+  ASSERT_EQ(doc["rooms"].size(), 10u);
+  EXPECT_EQ(doc["rooms"][0]["name"], "physics-01");
+  EXPECT_EQ(doc["rooms"][9]["name"], "physics-10");
+  EXPECT_EQ(doc["rooms"][0]["url"], "/?room=physics-01");
+  std::set<std::string> tokens;
+  for (const auto& r : doc["rooms"]) {
+    const std::string token = r["token"];
+    EXPECT_EQ(token.size(), 16u) << "16 base32 characters: 80 random bits";
+    EXPECT_EQ(token.find_first_not_of("abcdefghijklmnopqrstuvwxyz234567"), std::string::npos);
+    tokens.insert(token);
+  }
+  EXPECT_EQ(tokens.size(), 10u);
+  // a student's token opens their room only; the tokens are not shown again
+  const std::string t3 = doc["rooms"][2]["token"];
+  EXPECT_EQ(patch_room(port, "physics-03", R"({"material":{"shininess":33}})", as(t3)).status, 200);
+  EXPECT_EQ(patch_room(port, "physics-04", R"({"material":{"shininess":33}})", as(t3)).status, 403);
+  EXPECT_EQ(http(port, "GET", "/api/rooms").body.find(t3), std::string::npos);
+  EXPECT_EQ(room_entry(port, "physics-03")["protected"], true);
+
+  // all or nothing: a name taken, or more than --max-rooms allows
+  const auto again = post(port, "/api/class/rooms", {{"prefix", "physics"}, {"count", 1}});
+  EXPECT_EQ(again.status, 409);
+  EXPECT_NE(again.json()["error"].get<std::string>().find("physics-01"), std::string::npos);
+  const auto big = post(port, "/api/class/rooms", {{"prefix", "chem"}, {"count", 2}});
+  EXPECT_EQ(big.status, 409) << "default + 10 + 2 > 12";
+  EXPECT_NE(big.json()["error"].get<std::string>().find("--max-rooms"), std::string::npos);
+  EXPECT_EQ(http(port, "GET", "/api/rooms").json()["rooms"].size(), 11u) << "none half-made";
+  EXPECT_EQ(post(port, "/api/class/rooms", {{"prefix", "chem"}, {"count", 1}}).status, 201);
+
+  // bad bodies: 400 (415 without JSON), nothing made
+  for (const json& bad :
+       {json{{"prefix", "Chem"}, {"count", 1}}, json{{"prefix", "c"}},
+        json{{"prefix", "c"}, {"count", 0}}, json{{"prefix", "c"}, {"count", 1.5}},
+        json{{"prefix", std::string(30, 'c')}, {"count", 1}},
+        json{{"prefix", "c"}, {"count", 1}, {"owner", "me"}}, json::array()})
+    EXPECT_EQ(post(port, "/api/class/rooms", bad).status, 400) << bad.dump();
+  EXPECT_EQ(http(port, "POST", "/api/class/rooms", "{", as(kAdmin)).status, 400);
+  EXPECT_EQ(http(port, "POST", "/api/class/rooms", R"({"prefix":"c","count":1})",
+                 {{"Authorization", "Bearer " + kAdmin}})
+                .status,
+            415);
+  EXPECT_EQ(post(port, "/api/class/rooms?class=bio", {{"prefix", "chem"}, {"count", 1}}).status,
+            400)
+      << "?class= and the prefix disagree";
+  // who may: the admin only
+  EXPECT_EQ(post(port, "/api/class/rooms", {{"prefix", "x"}, {"count", 1}}, kJsonBody).status, 401);
+  EXPECT_EQ(post(port, "/api/class/rooms", {{"prefix", "x"}, {"count", 1}}, as("nope")).status,
+            403);
+  EXPECT_EQ(http(port, "GET", "/api/class/rooms").status, 405);
+  EXPECT_EQ(http(port, "GET", "/api/rooms").json()["rooms"].size(), 12u);
+}
+
+TEST(Class, WithoutAdminModeTheTeachersActionsSayHowToTurnItOn) {
+  ServerProcess server;
+  const auto port = server.port();
+  const auto r = post(port, "/api/class/rooms", {{"prefix", "p"}, {"count", 2}}, kJsonBody);
+  EXPECT_EQ(r.status, 403);
+  EXPECT_NE(r.json()["error"].get<std::string>().find("LITSTREAM_ADMIN_TOKEN"), std::string::npos);
+  EXPECT_EQ(http(port, "POST", "/api/rooms/default/lock").status, 403);
+  EXPECT_EQ(
+      post(port, "/api/class/patch", {{"rooms", "*"}, {"patch", json::object()}}, kJsonBody).status,
+      403);
+  EXPECT_EQ(room_entry(port, "default")["locked"], false);
+}
+
+TEST(Class, ALockedRoomStreamsButRefusesEveryoneButTheAdmin) {
+  ServerProcess server({}, {{"LITSTREAM_ADMIN_TOKEN", kAdmin}});
+  const auto port = server.port();
+  const auto sheet = make_class(port, "lab", 2);
+  ASSERT_EQ(sheet.size(), 2u);
+  const std::string student = sheet.at("lab-01");
+  WsClient ws(port, "/api/rooms/lab-01/ws");
+  ASSERT_TRUE(ws.read_frame(10s));
+  ws.send_text(json{{"type", "auth"}, {"token", student}}.dump());
+  ASSERT_EQ((*ws.read_type("auth", 5s))["ok"], true);
+
+  EXPECT_EQ(http(port, "POST", "/api/rooms/lab-01/lock").status, 401);
+  EXPECT_EQ(http(port, "POST", "/api/rooms/lab-01/lock", "", as(student, {})).status, 403)
+      << "a student cannot lock";
+  EXPECT_EQ(http(port, "POST", "/api/rooms/nobody/lock", "", as(kAdmin, {})).status, 404);
+  EXPECT_EQ(http(port, "POST", "/api/rooms/Bad_Name/lock", "", as(kAdmin, {})).status, 400);
+  EXPECT_EQ(http(port, "GET", "/api/rooms/lab-01/lock").status, 405);
+  const auto locked = http(port, "POST", "/api/rooms/lab-01/lock", "", as(kAdmin, {}));
+  ASSERT_EQ(locked.status, 200) << locked.body;
+  EXPECT_EQ(locked.json()["locked"], true);
+  const auto told = ws.read_type("class", 5s);
+  ASSERT_TRUE(told) << "the student's page is told";
+  EXPECT_EQ((*told)["locked"], true);
+  EXPECT_EQ(room_entry(port, "lab-01")["locked"], true);
+  EXPECT_EQ(room_entry(port, "lab-02")["locked"], false);
+
+  // REST: 423 for the student (with or without the token), the admin writes
+  const auto refused = patch_room(port, "lab-01", R"({"material":{"shininess":5}})", as(student));
+  EXPECT_EQ(refused.status, 423);
+  EXPECT_NE(refused.json()["error"].get<std::string>().find("locked by the teacher"),
+            std::string::npos);
+  EXPECT_EQ(patch_room(port, "lab-01", R"({"material":{"shininess":5}})").status, 423);
+  EXPECT_EQ(patch_room(port, "lab-01", R"({"material":{"shininess":6}})", as(kAdmin)).status, 200);
+  // WebSocket: an error with the reason; the stream goes on
+  ws.send_text(R"({"type":"params","patch":{"material":{"shininess":7}}})");
+  const auto error = ws.read_type("error", 5s);
+  ASSERT_TRUE(error);
+  EXPECT_NE((*error)["error"].get<std::string>().find("locked"), std::string::npos);
+  EXPECT_TRUE(ws.read_frame(10s)) << "a locked room still streams";
+  EXPECT_DOUBLE_EQ(shininess(port, "lab-01"), 6.0);
+  // a viewer joining a locked room hears it at once
+  WsClient late(port, "/api/rooms/lab-01/ws");
+  const auto late_told = late.read_type("class", 5s);
+  ASSERT_TRUE(late_told);
+  EXPECT_EQ((*late_told)["locked"], true);
+
+  ASSERT_EQ(http(port, "DELETE", "/api/rooms/lab-01/lock", "", as(kAdmin, {})).status, 200);
+  const auto unlocked = ws.read_type("class", 5s);
+  ASSERT_TRUE(unlocked);
+  EXPECT_EQ((*unlocked)["locked"], false);
+  EXPECT_EQ(patch_room(port, "lab-01", R"({"material":{"shininess":8}})", as(student)).status, 200);
+  const auto m = http(port, "GET", "/metrics").body;
+  EXPECT_GE(metric(m, R"(litstream_refused_total{limit="locked"})"), 2.0);
+}
+
+TEST(Class, OnePatchOrResetReachesEveryRoomAtomicallyPerRoom) {
+  ServerProcess server({}, {{"LITSTREAM_ADMIN_TOKEN", kAdmin}});
+  const auto port = server.port();
+  make_class(port, "a", 3);
+  make_class(port, "b", 2);
+  ASSERT_EQ(http(port, "POST", "/api/rooms/a-02/lock", "", as(kAdmin, {})).status, 200);
+  WsClient ws(port, "/api/rooms/a-01/ws");
+  ASSERT_TRUE(ws.read_type("params", 5s));
+
+  // "*" with ?class=a: the class's three rooms (the locked one too: the admin sends it)
+  const auto r = post(port, "/api/class/patch?class=a",
+                      {{"rooms", "*"}, {"patch", {{"material", {{"shininess", 3}}}}}});
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(r.json()["applied"], 3);
+  EXPECT_EQ(r.json()["refused"], 0);
+  for (const auto& res : r.json()["results"]) {
+    EXPECT_EQ(res["ok"], true);
+    EXPECT_EQ(res["version"], 2);
+  }
+  for (const char* room : {"a-01", "a-02", "a-03"}) EXPECT_DOUBLE_EQ(shininess(port, room), 3.0);
+  EXPECT_NE(shininess(port, "b-01"), 3.0);
+  const auto pushed = ws.read_type("params", 5s);
+  ASSERT_TRUE(pushed) << "the student's page gets the new parameters";
+  EXPECT_EQ((*pushed)["version"], 2);
+
+  // a list: each room's own result; unknown and out-of-class rooms are 404, the rest apply
+  const auto mixed =
+      post(port, "/api/class/patch?class=a",
+           {{"rooms", {"a-01", "nobody", "b-01", "a-01"}}, {"patch", {{"shading", "fragment"}}}});
+  ASSERT_EQ(mixed.status, 200);
+  const auto results = mixed.json()["results"];
+  ASSERT_EQ(results.size(), 3u) << "a name given twice is done once";
+  EXPECT_EQ(results[0]["ok"], true);
+  EXPECT_EQ(results[1]["status"], 404);
+  EXPECT_EQ(results[2]["status"], 404);
+  EXPECT_EQ(mixed.json()["applied"], 1);
+  EXPECT_EQ(http(port, "GET", "/api/rooms/b-01/params").json()["shading"], "vertex");
+
+  // the whole server without ?class; a bad patch changes no room
+  ASSERT_EQ(post(port, "/api/class/patch", {{"rooms", "*"}, {"patch", {{"shading", "fragment"}}}})
+                .json()["applied"],
+            6);
+  const auto bad = post(port, "/api/class/patch",
+                        {{"rooms", "*"}, {"patch", {{"material", {{"shininess", "shiny"}}}}}});
+  EXPECT_EQ(bad.status, 400);
+  EXPECT_EQ(bad.json()["path"], "/patch/material/shininess");
+  EXPECT_EQ(http(port, "GET", "/api/rooms/b-02/params").header("x-litstream-version"), "2");
+  // reset: the lecture's defaults (what PUT {} makes)
+  const auto reset = post(port, "/api/class/patch", {{"rooms", {"a-01"}}, {"reset", true}});
+  ASSERT_EQ(reset.status, 200);
+  EXPECT_EQ(reset.json()["applied"], 1);
+  ASSERT_EQ(http(port, "PUT", "/api/rooms/b-02/params", "{}", as(kAdmin)).status, 200);
+  EXPECT_EQ(http(port, "GET", "/api/rooms/a-01/params").body,
+            http(port, "GET", "/api/rooms/b-02/params").body);
+
+  for (const json& body :
+       {json{{"rooms", "*"}}, json{{"patch", json::object()}},
+        json{{"rooms", "*"}, {"patch", json::object()}, {"reset", true}},
+        json{{"rooms", "*"}, {"reset", false}}, json{{"rooms", json::array()}, {"reset", true}},
+        json{{"rooms", {"Bad Name"}}, {"reset", true}}, json{{"rooms", "all"}, {"reset", true}},
+        json{{"rooms", "*"}, {"reset", true}, {"extra", 1}}})
+    EXPECT_EQ(post(port, "/api/class/patch", body).status, 400) << body.dump();
+  EXPECT_EQ(post(port, "/api/class/patch?class=A_", {{"rooms", "*"}, {"reset", true}}).status, 400);
+  EXPECT_EQ(post(port, "/api/class/patch", {{"rooms", "*"}, {"reset", true}}, kJsonBody).status,
+            401);
+  EXPECT_EQ(http(port, "PUT", "/api/class/patch", "{}", as(kAdmin)).status, 405);
+}
+
+TEST(Class, TheSpotlightShowsOneRoomToTheClassUntilItEnds) {
+  ServerProcess server({}, {{"LITSTREAM_ADMIN_TOKEN", kAdmin}});
+  const auto port = server.port();
+  make_class(port, "p", 3);
+  make_class(port, "q", 1);
+  WsClient student(port, "/api/rooms/p-01/ws");
+  WsClient other_class(port, "/api/rooms/q-01/ws");
+  ASSERT_TRUE(student.read_type("params", 5s));
+  ASSERT_TRUE(other_class.read_type("params", 5s));
+
+  EXPECT_EQ(post(port, "/api/class/spotlight?class=p", {{"room", "nobody"}}).status, 404);
+  EXPECT_EQ(post(port, "/api/class/spotlight?class=p", {{"room", 3}}).status, 400);
+  EXPECT_EQ(post(port, "/api/class/spotlight?class=p", {{"room", "p-03"}}, kJsonBody).status, 401);
+  const auto on = post(port, "/api/class/spotlight?class=p", {{"room", "p-03"}});
+  ASSERT_EQ(on.status, 200) << on.body;
+  EXPECT_EQ(on.json()["spotlight"], "p-03");
+  const auto told = student.read_type("class", 5s);
+  ASSERT_TRUE(told);
+  EXPECT_EQ((*told)["spotlight"], "p-03");
+  EXPECT_EQ((*told)["locked"], false);
+  EXPECT_FALSE(other_class.read_type("class", 500ms)) << "another class is not affected";
+  const auto listing = http(port, "GET", "/api/rooms?class=p").json();
+  EXPECT_EQ(listing["spotlight"], "p-03");
+  EXPECT_EQ(listing["rooms"].size(), 3u) << "?class= lists that class's rooms";
+  EXPECT_EQ(room_entry(port, "p-02")["spotlight"], "p-03");
+  EXPECT_EQ(room_entry(port, "q-01")["spotlight"], nullptr);
+  EXPECT_EQ(http(port, "GET", "/api/rooms").json()["spotlight"], nullptr);
+  // a student's own room is untouched under the spotlight
+  EXPECT_EQ(http(port, "GET", "/api/rooms/p-01/params").header("x-litstream-version"), "1");
+
+  const auto off = http(port, "DELETE", "/api/class/spotlight?class=p", "", as(kAdmin, {}));
+  ASSERT_EQ(off.status, 200);
+  EXPECT_EQ(off.json()["ended"], true);
+  const auto back = student.read_type("class", 5s);
+  ASSERT_TRUE(back);
+  EXPECT_EQ((*back)["spotlight"], nullptr);
+  EXPECT_EQ(
+      http(port, "DELETE", "/api/class/spotlight?class=p", "", as(kAdmin, {})).json()["ended"],
+      false);
+
+  // the whole server's spotlight; deleting the room it shows ends it
+  ASSERT_EQ(post(port, "/api/class/spotlight", {{"room", "q-01"}}).status, 200);
+  ASSERT_EQ((*student.read_type("class", 5s))["spotlight"], "q-01");
+  ASSERT_EQ(http(port, "DELETE", "/api/rooms/q-01", "", as(kAdmin, {})).status, 204);
+  const auto ended = student.read_type("class", 5s);
+  ASSERT_TRUE(ended);
+  EXPECT_EQ((*ended)["spotlight"], nullptr);
+  EXPECT_EQ(http(port, "GET", "/api/rooms").json()["spotlight"], nullptr);
+  EXPECT_EQ(http(port, "PATCH", "/api/class/spotlight", "{}", as(kAdmin)).status, 405);
+}
+
+TEST(Class, LocksAndSpotlightsSurviveARestart) {
+  TempDir tmp("restart");
+  const std::string dir = (tmp.path / "state").string();
+  {
+    ServerProcess server({"--state-dir", dir}, {{"LITSTREAM_ADMIN_TOKEN", kAdmin}});
+    const auto port = server.port();
+    make_class(port, "k", 2);
+    ASSERT_EQ(http(port, "POST", "/api/rooms/k-02/lock", "", as(kAdmin, {})).status, 200);
+    ASSERT_EQ(post(port, "/api/class/spotlight?class=k", {{"room", "k-01"}}).status, 200);
+    EXPECT_EQ(server.terminate(5000ms), 0);
+  }
+  ServerProcess server({"--state-dir", dir}, {{"LITSTREAM_ADMIN_TOKEN", kAdmin}});
+  const auto port = server.port();
+  EXPECT_EQ(room_entry(port, "k-02")["locked"], true);
+  EXPECT_EQ(room_entry(port, "k-01")["locked"], false);
+  EXPECT_EQ(room_entry(port, "k-02")["spotlight"], "k-01");
+  EXPECT_EQ(http(port, "GET", "/api/rooms?class=k").json()["spotlight"], "k-01");
+  EXPECT_EQ(patch_room(port, "k-02", R"({"shading":"fragment"})").status, 423);
+  WsClient ws(port, "/api/rooms/k-02/ws");
+  const auto told = ws.read_type("class", 5s);
+  ASSERT_TRUE(told);
+  EXPECT_EQ((*told)["locked"], true);
+  EXPECT_EQ((*told)["spotlight"], "k-01");
+}
+
+// The guesser of the issue: many connections from one address, trying 4-digit tokens. It
+// must not get far, and the room's own student, on another address, gets in at once.
+TEST(Class, GuessingTokensFromOneAddressIsSlowedDownAndOthersAreNot) {
+  const std::string log =
+      (fs::temp_directory_path() / ("litstream-guess-" + std::to_string(::getpid()) + ".log"))
+          .string();
+  ServerProcess server({}, {{"LITSTREAM_ADMIN_TOKEN", kAdmin}}, log);
+  const auto port = server.port();
+  ASSERT_EQ(post(port, "/api/rooms", {{"name", "target"}, {"token", "0042"}}).status, 201);
+
+  std::atomic<int> next{0}, wrong{0}, slowed{0}, found{0}, other{0};
+  std::atomic<long long> longest_wait{0};
+  const auto until = std::chrono::steady_clock::now() + 4s;
+  std::vector<std::thread> guessers;
+  for (int c = 0; c < 8; ++c)
+    guessers.emplace_back([&] {
+      const ClientAddress attacker("127.0.0.66");
+      while (std::chrono::steady_clock::now() < until) {
+        char guess[8];
+        std::snprintf(guess, sizeof guess, "%04d", next.fetch_add(1) % 10000);
+        const auto r = patch_room(port, "target", R"({"shading":"fragment"})", as(guess));
+        if (r.status == 200) ++found;
+        else if (r.status == 403) ++wrong;
+        else if (r.status == 429) {
+          ++slowed;
+          const long long s = std::stoll(r.header("retry-after"));
+          if (s > longest_wait) longest_wait = s;
+        } else ++other;
+      }
+    });
+  for (auto& g : guessers) g.join();
+  EXPECT_EQ(found.load(), 0) << "the token 0042 is among the first 50 guesses";
+  EXPECT_EQ(other.load(), 0);
+  EXPECT_LE(wrong.load(), 5 + 3) << "5 free, then 1 s, 2 s (4 s of guessing)";
+  EXPECT_GT(slowed.load(), 0);
+  EXPECT_GE(longest_wait.load(), 1);
+  {  // the student on their own machine: at once
+    const ClientAddress student("127.0.0.67");
+    EXPECT_EQ(patch_room(port, "target", R"({"shading":"fragment"})", as("0042")).status, 200);
+  }
+  {  // the guesser's address, over WebSocket too: refused unread, with the wait
+    const ClientAddress attacker("127.0.0.66");
+    EXPECT_EQ(patch_room(port, "target", R"({"shading":"vertex"})", as("0042")).status, 429)
+        << "even the right token, while the address must wait";
+    WsClient ws(port, "/api/rooms/target/ws");
+    ws.send_text(json{{"type", "auth"}, {"token", "0042"}}.dump());
+    const auto auth = ws.read_type("auth", 5s);
+    ASSERT_TRUE(auth);
+    EXPECT_EQ((*auth)["ok"], false);
+    EXPECT_GT((*auth)["retry_after_ms"].get<long long>(), 0);
+  }
+  const auto m = http(port, "GET", "/metrics").body;
+  EXPECT_GE(metric(m, R"(litstream_refused_total{limit="auth_slowdown"})"), slowed.load());
+  EXPECT_GE(metric(m, R"(litstream_refused_total{limit="forbidden"})"), wrong.load());
+  EXPECT_EQ(server.terminate(5000ms), 0);
+  const std::string text = file_text(log);
+  fs::remove(log);
+  std::size_t warnings = 0;
+  for (auto at = text.find("further attempts are slowed down"); at != std::string::npos;
+       at = text.find("further attempts are slowed down", at + 1))
+    ++warnings;
+  EXPECT_EQ(warnings, 1u) << "logged once per burst";
+  EXPECT_EQ(text.find("0042"), std::string::npos) << "never with the token";
+}
+
+}  // namespace
+}  // namespace litstream::itest
