@@ -3,6 +3,7 @@
 // and the status; the store feeds the side panel, the play button and the version; edits from
 // the panel, the steps and the keys go back through the link.
 
+import { ClassState } from './class-state.js';
 import { Connection } from './connection.js';
 import { endpoints, roomFromLocation } from './endpoints.js';
 import { ExercisePanel } from './exercise-panel.js';
@@ -35,6 +36,7 @@ const toast = new Toast($('#toast'), lang);
 const status = new StreamStatus(document, lang);
 const numbers = new StreamNumbers(document);
 
+const teacher = new ClassState(document, { room: ep.room, location: window.location, storage: window.sessionStorage, lang });
 const view = new LiveView($('#view'), $('#stage .view-wrap'), (frame) => {
   numbers.frameDrawn(frame);
   status.showedPicture();
@@ -58,6 +60,7 @@ const link = new ServerLink({
   onAcknowledged: (version, sentAt) => numbers.acknowledged(version, sentAt),
   onState: (state) => modes.push(state),
   onViewRefused: (why) => modes.refused(why),
+  onClass: (msg) => teacher.set(msg),
 });
 const modes = new RenderModes(document, {
   ep, schema: () => api.schema(), store, view, link, lang,
@@ -87,6 +90,7 @@ prefs.onLanguage((language) => {
   status.render();
   play.update();
   modes.render();
+  teacher.render();
 });
 
 const snapshot = createSnapshot({

@@ -30,18 +30,20 @@ export class ServerLink {
    * @param {(detail: {buffer?: ArrayBuffer, json?: object, bytes: number}) => void} [o.onState]  a frame state
    * @param {(message: {render: string, format?: string}) => void} [o.onView]  the server applied a "view"
    * @param {(why: string) => void} [o.onViewRefused]  browser rendering cannot be had over this link
+   * @param {(message: {locked: boolean, spotlight: string|null}) => void} [o.onClass]  the teacher
+   *        locked or unlocked the room, or began or ended a spotlight
    * @param {object} [o.senderOptions]  passed to PatchSender (tests: schedule, now)
    * @param {number} [o.viewRetryMs]  how long a "view" message waits for its answer before it goes again
    */
   constructor({
     connection, api, store, token, view, mjpeg, onStatus, onOpen = () => {}, onPicture = () => {},
     onServerStats = () => {}, onError = () => {}, onAuthRefused = () => {}, onAcknowledged = () => {},
-    onState = () => {}, onView = () => {}, onViewRefused = () => {}, senderOptions = {}, viewRetryMs = VIEW_RETRY_MS,
+    onState = () => {}, onView = () => {}, onViewRefused = () => {}, onClass = () => {}, senderOptions = {}, viewRetryMs = VIEW_RETRY_MS,
   }) {
     Object.assign(this, { connection, api, store, token, view, mjpeg });
     this.on = {
       status: onStatus, open: onOpen, picture: onPicture, serverStats: onServerStats, error: onError,
-      authRefused: onAuthRefused, state: onState, view: onView, viewRefused: onViewRefused,
+      authRefused: onAuthRefused, state: onState, view: onView, viewRefused: onViewRefused, class: onClass,
     };
     this.render = 'server';    // who draws: 'server' (JPEG frames) or 'browser' (frame states)
     this.viewPending = false;  // a "view" message sent, its answer not yet in
@@ -166,6 +168,8 @@ export class ServerLink {
       this.store.set(msg.params, version);
     } else if (msg.type === 'stats') {
       this.on.serverStats(msg);
+    } else if (msg.type === 'class') {
+      this.on.class(msg);
     } else if (msg.type === 'auth') {
       if (!msg.ok) this.on.authRefused();
     } else if (msg.type === 'view') {

@@ -31,12 +31,13 @@ export function binary() {
 
 /**
  * Starts `litstream serve --host 127.0.0.1 --port PORT` and waits (bounded) for its
- * "listening on http://H:P" line. Returns {url, port, stop(), exited, log()}.
+ * "listening on http://H:P" line (`env`: more environment, e.g. LITSTREAM_ADMIN_TOKEN).
+ * Returns {url, port, stop(), exited, log()}.
  */
-export async function startServer({ port = 0, timeoutMs = 30000, args = [] } = {}) {
+export async function startServer({ port = 0, timeoutMs = 30000, args = [], env = {} } = {}) {
   const proc = spawn(binary(), ['serve', '--host', '127.0.0.1', '--port', String(port), ...args], {
     stdio: ['ignore', 'pipe', 'pipe'],
-    env: { ...process.env },
+    env: { ...process.env, ...env },
   });
   const stderr = [];
   proc.stderr.setEncoding('utf8');
