@@ -50,16 +50,20 @@ function probeProblems(probe, what, ports) {
 }
 
 // nginx location choice as ingress-nginx generates it with use-regex: `location ~* ^PATH`,
-// longest path first; the hash key is the annotation with $N replaced by capture N ($uri and
-// $request_uri by the URI; any other variable by a constant).
+// longest path first, matched against the path without the query (as nginx does); the hash key
+// is the annotation with $N replaced by capture N, $arg_NAME by the query argument NAME (empty
+// when absent), $uri and $request_uri by the URI; any other variable by a constant.
 function routeKey(paths, hashBy, uri) {
   const sorted = [...paths].sort((a, b) => b.path.length - a.path.length);
+  const [path, query = ""] = uri.split("?");
   for (const p of sorted) {
-    const m = new RegExp("^" + p.path, "i").exec(uri);
+    const m = new RegExp("^" + p.path, "i").exec(path);
     if (!m) continue;
-    const vars = { request_uri: uri, uri: uri.split("?")[0] };
+    const vars = { request_uri: uri, uri: path };
+    for (const [k, v] of new URLSearchParams(query)) vars[`arg_${k}`] = v;
     const key = hashBy.replace(/\$\{?([0-9a-zA-Z_]+)\}?/g, (_, name) =>
-      /^\d+$/.test(name) ? (m[Number(name)] ?? "") : (vars[name] ?? `<${name}>`));
+      /^\d+$/.test(name) ? (m[Number(name)] ?? "")
+        : name.startsWith("arg_") ? (vars[name] ?? "") : (vars[name] ?? `<${name}>`));
     return { path: p, key };
   }
   return null;
@@ -169,6 +173,16 @@ export function check(objects, { gpu = false } = {}) {
         const bare = ["/", "/ws", "/api/params", "/api/frame.jpg", "/stream.mjpg", "/healthz"].map((u) => routeKey(paths, hashBy, u));
         if (bare.some((k) => !k)) problems.push("Ingress: a bare path (room default) matches no path");
         else if (new Set(bare.map((k) => k.key)).size !== 1) problems.push("Ingress: the bare paths (room default) hash to different keys");
+        // A class lives on one replica: its rooms, its teacher's page and its class actions.
+        const cls = [...room("physics-01"), ...room("physics-12"), ...room("physics-100"),
+          ...["/api/class/patch?class=physics", "/api/class/spotlight?class=physics",
+            "/api/class/rooms?class=physics", "/teacher?class=physics", "/api/rooms?class=physics",
+            "/api/rooms/physics-03/lock"].map((u) => routeKey(paths, hashBy, u))];
+        if (cls.some((k) => !k)) problems.push("Ingress: some request of class physics matches no path");
+        else if (new Set(cls.map((k) => k.key)).size !== 1)
+          problems.push(`Ingress: the requests of class physics hash to different keys: ${[...new Set(cls.map((k) => k.key))].join(", ")}`);
+        else if (cls[0].key === routeKey(paths, hashBy, "/api/rooms/chem-01/ws").key)
+          problems.push("Ingress: classes physics and chem hash to the same key");
       }
     }
   }
@@ -201,6 +215,8 @@ const breakages = [
   ["ingress without hashing", (o) => { delete kind(o, "Ingress").metadata.annotations["nginx.ingress.kubernetes.io/upstream-hash-by"]; }],
   ["ingress hashing on the whole URI", (o) => { kind(o, "Ingress").metadata.annotations["nginx.ingress.kubernetes.io/upstream-hash-by"] = "$request_uri"; }],
   ["ingress capture without use-regex", (o) => { delete kind(o, "Ingress").metadata.annotations["nginx.ingress.kubernetes.io/use-regex"]; }],
+  ["ingress hashing on the room, not its class", (o) => { kind(o, "Ingress").spec.rules[0].http.paths[0].path = "/api/rooms/([a-z0-9-]+)"; }],
+  ["ingress class paths not hashed by class", (o) => { kind(o, "Ingress").metadata.annotations["nginx.ingress.kubernetes.io/upstream-hash-by"] = "$1"; }],
   ["ingress room path without capture", (o) => { kind(o, "Ingress").spec.rules[0].http.paths[0].path = "/api/rooms/[a-z0-9-]+"; }],
   ["ingress to a missing service", (o) => { kind(o, "Ingress").spec.rules[0].http.paths[0].backend.service.name = "other"; }],
   ["ingress pathType invalid", (o) => { kind(o, "Ingress").spec.rules[0].http.paths[0].pathType = "Regex"; }],
