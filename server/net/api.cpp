@@ -11,6 +11,7 @@
 #include "net/etag.hpp"
 #include "net/request_auth.hpp"
 #include "net/responses.hpp"
+#include "net/room_listing.hpp"
 #include "net/static_files.hpp"
 #include "params/param_json.hpp"
 #include "stream/scene_export.hpp"
@@ -96,20 +97,6 @@ Response handle_healthz(ServerState& state, const Request& req) {
                                                       : http::status::ok);
 }
 
-// What anyone may know of a room (never its token).
-json room_json(const stream::Room& r) {
-  const double cap = r.fps_cap();
-  const stream::ClassState held = r.class_state();
-  return {{"name", r.name()},
-          {"viewers", r.viewers()},
-          {"fps", std::round(r.fps() * 10.0) / 10.0},
-          {"version", r.state()->version},
-          {"protected", r.is_protected()},
-          {"locked", held.locked},
-          {"spotlight", held.spotlight.empty() ? json(nullptr) : json(held.spotlight)},
-          {"fps_cap", cap > 0.0 ? json(std::round(cap * 10.0) / 10.0) : json(nullptr)}};
-}
-
 // POST /api/rooms {"name": ..., "token": ...?}
 Response create_room(ServerState& state, const Request& req, std::string_view client) {
   if (auto refused = check_admin(state, req, client, "creating a room")) return std::move(*refused);
@@ -164,25 +151,9 @@ Response handle_rooms(ServerState& state, const Route& route, const Request& req
                       std::string_view client) {
   if (req.method() == http::verb::post) return create_room(state, req, client);
   if (req.method() != http::verb::get) return method_not_allowed(req, "GET, POST");
-  std::vector<std::shared_ptr<stream::Room>> rooms;
-  state.rooms.list(rooms);
-  json list = json::array();
-  // ?class=NAME: that class's rooms, and its spotlight (else the server's).
-  std::string klass;
-  if (const auto q = query_value(route.query, "class")) {
-    if (!percent_decode(*q, klass) || !stream::valid_class_name(klass))
-      return error(req, http::status::bad_request,
-                   "class names are " + std::string(stream::kRoomNameRule) + ", at most " +
-                       std::to_string(stream::kMaxClassName));
-  }
-  for (const auto& r : rooms)
-    if (klass.empty() || stream::class_of(r->name()) == klass) list.push_back(room_json(*r));
-  const auto spot = state.spotlights.of_class(klass);
-  return json_ok(req, json{{"rooms", list},
-                           {"max_rooms", state.rooms.max_rooms()},
-                           {"admin_mode", state.admin_mode()},
-                           {"frame_budget", state.rooms.frame_budget()},
-                           {"spotlight", spot ? json(*spot) : json(nullptr)}});
+  const auto klass = class_query(route);
+  if (!klass) return error(req, http::status::bad_request, class_rule());
+  return json_ok(req, room_listing(state, *klass));
 }
 
 // GET or DELETE /api/rooms/{room}
@@ -409,6 +380,7 @@ void handle_request(ServerState& state, const Route& route, Request&& req, Send 
     case Resource::NotFound:
       return send(error(req, http::status::not_found, "no such resource: " + route.path));
     case Resource::WebSocket:
+    case Resource::ClassStream:
       if (req.method() != http::verb::get) return send(method_not_allowed(req, "GET"));
       return send(error(req, http::status::upgrade_required,
                         "this is a WebSocket endpoint: send an Upgrade: websocket request"));

@@ -6,6 +6,7 @@
 #include "log.hpp"
 #include "net/request_auth.hpp"
 #include "net/responses.hpp"
+#include "net/room_listing.hpp"
 #include "params/param_json.hpp"
 #include "stream/room_name.hpp"
 
@@ -21,19 +22,6 @@ struct BadRequest {
   std::string message;
   std::string path;
 };
-
-// The class of ?class= ("" when absent: the whole server).
-std::string class_query(const Route& route) {
-  const auto q = query_value(route.query, "class");
-  if (!q) return {};
-  std::string name;
-  if (!percent_decode(*q, name) || !stream::valid_class_name(name))
-    throw BadRequest{http::status::bad_request,
-                     "?class= is " + std::string(stream::kRoomNameRule) + ", at most " +
-                         std::to_string(stream::kMaxClassName) + " characters",
-                     ""};
-  return name;
-}
 
 // The JSON object of a POST body, with only the `allowed` fields.
 json object_body(const Request& req, std::initializer_list<std::string_view> allowed,
@@ -246,7 +234,9 @@ Response handle_class(ServerState& state, const Route& route, const Request& req
   if (auto refused = check_teacher(state, req, client, "a class action"))
     return std::move(*refused);
   try {
-    const std::string klass = class_query(route);
+    const auto query = class_query(route);
+    if (!query) throw BadRequest{http::status::bad_request, class_rule(), ""};
+    const std::string& klass = *query;
     if (spotlight) return class_spotlight(state, req, klass);
     if (route.path == "/api/class/patch") return class_patch(state, req, klass);
     return class_rooms(state, req, klass);

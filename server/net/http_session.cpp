@@ -4,6 +4,8 @@
 #include "net/mjpeg_session.hpp"
 #include "net/request_guard.hpp"
 #include "net/responses.hpp"
+#include "net/room_listing.hpp"
+#include "net/teacher_session.hpp"
 #include "net/websocket_session.hpp"
 
 namespace litstream::net {
@@ -77,6 +79,8 @@ void HttpSession::dispatch(Request&& req) {
   const Route r = route(std::string_view(req.target().data(), req.target().size()));
   GuardResult guard = guard_request(state_, r, req, limiter_);
   if (guard.answer) return write(std::make_shared<Response>(std::move(*guard.answer)));
+  if (r.resource == Resource::ClassStream && websocket::is_upgrade(req))
+    return open_teacher(std::move(req), r);
   const bool streaming = (r.resource == Resource::WebSocket && websocket::is_upgrade(req)) ||
                          (r.resource == Resource::Mjpeg && req.method() == http::verb::get);
   if (!streaming) {
@@ -117,6 +121,27 @@ void HttpSession::dispatch(Request&& req) {
     state_.sessions.add(mj);
     mj->run(req);
   }
+}
+
+// The teacher's grid: admin mode only; the admin token comes as the first message (a browser
+// cannot set headers on a WebSocket).
+void HttpSession::open_teacher(Request&& req, const Route& r) {
+  const auto klass = class_query(r);
+  std::optional<Response> refused;
+  if (!klass) refused = json_error(reply_to(req), http::status::bad_request, class_rule());
+  else if (!state_.admin_mode())
+    refused = json_error(reply_to(req), http::status::forbidden,
+                         "the teacher's grid needs admin mode: start the server with "
+                         "LITSTREAM_ADMIN_TOKEN set (or --admin-token)");
+  else if (state_.stopping)
+    refused = json_error(ReplyTo{req.version(), false}, http::status::service_unavailable,
+                         "shutting down");
+  if (refused) return write(std::make_shared<Response>(std::move(*refused)));
+  detached_ = true;
+  stream_.expires_never();
+  auto teacher = std::make_shared<TeacherSession>(stream_.release_socket(), state_, *klass);
+  state_.sessions.add(teacher);
+  teacher->run(std::move(req));
 }
 
 void HttpSession::send(Response&& res) {

@@ -24,6 +24,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession>, public Clo
  private:
   void do_read();
   void on_read(beast::error_code ec, std::size_t bytes);
+  void open_teacher(Request&& req, const Route& r);
   void dispatch(Request&& req);
   void send(Response&& res);  // any thread
   void write(std::shared_ptr<Response> res);

@@ -19,7 +19,8 @@ std::optional<std::string_view> header(const Request& req, http::field name) {
 bool changes_state(const Request& req, const Route& route) {
   const auto m = req.method();
   if (m == http::verb::get)
-    return route.resource == Resource::WebSocket && websocket::is_upgrade(req);
+    return (route.resource == Resource::WebSocket || route.resource == Resource::ClassStream) &&
+           websocket::is_upgrade(req);
   return m != http::verb::head && m != http::verb::options;
 }
 
@@ -78,7 +79,8 @@ GuardResult guard_request(ServerState& state, const Route& route, const Request&
     g.answer = cross_origin_refusal(req, *origin);
     return g;
   }
-  const bool limited_request = changes_state(req, route) && route.resource != Resource::WebSocket;
+  const bool limited_request = changes_state(req, route) && route.resource != Resource::WebSocket &&
+                               route.resource != Resource::ClassStream;
   if (limited_request && !limiter.try_take(RateLimiter::Clock::now())) {
     state.metrics.refuse(stream::Refusal::RateLimited);
     const auto wait = limiter.retry_after(RateLimiter::Clock::now());

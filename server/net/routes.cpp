@@ -52,6 +52,8 @@ Route route(std::string_view target) {
       r.resource = res;
       r.room = std::string(name);
     }
+  } else if (p == "/api/class/ws") {
+    r.resource = Resource::ClassStream;
   } else if (p == "/api/class/patch" || p == "/api/class/spotlight" || p == "/api/class/rooms") {
     r.resource = Resource::Class;
   } else if (p.starts_with("/shaders/")) {

@@ -23,7 +23,7 @@ set_tests_properties(web_client.render_modules PROPERTIES LABELS "unit;web" TIME
 # browser_*: the page draws the scene itself (WebGL 2 on SwiftShader): its pixels against the
 # server's, the Server / Browser / Compare switch, and the fallbacks to server frames.
 foreach(suite view controls recovery fallback scene_glb browser_render browser_modes browser_fallback
-              class)
+              class teacher)
   add_test(NAME e2e.${suite}
            COMMAND ${LITSTREAM_NODE} --test --test-concurrency=1 ${e2e_dir}/${suite}.test.mjs
            WORKING_DIRECTORY ${e2e_dir})

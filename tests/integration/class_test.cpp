@@ -342,6 +342,73 @@ TEST(Class, LocksAndSpotlightsSurviveARestart) {
   EXPECT_EQ((*told)["spotlight"], "k-01");
 }
 
+// The teacher's grid: one WebSocket, the admin token first, then the listing once a second and
+// a small picture of every room of the class, made from the room's frames (a watched room) or a
+// snapshot at most once a second (a room nobody watches).
+TEST(Class, TheTeachersGridStreamsSmallPicturesOfEveryRoomOfTheClass) {
+  ServerProcess server({}, {{"LITSTREAM_ADMIN_TOKEN", kAdmin}});
+  const auto port = server.port();
+  make_class(port, "g", 3);
+  make_class(port, "other", 1);
+  WsClient student(port, "/api/rooms/g-01/ws");  // g-01 is watched: 30 fps of frames
+  ASSERT_TRUE(student.read_frame(10s));
+
+  EXPECT_THROW(WsClient(port, "/api/class/ws?class=Bad_Class"), std::runtime_error);
+  WsClient grid(port, "/api/class/ws?class=g");
+  grid.send_text(json{{"type", "auth"}, {"token", "not-the-admin"}}.dump());
+  const auto refused = grid.read_type("auth", 5s);
+  ASSERT_TRUE(refused);
+  EXPECT_EQ((*refused)["ok"], false);
+  EXPECT_FALSE(grid.read_type("tile", 1s)) << "nothing before the admin token";
+  grid.send_text(json{{"type", "auth"}, {"token", kAdmin}}.dump());
+  const auto ok = grid.read_type("auth", 5s);
+  ASSERT_TRUE(ok);
+  ASSERT_EQ((*ok)["ok"], true);
+
+  std::map<std::string, int> tiles;
+  int listings = 0;
+  const auto until = std::chrono::steady_clock::now() + 4s;
+  while (std::chrono::steady_clock::now() < until) {
+    const auto m = grid.read(1s);
+    if (!m || m->binary) continue;
+    const auto msg = json::parse(m->data);
+    if (msg["type"] == "rooms") {
+      ++listings;
+      std::set<std::string> names;
+      for (const auto& r : msg["rooms"]) names.insert(r["name"]);
+      EXPECT_EQ(names, (std::set<std::string>{"g-01", "g-02", "g-03"})) << "the class's rooms";
+    } else if (msg["type"] == "tile") {
+      const auto jpeg = grid.read(5s);
+      ASSERT_TRUE(jpeg && jpeg->binary) << "the picture follows its tile message";
+      EXPECT_EQ(jpeg->data.size(), msg["bytes"].get<std::size_t>());
+      const auto decoded = decode_jpeg(jpeg->data);
+      ASSERT_TRUE(decoded) << "a real JPEG";
+      EXPECT_EQ(decoded->width, msg["width"].get<int>());
+      EXPECT_LE(decoded->width, 160) << "640 wide, decoded at 1/4";
+      EXPECT_GT(decoded->mean, 5.0) << "a picture, not black";
+      ++tiles[msg["room"].get<std::string>()];
+    }
+  }
+  EXPECT_GE(listings, 2);
+  EXPECT_EQ(tiles.count("other-01"), 0u) << "another class's room";
+  for (const char* room : {"g-01", "g-02", "g-03"}) EXPECT_GE(tiles[room], 2) << room << " moves";
+  EXPECT_GE(tiles["g-01"], static_cast<int>(8 / slowdown()))
+      << "a watched room's picture follows its frames (3 a second)";
+  EXPECT_LE(tiles["g-02"], 6) << "a room nobody watches: a snapshot at most once a second";
+  const auto rooms = http(port, "GET", "/api/rooms?class=g").json()["rooms"];
+  for (const auto& r : rooms) {
+    if (r["name"] == "g-02") {
+      EXPECT_EQ(r["viewers"], 0) << "the grid is not a viewer";
+    }
+  }
+}
+
+TEST(Class, WithoutAdminModeThereIsNoTeachersGrid) {
+  ServerProcess server;
+  EXPECT_THROW(WsClient(server.port(), "/api/class/ws"), std::runtime_error);
+  EXPECT_EQ(http(server.port(), "GET", "/api/class/ws").status, 426);
+}
+
 // The guesser of the issue: many connections from one address, trying 4-digit tokens. It
 // must not get far, and the room's own student, on another address, gets in at once.
 TEST(Class, GuessingTokensFromOneAddressIsSlowedDownAndOthersAreNot) {

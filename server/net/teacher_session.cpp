@@ -1,0 +1,192 @@
+#include "net/teacher_session.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "log.hpp"
+#include "net/responses.hpp"
+#include "net/room_listing.hpp"
+#include "params/param_json.hpp"
+#include "protocol/messages.hpp"
+#include "stream/room.hpp"
+#include "stream/room_name.hpp"
+
+namespace litstream::net {
+
+namespace {
+constexpr std::size_t kMaxTexts = 8;
+std::atomic<std::size_t> open_sessions{0};
+}  // namespace
+
+TeacherSession::TeacherSession(tcp::socket&& socket, ServerState& state, std::string klass)
+    : ws_(std::move(socket)), strand_(ws_.get_executor()), state_(state), klass_(std::move(klass)),
+      timer_(strand_) {
+  beast::error_code ec;
+  const auto ep = ws_.next_layer().socket().remote_endpoint(ec);
+  if (!ec) client_ = ep.address().to_string();
+}
+
+TeacherSession::~TeacherSession() { state_.sessions.remove(this); }
+
+void TeacherSession::run(Request req) {
+  ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+  ws_.set_option(websocket::stream_base::decorator(
+      [](websocket::response_type& res) { set_common_headers(res); }));
+  ws_.read_message_max(state_.config.ws_message_limit);
+  ws_.auto_fragment(false);
+  ws_.async_accept(req, beast::bind_front_handler(&TeacherSession::on_accept, shared_from_this()));
+}
+
+void TeacherSession::shutdown() {
+  asio::post(strand_, [self = shared_from_this()] {
+    if (self->finished_) return;
+    self->timer_.cancel();
+    self->ws_.async_close(websocket::close_code::going_away,
+                          [self](beast::error_code) { self->finish(); });
+  });
+}
+
+void TeacherSession::on_accept(beast::error_code ec) {
+  if (ec) return finish();
+  if (open_sessions.fetch_add(1) >= kMaxSessions) {
+    open_sessions.fetch_sub(1);
+    finished_ = true;
+    log::warn("class", "refused a teacher page: " + std::to_string(kMaxSessions) + " are open");
+    ws_.async_close(websocket::close_reason(websocket::close_code::try_again_later,
+                                            "too many teacher pages open"),
+                    [self = shared_from_this()](beast::error_code) {});
+    return;
+  }
+  counted_ = true;
+  log::info("class", "teacher page from " + client_ + " opened" +
+                         (klass_.empty() ? "" : " for class " + klass_));
+  do_read();
+}
+
+void TeacherSession::do_read() {
+  ws_.async_read(read_buffer_,
+                 beast::bind_front_handler(&TeacherSession::on_read, shared_from_this()));
+}
+
+void TeacherSession::on_read(beast::error_code ec, std::size_t) {
+  if (ec) return finish();
+  const std::string text = beast::buffers_to_string(read_buffer_.data());
+  read_buffer_.consume(read_buffer_.size());
+  handle_text(text);
+  do_read();
+}
+
+// Only {"type":"auth","token":...} is understood; anything else gets an error.
+void TeacherSession::handle_text(const std::string& text) {
+  std::string token;
+  try {
+    const auto msg = params::parse_json_text(text);
+    const auto type = msg.find("type");
+    const auto tok = msg.find("token");
+    if (!msg.is_object() || type == msg.end() || *type != protocol::kAuthRequest ||
+        tok == msg.end() || !tok->is_string())
+      throw std::runtime_error("the teacher's grid understands {\"type\":\"auth\",\"token\":...}");
+    token = tok->get<std::string>();
+  } catch (const std::exception& e) {
+    return queue_text(protocol::wire_text(protocol::ErrorMessage{e.what(), "", std::nullopt}));
+  }
+  if (feed_) return queue_text(protocol::wire_text(protocol::AuthReply{true, std::nullopt}));
+  const auto check = state_.admin_access(token, client_);
+  protocol::AuthReply reply{check.access == ServerState::Access::Ok, std::nullopt};
+  if (check.access == ServerState::Access::Throttled)
+    reply.retry_after_ms = check.retry_after.count();
+  else if (!reply.ok) state_.metrics.refuse(stream::Refusal::Forbidden);
+  queue_text(protocol::wire_text(reply));
+  if (!reply.ok) return;
+  std::weak_ptr<TeacherSession> weak = shared_from_this();
+  feed_.emplace(state_.render, [weak, strand = strand_](stream::TileFeed::Tile tile) {
+    asio::post(strand, [weak, tile = std::move(tile)]() mutable {
+      if (const auto self = weak.lock()) self->on_tile(std::move(tile));
+    });
+  });
+  tick();
+}
+
+void TeacherSession::tick() {
+  if (finished_) return;
+  std::vector<std::shared_ptr<stream::Room>> all, rooms;
+  state_.rooms.list(all);
+  for (auto& r : all)
+    if (klass_.empty() || stream::class_of(r->name()) == klass_) rooms.push_back(std::move(r));
+  feed_->poll(rooms);
+  if (ticks_++ % kTileFps == 0) {
+    nlohmann::json listing = room_listing(state_, klass_);
+    listing["type"] = "rooms";
+    queue_text(listing.dump());
+  }
+  timer_.expires_after(std::chrono::milliseconds(1000 / kTileFps));
+  timer_.async_wait([self = shared_from_this()](beast::error_code ec) {
+    if (!ec) self->tick();
+  });
+}
+
+void TeacherSession::on_tile(stream::TileFeed::Tile tile) {
+  if (finished_) return;
+  std::string room = tile.room;
+  tiles_.insert_or_assign(std::move(room), std::move(tile));  // the newest picture wins
+  pump();
+}
+
+void TeacherSession::queue_text(std::string text) {
+  if (finished_) return;
+  if (texts_.size() >= kMaxTexts) texts_.pop_front();
+  texts_.push_back(std::move(text));
+  pump();
+}
+
+void TeacherSession::pump() {
+  if (writing_ || finished_) return;
+  if (!texts_.empty()) {
+    sending_ = Outgoing{std::move(texts_.front()), nullptr};
+    texts_.pop_front();
+  } else if (!tiles_.empty()) {
+    auto it = tiles_.upper_bound(next_tile_room_);
+    if (it == tiles_.end()) it = tiles_.begin();
+    const stream::TileFeed::Tile& t = it->second;
+    const nlohmann::json meta{{"type", "tile"},         {"room", t.room},       {"width", t.width},
+                              {"height", t.height},     {"version", t.version}, {"time", t.time},
+                              {"bytes", t.jpeg->size()}};
+    sending_ = Outgoing{meta.dump(), t.jpeg};
+    next_tile_room_ = it->first;
+    tiles_.erase(it);
+  } else {
+    return;
+  }
+  writing_ = true;
+  sending_binary_ = false;
+  ws_.text(true);
+  ws_.async_write(asio::buffer(sending_->text),
+                  beast::bind_front_handler(&TeacherSession::on_write, shared_from_this()));
+}
+
+void TeacherSession::on_write(beast::error_code ec, std::size_t bytes) {
+  if (ec) return finish();
+  if (!sending_binary_ && sending_->binary) {
+    sending_binary_ = true;
+    ws_.binary(true);
+    ws_.async_write(asio::buffer(*sending_->binary),
+                    beast::bind_front_handler(&TeacherSession::on_write, shared_from_this()));
+    return;
+  }
+  state_.metrics.bytes_sent.fetch_add(bytes, std::memory_order_relaxed);
+  sending_.reset();
+  writing_ = false;
+  pump();
+}
+
+void TeacherSession::finish() {
+  if (finished_) return;
+  finished_ = true;
+  if (counted_) open_sessions.fetch_sub(1);
+  timer_.cancel();
+  feed_.reset();
+  texts_.clear();
+  tiles_.clear();
+  if (counted_) log::info("class", "teacher page from " + client_ + " closed");
+}
+
+}  // namespace litstream::net

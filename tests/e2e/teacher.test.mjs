@@ -1,0 +1,103 @@
+// The teacher's page and a student's page in two browser contexts (docs/classroom.md): the grid
+// shows every room of the class and its pictures move; a lecture step applied to all rooms
+// reaches the student's page; a lock from the page disables the student's controls; the
+// spotlight switches the student's view and ending it switches back.
+
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { connectionState, launchBrowser, startServer, until, waitForFrames } from './lib/harness.mjs';
+
+const ADMIN = 'e2e-Teacher-Token-5d0c';
+
+test('the teacher’s page: every room at a glance, and the class in hand', { timeout: 180000 }, async () => {
+  const server = await startServer({ env: { LITSTREAM_ADMIN_TOKEN: ADMIN } });
+  const browsers = [];
+  try {
+    const made = await fetch(`${server.url}/api/class/rooms`, {
+      method: 'POST',
+      headers: { Authorization: `Bearer ${ADMIN}`, 'Content-Type': 'application/json' },
+      body: JSON.stringify({ prefix: 'k', count: 3 }),
+    });
+    assert.equal(made.status, 201);
+
+    const studentBrowser = await launchBrowser();
+    browsers.push(studentBrowser);
+    const student = await studentBrowser.newPage();
+    await student.goto(`${server.url}/?room=k-02`);
+    await until(async () => (await connectionState(student)) === 'live', 'the student page to be live');
+    await waitForFrames(student, 2);
+
+    const teacherBrowser = await launchBrowser({ viewport: { width: 1280, height: 900 } });
+    browsers.push(teacherBrowser);
+    const teacher = await teacherBrowser.newPage();
+    await teacher.goto(`${server.url}/teacher?class=k`);
+    await teacher.locator('#admin-token').fill('wrong-token');
+    await teacher.locator('#sign-in-form button[type="submit"]').click();
+    await until(async () => /Token|トークン/.test(await teacher.locator('#sign-in-status').textContent()), 'a refused token said so');
+    await teacher.locator('#admin-token').fill(ADMIN);
+    await teacher.locator('#sign-in-form button[type="submit"]').click();
+
+    // the grid: every room of the class, pictures that move
+    const tiles = teacher.locator('#grid .room-tile');
+    await until(async () => (await tiles.count()) === 3, 'three tiles');
+    assert.deepEqual(await tiles.evaluateAll((els) => els.map((e) => e.dataset.room)), ['k-01', 'k-02', 'k-03']);
+    const frames = () => teacher.locator('#grid .room-tile[data-room="k-02"]').evaluate((e) => Number(e.dataset.frames ?? 0));
+    await until(async () => (await frames()) >= 2, 'the watched room’s picture to arrive');
+    const before = await frames();
+    await until(async () => (await frames()) > before + 2, 'the picture to move');
+    await until(() => teacher.locator('#grid .room-tile[data-room="k-03"]').evaluate((e) => Number(e.dataset.frames ?? 0) >= 1),
+      'a picture of a room nobody watches');
+    const size = await teacher.locator('#grid .room-tile[data-room="k-02"] img').evaluate((img) => [img.naturalWidth, img.naturalHeight]);
+    assert.ok(size[0] > 0 && size[0] <= 160, `a small picture (${size})`);
+
+    // a lecture step for every room reaches the student's page
+    await teacher.locator('#select-all').check();
+    await teacher.locator('#preset').selectOption('ambient');
+    await teacher.locator('#act-preset').click();
+    await until(async () => /3/.test(await teacher.locator('#action-result').textContent()), 'the result of the step');
+    await until(async () => (await student.evaluate(() => document.querySelector('#stat-version').textContent)) === '2',
+      'the step on the student’s page');
+    const diffuse = await (await fetch(`${server.url}/api/rooms/k-02/params`)).json();
+    assert.deepEqual(diffuse.light.diffuse, [0, 0, 0], 'ambient only: no diffuse light');
+
+    // lock, from the page: the student's controls go off
+    await teacher.locator('#act-lock').click();
+    await until(() => student.locator('#edit-area').isDisabled(), 'the student’s controls to be disabled');
+    await until(async () => (await teacher.locator('#grid .room-tile[data-room="k-02"]').getAttribute('data-locked')) === 'true',
+      'the tile to show the lock');
+    await teacher.locator('#act-unlock').click();
+    await until(async () => !(await student.locator('#edit-area').isDisabled()), 'the student’s controls back');
+
+    // the spotlight on k-01: the student sees it; ending it gives the student their room back
+    await teacher.locator('#grid .room-tile[data-room="k-01"] button.spot').click();
+    await until(() => student.locator('#view-spotlight').isVisible(), 'the spotlight on the student’s page');
+    assert.match(await student.locator('#class-banner-text').textContent(), /k-01/);
+    await teacher.locator('#act-unspot').click();
+    await until(() => student.locator('#view').isVisible(), 'the student’s own room back');
+
+    for (const page of [student, teacher]) assert.deepEqual(page.errors, [], 'uncaught errors in the page');
+  } catch (err) {
+    err.message += `\n--- server stderr (tail) ---\n${server.log().slice(-4000)}`;
+    throw err;
+  } finally {
+    for (const b of browsers) await b.close();
+    const status = await server.stop();
+    assert.equal(status.code, 0, `the server exits 0 on SIGTERM (got ${JSON.stringify(status)})`);
+  }
+});
+
+test('without admin mode the teacher’s page says how to start the server', { timeout: 60000 }, async () => {
+  const server = await startServer();
+  const browser = await launchBrowser();
+  try {
+    const page = await browser.newPage();
+    await page.goto(`${server.url}/teacher`);
+    await until(() => page.locator('#no-admin').isVisible(), 'the message');
+    assert.match(await page.locator('#no-admin').textContent(), /LITSTREAM_ADMIN_TOKEN/);
+    assert.equal(await page.locator('#sign-in-form').isVisible(), false);
+    assert.deepEqual(page.errors, []);
+  } finally {
+    await browser.close();
+    await server.stop();
+  }
+});

@@ -1,0 +1,103 @@
+// The grid of rooms on the teacher's page: one tile per room with its moving picture, name,
+// viewers, fps, params version, time since its last change, and whether it is protected,
+// locked or in the spotlight; a checkbox selects it for the class actions, a button puts it in
+// the spotlight, and the picture opens the room large in a new tab.
+
+import { text } from '../i18n.js';
+
+export class RoomGrid {
+  /**
+   * @param {HTMLElement} list  the <ul>
+   * @param {{lang: () => string, pageUrl: (room: string) => string,
+   *          onSpotlight: (room: string) => void}} o
+   */
+  constructor(list, { lang, pageUrl, onSpotlight }) {
+    this.list = list;
+    this.lang = lang;
+    this.pageUrl = pageUrl;
+    this.onSpotlight = onSpotlight;
+    this.tiles = new Map();  // room → {li, img, info, check, version, changedAt, url}
+  }
+
+  /** The rooms that are ticked. */
+  selected() {
+    return [...this.tiles].filter(([, t]) => t.check.checked).map(([name]) => name);
+  }
+
+  selectAll(on) {
+    for (const t of this.tiles.values()) t.check.checked = on;
+  }
+
+  /** A "rooms" listing: tiles for new rooms, gone rooms removed, the numbers brought up to date. */
+  update(listing, now = Date.now()) {
+    const names = new Set();
+    for (const room of listing.rooms ?? []) {
+      names.add(room.name);
+      const tile = this.tiles.get(room.name) ?? this.add(room.name);
+      if (tile.version !== room.version) {
+        if (tile.version !== undefined) tile.changedAt = now;
+        tile.version = room.version;
+      }
+      this.describe(tile, room, listing.spotlight, now);
+    }
+    for (const [name, tile] of this.tiles) {
+      if (names.has(name)) continue;
+      if (tile.url) URL.revokeObjectURL(tile.url);
+      tile.li.remove();
+      this.tiles.delete(name);
+    }
+  }
+
+  /** A new picture of a room. */
+  picture(meta, blob) {
+    const tile = this.tiles.get(meta.room);
+    if (!tile) return;
+    const url = URL.createObjectURL(blob);
+    tile.img.onload = () => { if (tile.url && tile.url !== url) URL.revokeObjectURL(tile.url); tile.url = url; };
+    tile.img.src = url;
+    tile.frames = (tile.frames ?? 0) + 1;
+    tile.li.dataset.frames = String(tile.frames);
+  }
+
+  add(name) {
+    const li = document.createElement('li');
+    li.className = 'room-tile';
+    li.dataset.room = name;
+    const link = Object.assign(document.createElement('a'), { href: this.pageUrl(name), target: '_blank', rel: 'noopener' });
+    const img = Object.assign(document.createElement('img'), { alt: name, width: 160, height: 120 });
+    link.append(img);
+    const head = document.createElement('div');
+    head.className = 'room-tile-head';
+    const check = Object.assign(document.createElement('input'), { type: 'checkbox' });
+    check.setAttribute('aria-label', name);
+    const title = Object.assign(document.createElement('strong'), { textContent: name });
+    const spot = Object.assign(document.createElement('button'), { type: 'button', className: 'tool spot' });
+    spot.addEventListener('click', () => this.onSpotlight(name));
+    head.append(check, title, spot);
+    const info = document.createElement('p');
+    info.className = 'room-tile-info';
+    li.append(link, head, info);
+    this.list.append(li);
+    const tile = { li, img, info, check, spot, version: undefined, changedAt: undefined };
+    this.tiles.set(name, tile);
+    return tile;
+  }
+
+  describe(tile, room, spotlight, now) {
+    const lang = this.lang();
+    const parts = [
+      `${text('teacher.viewers', lang)} ${room.viewers}`,
+      `${room.fps} fps`,
+      `v${room.version}`,
+      tile.changedAt === undefined ? text('teacher.unchanged', lang)
+        : text('teacher.changed', lang, { s: Math.round((now - tile.changedAt) / 1000) }),
+    ];
+    if (room.protected) parts.push(text('teacher.protected', lang));
+    if (room.locked) parts.push(text('teacher.locked', lang));
+    tile.info.textContent = parts.join(' · ');
+    tile.li.dataset.locked = String(room.locked === true);
+    tile.li.dataset.spotlight = String(spotlight === room.name);
+    tile.spot.textContent = text('teacher.spot', lang);
+    tile.spot.setAttribute('aria-pressed', String(spotlight === room.name));
+  }
+}

@@ -1,0 +1,160 @@
+// The teacher's page (/teacher[?class=NAME]; docs/classroom.md): sign in with the admin token
+// (kept in the tab's sessionStorage), then every room of the class at a glance — one stream of
+// small pictures and numbers — and the class in hand: a lecture step or the defaults for the
+// selected rooms, lock and unlock, the spotlight, and a new class with its printable sheet.
+
+import { safeGet, safeSet, text } from '../i18n.js';
+import { buildPresets } from '../presets.js';
+import { Preferences } from '../preferences.js';
+import { Toast } from '../toast.js';
+import { ClassApi } from './class-api.js';
+import { RoomGrid } from './room-grid.js';
+import { TeacherLink } from './teacher-link.js';
+
+const TOKEN_KEY = 'litstream.admin-token';
+const $ = (sel) => document.querySelector(sel);
+const base = new URL('../', window.location.href);
+const klass = (new URLSearchParams(window.location.search).get('class') ?? '').trim().toLowerCase();
+const prefs = new Preferences(document, window.localStorage, navigator.language);
+const lang = () => prefs.lang;
+const toast = new Toast($('#toast'), lang);
+const token = () => safeGet(window.sessionStorage, TOKEN_KEY) ?? '';
+const api = new ClassApi(base, { token, klass });
+let presets = [];
+let spotlight = null;
+
+const grid = new RoomGrid($('#grid'), {
+  lang,
+  pageUrl: (room) => new URL(`./?room=${encodeURIComponent(room)}`, base).href,
+  onSpotlight: (room) => act(() => (spotlight === room ? api.endSpotlight() : api.spotlight(room))),
+});
+
+const wsUrl = new URL('api/class/ws', base);
+wsUrl.protocol = wsUrl.protocol === 'https:' ? 'wss:' : 'ws:';
+if (klass) wsUrl.searchParams.set('class', klass);
+const link = new TeacherLink(wsUrl.href, {
+  token,
+  onAuth: (ok, retryAfterMs) => {
+    $('#sign-in').hidden = ok;
+    for (const id of ['#class-tools', '#grid-section', '#make-class']) $(id).hidden = !ok;
+    if (ok) return;
+    $('#sign-in-status').textContent = retryAfterMs
+      ? text('teacher.slowed', lang(), { s: Math.ceil(retryAfterMs / 1000) })
+      : text('teacher.refused', lang());
+  },
+  onRooms: (listing) => {
+    spotlight = listing.spotlight ?? null;
+    $('#act-unspot').hidden = spotlight === null;
+    grid.update(listing);
+  },
+  onTile: (meta, blob) => grid.picture(meta, blob),
+  onState: (state) => {
+    $('#conn').dataset.state = state;
+    $('#conn-text').textContent = text(state === 'live' ? 'state.live' : 'state.connecting', lang());
+  },
+});
+
+/** Runs one class action and says what came of it. */
+async function act(call, describe = (body) => text('teacher.done', lang())) {
+  let answer;
+  try {
+    answer = await call();
+  } catch (err) {
+    toast.show(String(err));
+    return;
+  }
+  if (answer.status >= 400) {
+    toast.show(answer.body?.error ?? `HTTP ${answer.status}`);
+    return;
+  }
+  $('#action-result').textContent = describe(answer.body);
+}
+
+const chosen = () => {
+  const rooms = grid.selected();
+  if (!rooms.length) $('#action-result').textContent = text('teacher.none-selected', lang());
+  return rooms;
+};
+const appliedText = (body) => text('teacher.applied', lang(), { n: body.applied, m: body.applied + body.refused });
+
+$('#select-all').addEventListener('change', (e) => grid.selectAll(e.target.checked));
+$('#act-preset').addEventListener('click', () => {
+  const rooms = chosen();
+  const preset = presets.find((p) => p.id === $('#preset').value);
+  if (rooms.length && preset) act(() => api.patch(rooms, preset.patch), appliedText);
+});
+$('#act-reset').addEventListener('click', () => {
+  const rooms = chosen();
+  if (rooms.length) act(() => api.reset(rooms), appliedText);
+});
+for (const [id, on] of [['#act-lock', true], ['#act-unlock', false]]) {
+  $(id).addEventListener('click', () => {
+    const rooms = chosen();
+    if (!rooms.length) return;
+    act(async () => {
+      const answers = await Promise.all(rooms.map((r) => api.lock(r, on)));
+      const failed = answers.find((a) => a.status >= 400);
+      return failed ?? { status: 200, body: { applied: answers.length, refused: 0 } };
+    }, appliedText);
+  });
+}
+$('#act-unspot').addEventListener('click', () => act(() => api.endSpotlight()));
+
+$('#sign-in-form').addEventListener('submit', (e) => {
+  e.preventDefault();
+  safeSet(window.sessionStorage, TOKEN_KEY, $('#admin-token').value);
+  $('#sign-in-status').textContent = '';
+  link.start();
+});
+
+$('#make-form').addEventListener('submit', async (e) => {
+  e.preventDefault();
+  const prefix = $('#make-prefix').value.trim();
+  const answer = await api.makeClass(prefix, Number($('#make-count').value));
+  if (answer.status !== 201) {
+    $('#make-status').textContent = answer.body?.error ?? `HTTP ${answer.status}`;
+    return;
+  }
+  $('#make-status').textContent = '';
+  showSheet(answer.body);
+});
+
+/** The class sheet: URL and token per student, shown this once; printable. */
+function showSheet(made) {
+  $('#sheet-title').textContent = text('teacher.sheet', lang(), { name: made.class });
+  const rows = made.rooms.map((r) => {
+    const tr = document.createElement('tr');
+    for (const value of [r.name, new URL(r.url.replace(/^\//, ''), base).href, r.token]) {
+      tr.append(Object.assign(document.createElement('td'), { textContent: value }));
+    }
+    return tr;
+  });
+  $('#sheet-rows').replaceChildren(...rows);
+  $('#sheet').hidden = false;
+  $('#sheet').scrollIntoView();
+}
+$('#sheet-print').addEventListener('click', () => window.print());
+
+prefs.onLanguage(() => {
+  const current = $('#preset').value;
+  $('#preset').replaceChildren(...presets.filter((p) => p.patch).map((p) =>
+    Object.assign(document.createElement('option'), { value: p.id, textContent: p.title[lang() === 'en' ? 'en' : 'ja'] })));
+  if (current) $('#preset').value = current;
+});
+
+async function init() {
+  $('#class-name').textContent = klass ? text('teacher.class', lang(), { name: klass }) : text('teacher.all', lang());
+  const [listing, schema] = await Promise.all([
+    api.listing(),
+    fetch(new URL('api/schema', base), { cache: 'no-store' }).then((r) => r.json()),
+  ]);
+  presets = buildPresets(schema);
+  prefs.apply();
+  if (!listing.admin_mode) {
+    $('#no-admin').hidden = false;
+    $('#sign-in-form').hidden = true;
+    return;
+  }
+  if (token()) link.start();
+}
+init().catch((err) => toast.show(String(err)));
