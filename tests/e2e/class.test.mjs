@@ -7,6 +7,9 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { connectionState, launchBrowser, startServer, until, waitForFrames } from './lib/harness.mjs';
 
+// A disabled <fieldset> (Playwright's isDisabled() does not look at fieldsets).
+const editAreaOff = (page) => page.evaluate(() => document.querySelector('#edit-area').disabled);
+
 const ADMIN = 'e2e-Admin-Token-93b1';
 
 async function call(server, method, path, body, token = ADMIN) {
@@ -54,7 +57,7 @@ test('a lock disables the student’s controls and refuses their change; unlocki
     assert.equal(await page.locator('#class-banner').isVisible(), false, 'no banner before the teacher acts');
 
     assert.equal((await call(server, 'POST', '/api/rooms/lab-01/lock')).status, 200);
-    await until(() => page.locator('#edit-area').isDisabled(), 'the controls to be disabled');
+    await until(() => editAreaOff(page), 'the controls to be disabled');
     assert.equal(await shininess.isDisabled(), true, 'a slider is off');
     assert.equal(await page.locator('#btn-play').isDisabled(), true, 'play/pause is off');
     assert.equal(await page.locator('#class-banner').isVisible(), true);
@@ -64,7 +67,7 @@ test('a lock disables the student’s controls and refuses their change; unlocki
     await waitForFrames(page, 2);  // a locked room still streams
 
     assert.equal((await call(server, 'DELETE', '/api/rooms/lab-01/lock')).status, 200);
-    await until(async () => !(await page.locator('#edit-area').isDisabled()), 'the controls to come back');
+    await until(async () => !(await editAreaOff(page)), 'the controls to come back');
     assert.equal(await page.locator('#class-banner').isVisible(), false);
     const ok = await call(server, 'PATCH', '/api/rooms/lab-01/params', { material: { shininess: 3 } }, tokens['lab-01']);
     assert.equal(ok.status, 200, 'and the student may change it again');
@@ -82,7 +85,7 @@ test('a spotlight shows the named room with a banner; ending it brings the own r
     await until(() => shown.evaluate((img) => img.naturalWidth > 0), 'a picture of lab-02');
     assert.equal(await page.locator('#view').isVisible(), false, 'the own room’s view is replaced');
     assert.match(await page.locator('#class-banner-text').textContent(), /lab-02/);
-    assert.equal(await page.locator('#edit-area').isDisabled(), true, 'no changes to a room out of sight');
+    assert.equal(await editAreaOff(page), true, 'no changes to a room out of sight');
 
     // a student may stay on their own room
     await page.locator('#follow-class').uncheck();
@@ -95,7 +98,7 @@ test('a spotlight shows the named room with a banner; ending it brings the own r
     await until(() => page.locator('#view').isVisible(), 'the own room back');
     assert.equal(await shown.isVisible(), false);
     assert.equal(await page.locator('#class-banner').isVisible(), false);
-    assert.equal(await page.locator('#edit-area').isDisabled(), false);
+    assert.equal(await editAreaOff(page), false);
     const before = await page.evaluate(() => Number(document.querySelector('#stat-version').textContent));
     await waitForFrames(page, 3);
     const own = await fetch(`${server.url}/api/rooms/lab-01/params`);

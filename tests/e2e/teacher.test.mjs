@@ -7,6 +7,9 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { connectionState, launchBrowser, startServer, until, waitForFrames } from './lib/harness.mjs';
 
+// A disabled <fieldset> (Playwright's isDisabled() does not look at fieldsets).
+const editAreaOff = (page) => page.evaluate(() => document.querySelector('#edit-area').disabled);
+
 const ADMIN = 'e2e-Teacher-Token-5d0c';
 
 test('the teacher’s page: every room at a glance, and the class in hand', { timeout: 180000 }, async () => {
@@ -62,11 +65,11 @@ test('the teacher’s page: every room at a glance, and the class in hand', { ti
 
     // lock, from the page: the student's controls go off
     await teacher.locator('#act-lock').click();
-    await until(() => student.locator('#edit-area').isDisabled(), 'the student’s controls to be disabled');
+    await until(() => editAreaOff(student), 'the student’s controls to be disabled');
     await until(async () => (await teacher.locator('#grid .room-tile[data-room="k-02"]').getAttribute('data-locked')) === 'true',
       'the tile to show the lock');
     await teacher.locator('#act-unlock').click();
-    await until(async () => !(await student.locator('#edit-area').isDisabled()), 'the student’s controls back');
+    await until(async () => !(await editAreaOff(student)), 'the student’s controls back');
 
     // the spotlight on k-01: the student sees it; ending it gives the student their room back
     await teacher.locator('#grid .room-tile[data-room="k-01"] button.spot').click();

@@ -43,7 +43,8 @@ double shininess(std::uint16_t port, const std::string& room) {
 }
 
 json room_entry(std::uint16_t port, const std::string& room) {
-  for (const auto& r : http(port, "GET", "/api/rooms").json()["rooms"])
+  const json listing = http(port, "GET", "/api/rooms").json();
+  for (const auto& r : listing["rooms"])
     if (r["name"] == room) return r;
   return nullptr;
 }
@@ -55,7 +56,8 @@ std::map<std::string, std::string> make_class(std::uint16_t port, const std::str
   EXPECT_EQ(r.status, 201) << r.body;
   std::map<std::string, std::string> sheet;
   if (r.status != 201) return sheet;
-  for (const auto& room : r.json()["rooms"])
+  const json made = r.json();
+  for (const auto& room : made["rooms"])
     sheet[room["name"].get<std::string>()] = room["token"].get<std::string>();
   return sheet;
 }
@@ -213,7 +215,8 @@ TEST(Class, OnePatchOrResetReachesEveryRoomAtomicallyPerRoom) {
   ASSERT_EQ(r.status, 200) << r.body;
   EXPECT_EQ(r.json()["applied"], 3);
   EXPECT_EQ(r.json()["refused"], 0);
-  for (const auto& res : r.json()["results"]) {
+  const json answer = r.json();
+  for (const auto& res : answer["results"]) {
     EXPECT_EQ(res["ok"], true);
     EXPECT_EQ(res["version"], 2);
   }

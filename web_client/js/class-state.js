@@ -13,13 +13,15 @@ const FOLLOW_KEY = 'litstream.follow-class';
 export class ClassState {
   /**
    * @param {Document} doc  holds #class-banner, #edit-area, #btn-play and #view-spotlight
-   * @param {{room: string, location: Location, storage: Storage, lang: () => string}} o
+   * @param {{room: string, location: Location, storage: Storage, prefs: import('./preferences.js').Preferences}} o
+   *        prefs: the page's language (the banner follows its changes)
    */
-  constructor(doc, { room, location, storage, lang }) {
+  constructor(doc, { room, location, storage, prefs }) {
     this.room = room;
     this.location = location;
     this.storage = storage;
-    this.lang = lang;
+    this.lang = () => prefs.lang;
+    prefs.onLanguage(() => this.render());
     this.banner = doc.querySelector('#class-banner');
     this.bannerText = doc.querySelector('#class-banner-text');
     this.follow = doc.querySelector('#follow-class');

@@ -36,7 +36,7 @@ const toast = new Toast($('#toast'), lang);
 const status = new StreamStatus(document, lang);
 const numbers = new StreamNumbers(document);
 
-const teacher = new ClassState(document, { room: ep.room, location: window.location, storage: window.sessionStorage, lang });
+const teacher = new ClassState(document, { room: ep.room, location: window.location, storage: window.sessionStorage, prefs });
 const view = new LiveView($('#view'), $('#stage .view-wrap'), (frame) => {
   numbers.frameDrawn(frame);
   status.showedPicture();
@@ -78,7 +78,6 @@ const panel = new ExercisePanel(document, {
   onLoaded: () => (store.params ? showParams() : link.fetchParams()),
 });
 const play = new PlayButton(document, { params: () => store.params, edit, lang });
-
 function showParams() {
   panel.show();
   play.update();
@@ -90,7 +89,6 @@ prefs.onLanguage((language) => {
   status.render();
   play.update();
   modes.render();
-  teacher.render();
 });
 
 const snapshot = createSnapshot({
@@ -112,7 +110,6 @@ function renderNumbers() {
   numbers.render(link.live);
   status.tick();
 }
-
 prefs.apply();
 panel.load();
 link.start();

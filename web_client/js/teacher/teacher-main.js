@@ -20,13 +20,13 @@ const lang = () => prefs.lang;
 const toast = new Toast($('#toast'), lang);
 const token = () => safeGet(window.sessionStorage, TOKEN_KEY) ?? '';
 const api = new ClassApi(base, { token, klass });
-let presets = [];
-let spotlight = null;
+// What the page learned from the server: the lecture's steps, and the room in the spotlight.
+const known = { presets: [], spotlight: null };
 
 const grid = new RoomGrid($('#grid'), {
   lang,
   pageUrl: (room) => new URL(`./?room=${encodeURIComponent(room)}`, base).href,
-  onSpotlight: (room) => act(() => (spotlight === room ? api.endSpotlight() : api.spotlight(room))),
+  onSpotlight: (room) => act(() => (known.spotlight === room ? api.endSpotlight() : api.spotlight(room))),
 });
 
 const wsUrl = new URL('api/class/ws', base);
@@ -43,8 +43,8 @@ const link = new TeacherLink(wsUrl.href, {
       : text('teacher.refused', lang());
   },
   onRooms: (listing) => {
-    spotlight = listing.spotlight ?? null;
-    $('#act-unspot').hidden = spotlight === null;
+    known.spotlight = listing.spotlight ?? null;
+    $('#act-unspot').hidden = known.spotlight === null;
     grid.update(listing);
   },
   onTile: (meta, blob) => grid.picture(meta, blob),
@@ -80,7 +80,7 @@ const appliedText = (body) => text('teacher.applied', lang(), { n: body.applied,
 $('#select-all').addEventListener('change', (e) => grid.selectAll(e.target.checked));
 $('#act-preset').addEventListener('click', () => {
   const rooms = chosen();
-  const preset = presets.find((p) => p.id === $('#preset').value);
+  const preset = known.presets.find((p) => p.id === $('#preset').value);
   if (rooms.length && preset) act(() => api.patch(rooms, preset.patch), appliedText);
 });
 $('#act-reset').addEventListener('click', () => {
@@ -137,7 +137,7 @@ $('#sheet-print').addEventListener('click', () => window.print());
 
 prefs.onLanguage(() => {
   const current = $('#preset').value;
-  $('#preset').replaceChildren(...presets.filter((p) => p.patch).map((p) =>
+  $('#preset').replaceChildren(...known.presets.filter((p) => p.patch).map((p) =>
     Object.assign(document.createElement('option'), { value: p.id, textContent: p.title[lang() === 'en' ? 'en' : 'ja'] })));
   if (current) $('#preset').value = current;
 });
@@ -148,7 +148,7 @@ async function init() {
     api.listing(),
     fetch(new URL('api/schema', base), { cache: 'no-store' }).then((r) => r.json()),
   ]);
-  presets = buildPresets(schema);
+  known.presets = buildPresets(schema);
   prefs.apply();
   if (!listing.admin_mode) {
     $('#no-admin').hidden = false;
