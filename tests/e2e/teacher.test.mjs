@@ -63,6 +63,18 @@ test('the teacher’s page: every room at a glance, and the class in hand', { ti
     const diffuse = await (await fetch(`${server.url}/api/rooms/k-02/params`)).json();
     assert.deepEqual(diffuse.light.diffuse, [0, 0, 0], 'ambient only: no diffuse light');
 
+    // any merge patch; one that no room takes is refused whole, and the page says why
+    await teacher.locator('#patch-text').fill('{"material":{"shininess":77}}');
+    await teacher.locator('#act-patch').click();
+    await until(async () => (await student.evaluate(() => document.querySelector('#stat-version').textContent)) === '3',
+      'the patch on the student’s page');
+    await teacher.locator('#patch-text').fill('{"material":{"shininess":"shiny"}}');
+    await teacher.locator('#act-patch').click();
+    await until(() => teacher.locator('#toast').isVisible(), 'the refusal shown');
+    assert.match(await teacher.locator('#toast').textContent(), /shininess/);
+    const p = await (await fetch(`${server.url}/api/rooms/k-01/params`)).json();
+    assert.equal(p.material.shininess, 77, 'nothing changed by the refused patch');
+
     // lock, from the page: the student's controls go off
     await teacher.locator('#act-lock').click();
     await until(() => editAreaOff(student), 'the student’s controls to be disabled');

@@ -29,6 +29,8 @@ export const STRINGS = {
   'teacher.select-all': { ja: 'すべて選択', en: 'Select all' },
   'teacher.preset': { ja: 'ステップ', en: 'Step' },
   'teacher.apply': { ja: '適用', en: 'Apply' },
+  'teacher.patch': { ja: '任意の変更 (JSON マージパッチ)', en: 'Any change (JSON merge patch)' },
+  'teacher.patch.bad': { ja: 'JSON として読めません', en: 'Not JSON' },
   'teacher.reset': { ja: '既定値に戻す', en: 'Reset' },
   'teacher.lock': { ja: 'ロック', en: 'Lock' },
   'teacher.unlock': { ja: 'ロック解除', en: 'Unlock' },

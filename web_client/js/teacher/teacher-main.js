@@ -1,7 +1,7 @@
 // The teacher's page (/teacher[?class=NAME]; docs/classroom.md): sign in with the admin token
 // (kept in the tab's sessionStorage), then every room of the class at a glance — one stream of
-// small pictures and numbers — and the class in hand: a lecture step or the defaults for the
-// selected rooms, lock and unlock, the spotlight, and a new class with its printable sheet.
+// small pictures and numbers — and the class in hand: a lecture step, any merge patch or the
+// defaults for the selected rooms, lock and unlock, the spotlight, and a new class with its printable sheet.
 
 import { safeGet, safeSet, text } from '../i18n.js';
 import { buildPresets } from '../presets.js';
@@ -82,6 +82,17 @@ $('#act-preset').addEventListener('click', () => {
   const rooms = chosen();
   const preset = known.presets.find((p) => p.id === $('#preset').value);
   if (rooms.length && preset) act(() => api.patch(rooms, preset.patch), appliedText);
+});
+$('#act-patch').addEventListener('click', () => {
+  let patch;
+  try {
+    patch = JSON.parse($('#patch-text').value);
+  } catch {
+    toast.show(text('teacher.patch.bad', lang()));
+    return;
+  }
+  const rooms = chosen();
+  if (rooms.length) act(() => api.patch(rooms, patch), appliedText);
 });
 $('#act-reset').addEventListener('click', () => {
   const rooms = chosen();
