@@ -128,4 +128,24 @@ std::optional<ClientMessageError> handle_client_text(const params::ParamTable& t
   }
 }
 
+std::optional<ClientMessageError> parse_teacher_message(std::string_view text, std::string& token) {
+  try {
+    const json msg = params::parse_json_text(text);
+    const auto type = msg.is_object() ? msg.find("type") : msg.end();
+    if (type == msg.end() || !type->is_string() || *type != protocol::kAuthRequest)
+      throw params::ParamError("/type",
+                               "the teacher's grid understands only "
+                               "{\"type\":\"auth\",\"token\":\"<admin token>\"}");
+    const auto t = msg.find("token");
+    if (t == msg.end() || !t->is_string())
+      throw params::ParamError("/token", "an auth message needs a string \"token\"");
+    token = t->get<std::string>();
+    return std::nullopt;
+  } catch (const params::ParamError& e) {
+    return ClientMessageError{e.what(), e.path()};
+  } catch (const std::exception& e) {
+    return ClientMessageError{e.what(), ""};
+  }
+}
+
 }  // namespace litstream::net

@@ -56,4 +56,8 @@ std::optional<ClientMessageError> handle_client_text(const params::ParamTable& t
                                                      ClientAuth* auth = nullptr,
                                                      ClientView* view = nullptr);
 
+// The teacher's grid (/api/class/ws) understands one message, {"type":"auth","token":"..."}:
+// nullopt with `token` set, else the error to send back. Never throws.
+std::optional<ClientMessageError> parse_teacher_message(std::string_view text, std::string& token);
+
 }  // namespace litstream::net

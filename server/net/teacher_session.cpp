@@ -3,9 +3,9 @@
 #include <nlohmann/json.hpp>
 
 #include "log.hpp"
+#include "net/client_message.hpp"
 #include "net/responses.hpp"
 #include "net/room_listing.hpp"
-#include "params/param_json.hpp"
 #include "protocol/messages.hpp"
 #include "stream/room.hpp"
 #include "stream/room_name.hpp"
@@ -78,17 +78,9 @@ void TeacherSession::on_read(beast::error_code ec, std::size_t) {
 // Only {"type":"auth","token":...} is understood; anything else gets an error.
 void TeacherSession::handle_text(const std::string& text) {
   std::string token;
-  try {
-    const auto msg = params::parse_json_text(text);
-    const auto type = msg.find("type");
-    const auto tok = msg.find("token");
-    if (!msg.is_object() || type == msg.end() || *type != protocol::kAuthRequest ||
-        tok == msg.end() || !tok->is_string())
-      throw std::runtime_error("the teacher's grid understands {\"type\":\"auth\",\"token\":...}");
-    token = tok->get<std::string>();
-  } catch (const std::exception& e) {
-    return queue_text(protocol::wire_text(protocol::ErrorMessage{e.what(), "", std::nullopt}));
-  }
+  if (const auto err = parse_teacher_message(text, token))
+    return queue_text(
+        protocol::wire_text(protocol::ErrorMessage{err->message, err->path, std::nullopt}));
   if (feed_) return queue_text(protocol::wire_text(protocol::AuthReply{true, std::nullopt}));
   const auto check = state_.admin_access(token, client_);
   protocol::AuthReply reply{check.access == ServerState::Access::Ok, std::nullopt};

@@ -1,7 +1,9 @@
 // libFuzzer target: a WebSocket client's text message -> handle_client_text (the code every
-// WebsocketSession runs for a text message), against a real Room. Checked: it never throws
-// or crashes, a refused message leaves the room's state (version, JSON) unchanged, an
-// accepted view message changes only the connection, and an accepted patch bumps the version.
+// WebsocketSession runs for a text message), against a real Room, and parse_teacher_message
+// (what the teacher's grid reads). Checked: it never throws or crashes, a refused message
+// leaves the room's state (version, JSON) unchanged, an accepted view message changes only
+// the connection, an accepted patch bumps the version, and the teacher's parse either gives a
+// token or says why not.
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
@@ -28,5 +30,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } else if (after->version != before->version + 1) {
     __builtin_trap();
   }
+  std::string token;
+  const auto teacher = net::parse_teacher_message(text, token);
+  if (teacher && teacher->message.empty()) __builtin_trap();
   return 0;
 }
