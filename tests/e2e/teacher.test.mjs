@@ -116,3 +116,41 @@ test('without admin mode the teacher’s page says how to start the server', { t
     await server.stop();
   }
 });
+
+test('on a tablet, with the keyboard alone: sign in, tick a room, lock it', { timeout: 120000 }, async () => {
+  const server = await startServer({ env: { LITSTREAM_ADMIN_TOKEN: ADMIN } });
+  const browser = await launchBrowser({ viewport: { width: 820, height: 1180 } });
+  try {
+    const made = await fetch(`${server.url}/api/class/rooms`, {
+      method: 'POST',
+      headers: { Authorization: `Bearer ${ADMIN}`, 'Content-Type': 'application/json' },
+      body: JSON.stringify({ prefix: 't', count: 4 }),
+    });
+    assert.equal(made.status, 201);
+    const page = await browser.newPage();
+    await page.goto(`${server.url}/teacher?class=t`);
+    await page.locator('#admin-token').focus();
+    await page.keyboard.type(ADMIN);
+    await page.keyboard.press('Enter');
+    await until(async () => (await page.locator('#grid .room-tile').count()) === 4, 'four tiles');
+    const width = await page.evaluate(() => document.documentElement.scrollWidth);
+    assert.ok(width <= 820, `nothing wider than the tablet (${width} px)`);
+    const box = await page.locator('#act-lock').boundingBox();
+    assert.ok(box && box.x + box.width <= 820, 'the actions are on screen');
+    // Tab from the first tile's picture to its checkbox, tick it with Space, then to Lock
+    await page.locator('#grid .room-tile[data-room="t-03"] a').focus();
+    await page.keyboard.press('Tab');
+    assert.equal(await page.evaluate(() => document.activeElement.closest('.room-tile')?.dataset.room), 't-03');
+    await page.keyboard.press('Space');
+    assert.equal(await page.locator('#grid .room-tile[data-room="t-03"] input[type="checkbox"]').isChecked(), true);
+    await page.locator('#act-lock').focus();
+    await page.keyboard.press('Enter');
+    await until(async () => (await page.locator('#grid .room-tile[data-room="t-03"]').getAttribute('data-locked')) === 'true',
+      'the room locked from the keyboard');
+    assert.equal(await page.locator('#grid .room-tile[data-room="t-02"]').getAttribute('data-locked'), 'false');
+    assert.deepEqual(page.errors, []);
+  } finally {
+    await browser.close();
+    await server.stop();
+  }
+});
