@@ -1,5 +1,6 @@
 #include "net/room_listing.hpp"
 
+#include <chrono>
 #include <cmath>
 
 #include "stream/room_name.hpp"
@@ -11,10 +12,19 @@ using nlohmann::json;
 json room_json(const stream::Room& r) {
   const double cap = r.fps_cap();
   const stream::ClassState held = r.class_state();
+  const auto changed = r.last_change();
+  const json changed_ago =
+      changed
+          ? json(std::round(
+                     std::chrono::duration<double>(stream::Room::Clock::now() - *changed).count() *
+                     10.0) /
+                 10.0)
+          : json(nullptr);
   return {{"name", r.name()},
           {"viewers", r.viewers()},
           {"fps", std::round(r.fps() * 10.0) / 10.0},
           {"version", r.state()->version},
+          {"changed_seconds_ago", changed_ago},
           {"protected", r.is_protected()},
           {"locked", held.locked},
           {"spotlight", held.spotlight.empty() ? json(nullptr) : json(held.spotlight)},

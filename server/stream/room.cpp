@@ -85,6 +85,7 @@ ParamsStatePtr Room::update(const std::function<params::Params(const params::Par
     if (p.animation.playing != clock_.playing() || p.animation.speed != clock_.speed())
       clock_.set(p.animation.playing, p.animation.speed, now);
     state_ = next;
+    last_change_ = now;
     mark_dirty_locked(now);
     live_viewers_locked(targets);
   }
@@ -136,6 +137,11 @@ double Room::rate_locked() const {
   const double fps = std::max(1, state_->params.stream.fps);
   const double cap = fps_cap_.load(std::memory_order_relaxed);
   return cap > 0.0 ? std::max(0.1, std::min(fps, cap)) : fps;
+}
+
+std::optional<Room::Clock::time_point> Room::last_change() const {
+  std::lock_guard lock(mutex_);
+  return last_change_;
 }
 
 ClassState Room::class_state() const {

@@ -82,6 +82,8 @@ class Room {
   // 1 while watched and still, 0 unwatched.
   double demand_fps() const;
   ParamsStatePtr state() const;
+  // When the parameters last changed (nullopt: not since the room was made or restored).
+  std::optional<Clock::time_point> last_change() const;
 
   // Computes the new parameters from the current ones under the room's lock; if `change`
   // throws (params::ParamError), nothing changes. Otherwise bumps the version, re-renders at
@@ -157,6 +159,7 @@ class Room {
   FramePtr last_frame_;
   bool closed_ = false;
   std::string spotlight_;
+  std::optional<Clock::time_point> last_change_;
   std::optional<RenderFailure> failure_;
   std::uint64_t next_seq_ = 1;
   // Render schedule: a token bucket (rate stream.fps, burst 2) so a change renders at once yet

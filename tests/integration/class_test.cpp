@@ -98,6 +98,8 @@ TEST(Class, RoomsInOneStepEachWithAStrongTokenAllOrNothing) {
   EXPECT_EQ(patch_room(port, "physics-04", R"({"material":{"shininess":33}})", as(t3)).status, 403);
   EXPECT_EQ(http(port, "GET", "/api/rooms").body.find(t3), std::string::npos);
   EXPECT_EQ(room_entry(port, "physics-03")["protected"], true);
+  EXPECT_GE(room_entry(port, "physics-03")["changed_seconds_ago"].get<double>(), 0.0);
+  EXPECT_TRUE(room_entry(port, "physics-04")["changed_seconds_ago"].is_null()) << "never changed";
 
   // all or nothing: a name taken, or more than --max-rooms allows
   const auto again = post(port, "/api/class/rooms", {{"prefix", "physics"}, {"count", 1}});

@@ -29,16 +29,12 @@ export class RoomGrid {
   }
 
   /** A "rooms" listing: tiles for new rooms, gone rooms removed, the numbers brought up to date. */
-  update(listing, now = Date.now()) {
+  update(listing) {
     const names = new Set();
     for (const room of listing.rooms ?? []) {
       names.add(room.name);
       const tile = this.tiles.get(room.name) ?? this.add(room.name);
-      if (tile.version !== room.version) {
-        if (tile.version !== undefined) tile.changedAt = now;
-        tile.version = room.version;
-      }
-      this.describe(tile, room, listing.spotlight, now);
+      this.describe(tile, room, listing.spotlight);
     }
     for (const [name, tile] of this.tiles) {
       if (names.has(name)) continue;
@@ -78,19 +74,29 @@ export class RoomGrid {
     info.className = 'room-tile-info';
     li.append(link, head, info);
     this.list.append(li);
-    const tile = { li, img, info, check, spot, version: undefined, changedAt: undefined };
+    const tile = { li, img, info, check, spot };
     this.tiles.set(name, tile);
     return tile;
   }
 
-  describe(tile, room, spotlight, now) {
+  /** Marks the rooms of a class action's results: took it, or not (with why, as a tooltip). */
+  results(results) {
+    for (const r of results ?? []) {
+      const tile = this.tiles.get(r.room);
+      if (!tile) continue;
+      tile.li.dataset.result = r.ok ? 'ok' : 'refused';
+      tile.li.title = r.ok ? '' : String(r.error ?? '');
+    }
+  }
+
+  describe(tile, room, spotlight) {
     const lang = this.lang();
+    const ago = room.changed_seconds_ago;
     const parts = [
       `${text('teacher.viewers', lang)} ${room.viewers}`,
       `${room.fps} fps`,
       `v${room.version}`,
-      tile.changedAt === undefined ? text('teacher.unchanged', lang)
-        : text('teacher.changed', lang, { s: Math.round((now - tile.changedAt) / 1000) }),
+      typeof ago === 'number' ? text('teacher.changed', lang, { s: Math.round(ago) }) : text('teacher.unchanged', lang),
     ];
     if (room.protected) parts.push(text('teacher.protected', lang));
     if (room.locked) parts.push(text('teacher.locked', lang));

@@ -75,7 +75,13 @@ const chosen = () => {
   if (!rooms.length) $('#action-result').textContent = text('teacher.none-selected', lang());
   return rooms;
 };
-const appliedText = (body) => text('teacher.applied', lang(), { n: body.applied, m: body.applied + body.refused });
+// "Applied to 3 of 4 rooms; not: k-04 (why)", and each tile marked.
+const appliedText = (body) => {
+  grid.results(body.results);
+  const refused = (body.results ?? []).filter((r) => !r.ok).map((r) => `${r.room} (${r.error})`);
+  const line = text('teacher.applied', lang(), { n: body.applied, m: body.applied + body.refused });
+  return refused.length ? `${line}; ${text('teacher.refused-rooms', lang())}: ${refused.join(', ')}` : line;
+};
 
 $('#select-all').addEventListener('change', (e) => grid.selectAll(e.target.checked));
 $('#act-preset').addEventListener('click', () => {
@@ -104,8 +110,9 @@ for (const [id, on] of [['#act-lock', true], ['#act-unlock', false]]) {
     if (!rooms.length) return;
     act(async () => {
       const answers = await Promise.all(rooms.map((r) => api.lock(r, on)));
-      const failed = answers.find((a) => a.status >= 400);
-      return failed ?? { status: 200, body: { applied: answers.length, refused: 0 } };
+      const results = rooms.map((room, i) => ({ room, ok: answers[i].status < 400, error: answers[i].body?.error }));
+      const applied = results.filter((r) => r.ok).length;
+      return { status: 200, body: { results, applied, refused: results.length - applied } };
     }, appliedText);
   });
 }
