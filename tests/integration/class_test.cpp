@@ -468,7 +468,10 @@ TEST(Class, GuessingTokensFromOneAddressIsSlowedDownAndOthersAreNot) {
   const auto m = http(port, "GET", "/metrics").body;
   EXPECT_GE(metric(m, R"(litstream_refused_total{limit="auth_slowdown"})"), slowed.load());
   EXPECT_GE(metric(m, R"(litstream_refused_total{limit="forbidden"})"), wrong.load());
-  EXPECT_EQ(server.terminate(5000ms), 0);
+  // A clean exit (a sanitizer report fails it). It stops in about 130 ms in the plain build; a
+  // sanitizer build beside the browser suites once took more than 5 s after the guessing.
+  EXPECT_EQ(server.terminate(std::chrono::milliseconds(static_cast<long long>(5000 * slowdown()))),
+            0);
   const std::string text = file_text(log);
   fs::remove(log);
   std::size_t warnings = 0;
