@@ -79,7 +79,15 @@ TEST(ServerBrowserView, StatesReplaceJpegsAndTheRoomRendersNothing) {
   for (std::size_t i = 1; i < r.states.size(); ++i)
     EXPECT_GT(f64_at(r.states[i], 8), f64_at(r.states[i - 1], 8)) << "seq increases";
   ASSERT_FALSE(r.states.empty());
-  EXPECT_EQ(r.states.back().size(), 132u + 32u * 24u) << "the spiral: 31 objects + the marker";
+  // The spiral: 31 objects + the marker, less any that cannot show at that moment (an object
+  // off-screen is not drawn, docs/scene.md "Drawing less"): N at offset 4, 24 bytes a draw.
+  const std::string& last = r.states.back();
+  ASSERT_GE(last.size(), 132u);
+  const std::size_t draws = static_cast<unsigned char>(last[4]) |
+                            (static_cast<std::size_t>(static_cast<unsigned char>(last[5])) << 8);
+  EXPECT_EQ(last.size(), 132u + 24u * draws);
+  EXPECT_LE(draws, 32u);
+  EXPECT_GE(draws, 16u) << "most of the 31 objects are in sight";
   // The stats count what was sent: under a kilobyte a frame.
   const auto stats = ws.read_type("stats", 3s);
   ASSERT_TRUE(stats);
