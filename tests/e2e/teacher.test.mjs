@@ -50,8 +50,12 @@ test('the teacher’s page: every room at a glance, and the class in hand', { ti
     await until(async () => (await frames()) > before + 2, 'the picture to move');
     await until(() => teacher.locator('#grid .room-tile[data-room="k-03"]').evaluate((e) => Number(e.dataset.frames ?? 0) >= 1),
       'a picture of a room nobody watches');
-    const size = await teacher.locator('#grid .room-tile[data-room="k-02"] img').evaluate((img) => [img.naturalWidth, img.naturalHeight]);
-    assert.ok(size[0] > 0 && size[0] <= 160, `a small picture (${size})`);
+    // naturalWidth is 0 while the next picture decodes: wait for a decoded one
+    const size = await until(async () => {
+      const s = await teacher.locator('#grid .room-tile[data-room="k-02"] img').evaluate((img) => [img.naturalWidth, img.naturalHeight]);
+      return s[0] > 0 ? s : null;
+    }, 'a decoded picture');
+    assert.ok(size[0] <= 160, `a small picture (${size})`);
 
     // a lecture step for every room reaches the student's page
     await teacher.locator('#select-all').check();

@@ -103,7 +103,8 @@ TEST(ServerBrowserView, StatesFollowTheFrameRules) {
   const auto paused = ws.read_type("params", 5s);
   ASSERT_TRUE(paused);
   const double version = (*paused)["version"];
-  collect(ws, 500ms);  // the state of the change, and any before it
+  // the state of the change, and any before it (later under a sanitizer)
+  collect(ws, std::chrono::milliseconds(static_cast<long long>(500 * slowdown())));
   EXPECT_TRUE(collect(ws, 1500ms).states.empty()) << "paused and unchanged: nothing";
 
   const auto sent = std::chrono::steady_clock::now();
