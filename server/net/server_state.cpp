@@ -153,12 +153,16 @@ ServerState::AccessCheck ServerState::throttled(std::string_view client, bool ok
   return {Access::WrongToken};
 }
 
+std::optional<ServerState::AccessCheck> ServerState::too_soon(std::string_view client) {
+  const auto wait = auth_throttle.wait(client);
+  if (wait.count() == 0) return std::nullopt;
+  metrics.refuse(stream::Refusal::AuthSlowdown);
+  return AccessCheck{Access::Throttled, false, wait};
+}
+
 ServerState::AccessCheck ServerState::token_access(const stream::Room& room, std::string_view token,
                                                    std::string_view client) {
-  if (const auto wait = auth_throttle.wait(client); wait.count() > 0) {
-    metrics.refuse(stream::Refusal::AuthSlowdown);
-    return {Access::Throttled, false, wait};
-  }
+  if (auto refused = too_soon(client)) return *refused;
   // Both checks always run: the answer takes as long for the admin as for the room's owner.
   const bool admin = is_admin(token);
   const bool owner = room.token_matches(token);
@@ -179,10 +183,7 @@ ServerState::AccessCheck ServerState::write_access(const stream::Room& room,
 ServerState::AccessCheck ServerState::admin_access(const std::optional<std::string>& token,
                                                    std::string_view client) {
   if (!token) return {Access::NoToken};
-  if (const auto wait = auth_throttle.wait(client); wait.count() > 0) {
-    metrics.refuse(stream::Refusal::AuthSlowdown);
-    return {Access::Throttled, false, wait};
-  }
+  if (auto refused = too_soon(client)) return *refused;
   const bool admin = is_admin(*token);
   return throttled(client, admin, admin);
 }

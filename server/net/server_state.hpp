@@ -116,6 +116,9 @@ struct ServerState {
 
  private:
   bool is_admin(std::string_view token) const;
+  // Throttled when `client` must still wait (its token is then not looked at); else the try
+  // is under way and its outcome goes to throttled().
+  std::optional<AccessCheck> too_soon(std::string_view client);
   // The throttle's part of a token check: Throttled, or the verdict (`ok`) counted.
   AccessCheck throttled(std::string_view client, bool ok, bool admin);
   void apply_spotlights();  // every room's spotlight from `spotlights`
