@@ -1,24 +1,60 @@
 // The Server / Browser / Compare switch against the real server: switching keeps the picture
 // moving and the bytes per second fall while the page draws; a change from the page shows in
 // the browser-drawn picture (latency measured on the page's own clock); the page's frame rate
-// and draw time on SwiftShader; snapshot as PNG in browser mode; ?render=, keys and labels.
+// and draw time on SwiftShader; scene.glb, shaders and textures loaded once (a reload
+// revalidates scene.glb and the texture); snapshot as PNG in browser mode (button and S);
+// ?render=, keys and labels.
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFile } from 'node:fs/promises';
 import { decodePng, viewRgba } from './lib/pictures.mjs';
-import { WEBGL_ARGS, connectionState, getJson, patchJson, until, viewPixels, withSession } from './lib/harness.mjs';
+import {
+  WEBGL_ARGS, connectionState, framesDrawn, getJson, knownVersion, patchJson, until, viewPixels, waitForCurrentFrame, withSession,
+} from './lib/harness.mjs';
 
-/** Records what the page's WebSocket receives: the server's "stats" and "view" messages. */
+/**
+ * Records what the page's WebSocket receives, in order: the server's "stats" and "view"
+ * messages, and the seq of each frame state (binary, "LSF1": seq is the f64 at offset 8) in
+ * `arrivals` beside the stats; and how many sockets the page opened and closed.
+ */
 function recordSocket(page) {
-  const seen = { stats: [], views: [] };
-  page.on('websocket', (ws) => ws.on('framereceived', ({ payload }) => {
-    if (typeof payload !== 'string') return;
-    const msg = JSON.parse(payload);
-    if (msg.type === 'stats') seen.stats.push({ at: Date.now(), ...msg });
-    if (msg.type === 'view') seen.views.push(msg);
-  }));
+  const seen = { stats: [], views: [], arrivals: [], sockets: 0, closed: 0 };
+  page.on('websocket', (ws) => {
+    seen.sockets += 1;
+    ws.on('close', () => { seen.closed += 1; });
+    ws.on('framereceived', ({ payload }) => {
+      if (typeof payload !== 'string') {
+        if (payload.toString('latin1', 0, 4) === 'LSF1') seen.arrivals.push({ state: payload.readDoubleLE(8) });
+        return;
+      }
+      const msg = JSON.parse(payload);
+      if (msg.type === 'stats') {
+        seen.stats.push({ at: Date.now(), ...msg });
+        seen.arrivals.push({ stats: msg });
+      }
+      if (msg.type === 'view') seen.views.push(msg);
+    });
+  });
   return seen;
+}
+
+/**
+ * The page's own numbers, read in one go (they are redrawn together): bytes per second
+ * (#stat-bandwidth "1.9 Mbit/s", its title "237 kB/s") and bytes per frame (#stat-frame
+ * "33.8 kB"), in bytes.
+ */
+async function shownBytes(page) {
+  const shown = await page.evaluate(() => {
+    const bandwidth = document.querySelector('#stat-bandwidth');
+    return { text: bandwidth.textContent, perSecond: bandwidth.title, perFrame: document.querySelector('#stat-frame').textContent };
+  });
+  const bytes = (label, s) => {
+    const m = /^(\d+(?:\.\d+)?) (B|kB|MB)$/.exec(s);
+    assert.ok(m, `the page shows ${label}: "${s}"`);
+    return Number(m[1]) * { B: 1, kB: 1e3, MB: 1e6 }[m[2]];
+  };
+  return { text: shown.text, bytesPerSecond: bytes('bytes per second', shown.perSecond.replace(/\/s$/, '')), bytesPerFrame: bytes('bytes per frame', shown.perFrame) };
 }
 
 /** From now on the page notes every picture drawn into #view: {t (page clock), seq, by}. */
@@ -49,6 +85,7 @@ test('server → browser → server: the picture keeps moving, bytes per second 
     await recordDraws(page);
     const t0 = Date.now();
     const onServer = await statsAfter(seen, t0, 2500);
+    const pageOnServer = await shownBytes(page);
 
     // To the browser, by keyboard: Tab reaches the switch's buttons, Enter presses one.
     await page.locator('#render-switch [data-render="browser"]').focus();
@@ -56,14 +93,17 @@ test('server → browser → server: the picture keeps moving, bytes per second 
     await until(async () => (await drawnBy(page)) === 'browser', 'frames drawn by the page');
     assert.equal(await page.getAttribute('#render-switch [data-render="browser"]', 'aria-pressed'), 'true');
     const t1 = Date.now();
+    // The page's 2-second window then holds browser frames only.
     const inBrowser = await statsAfter(seen, t1, 2500);
-    const shownBandwidth = await page.locator('#stat-bandwidth').textContent();
+    const pageInBrowser = await shownBytes(page);
 
     // And back, with Space.
     await page.locator('#render-switch [data-render="server"]').focus();
     await page.keyboard.press('Space');
     await until(async () => (await drawnBy(page)) === 'server', 'JPEG frames again');
     await sleep(1500);
+    await until(() => seen.arrivals.slice(seen.arrivals.findLastIndex((a) => a.state !== undefined) + 1).filter((a) => a.stats).length >= 2,
+      'two stats messages after the last frame state', 5000);
 
     const log = await page.evaluate(() => window.drawnLog);
     const phases = ['server', 'browser', 'server'];
@@ -83,8 +123,46 @@ test('server → browser → server: the picture keeps moving, bytes per second 
     console.log(`longest time between two pictures across both switches: ${maxGap.toFixed(0)} ms`);
     assert.ok(maxGap < 1500, `the picture never stops: longest gap ${maxGap.toFixed(0)} ms`);
     console.log(`server's stats for this viewer: ${onServer.bytes_per_second} B/s at ${onServer.fps} fps with JPEG frames, ` +
-      `${inBrowser.bytes_per_second} B/s at ${inBrowser.fps} fps with frame states (page shows ${shownBandwidth}); ` +
-      `frames dropped ${seen.stats.at(-1).frames_dropped}`);
+      `${inBrowser.bytes_per_second} B/s at ${inBrowser.fps} fps with frame states`);
+    const fall = pageOnServer.bytesPerSecond / Math.max(1, pageInBrowser.bytesPerSecond);
+    const fallPerFrame = pageOnServer.bytesPerFrame / pageInBrowser.bytesPerFrame;
+    console.log(`the page's bandwidth figure: ${pageOnServer.text} (${pageOnServer.bytesPerSecond} B/s, ${pageOnServer.bytesPerFrame} B a frame) ` +
+      `with JPEG frames, ${pageInBrowser.text} (${pageInBrowser.bytesPerSecond} B/s, ${pageInBrowser.bytesPerFrame} B a frame) drawing itself: ` +
+      `${fall.toFixed(1)} times less a second, ${fallPerFrame.toFixed(1)} times less a frame`);
+    assert.ok(pageInBrowser.bytesPerSecond > 0, 'the page counts the frame states it draws');
+    // At the same frame rate the fall is some 37 times (33 kB against 900 B). The two phases'
+    // rates are the machine's: loaded (load average 18), the page drew JPEGs at 3.6 fps and
+    // frame states at 15, and its figure fell 8.6 times. Hence 4 a second, 20 a frame.
+    assert.ok(fall >= 4, `the page's bytes per second fall by 4 times or more: ${pageOnServer.text} → ${pageInBrowser.text}`);
+    assert.ok(fallPerFrame >= 20, `and its bytes per frame by 20 times or more: ${fallPerFrame.toFixed(1)}`);
+    // "Drops nothing". frames_dropped counts, since the viewer connected, the frames or frame
+    // states the server replaced with a newer one because this viewer's socket was still busy
+    // (latest-frame-wins, by design): a page busy decoding or building its renderer, or a loaded
+    // machine, makes some (on this 2-core machine under load, a few in browser mode too), so it
+    // need not stay at 0. What must hold: the switches keep the one connection, and every frame
+    // state the page did not get is one of those counted; none vanishes on the way.
+    assert.equal(seen.sockets, 1, 'one WebSocket throughout: the switches do not reconnect');
+    assert.equal(seen.closed, 0, 'and it stays open');
+    for (let i = 1; i < seen.stats.length; i++)
+      assert.ok(seen.stats[i].frames_sent >= seen.stats[i - 1].frames_sent, 'the same viewer all along: frames_sent never starts again');
+    const firstState = seen.arrivals.findIndex((a) => a.state !== undefined);
+    const lastState = seen.arrivals.findLastIndex((a) => a.state !== undefined);
+    const states = seen.arrivals.slice(firstState, lastState + 1).filter((a) => a.state !== undefined).map((a) => a.state);
+    let missed = 0;
+    for (let i = 1; i < states.length; i++) {
+      assert.ok(states[i] > states[i - 1], `frame states in order: ${states[i - 1]} then ${states[i]}`);
+      missed += states[i] - states[i - 1] - 1;
+    }
+    // Counted from the last stats before the first state to the second after the last one
+    // (made after every replacement among them; a stats message may wait behind a state).
+    const before = seen.arrivals.slice(0, firstState).findLast((a) => a.stats)?.stats ?? { frames_dropped: 0 };
+    const after = seen.arrivals.slice(lastState + 1).filter((a) => a.stats)[1]?.stats;
+    assert.ok(after, 'two stats messages after the browser phase');
+    const counted = after.frames_dropped - before.frames_dropped;
+    console.log(`frames dropped for this viewer: ${seen.stats.at(-1).frames_dropped} in all; in browser mode the page got ` +
+      `${states.length} frame states (seq ${states[0]}…${states.at(-1)}), missed ${missed}, the server counted ${counted} around them`);
+    assert.ok(states.length >= 10, 'frame states kept coming in browser mode');
+    assert.ok(missed <= counted, `every frame state the page missed was counted as replaced: missed ${missed}, counted ${counted}`);
     // Per frame, so that a slow (sanitizer) server's lower JPEG frame rate does not blur it.
     const perFrame = (s) => s.bytes_per_second / Math.max(1, s.fps);
     console.log(`per frame: ${perFrame(onServer).toFixed(0)} B as JPEG, ${perFrame(inBrowser).toFixed(0)} B as a frame state`);
@@ -145,6 +223,65 @@ test('a change sent from the page shows in the browser-drawn picture; latency on
     assert.match(shown, /^\d+ ms$/, 'the page measured it too');
     assert.deepEqual((await getJson(`${server.url}/api/params`)).light.ambient, [1, 1, 1], 'the last change reached the server');
   }, { path: '/?render=browser', browserArgs: WEBGL_ARGS });
+});
+
+test('browser mode: scene.glb, the shaders and each texture are loaded once over seconds of animation, a reload revalidates scene.glb and the texture (304); the Snapshot button saves the drawn frame as a PNG at the stream size', { timeout: 120000 }, async () => {
+  const requests = [];  // {path, query, request} of everything the page asked the server for
+  await withSession(async ({ server, page }) => {
+    await until(async () => (await drawnBy(page)) === 'browser', 'frames drawn by the page', 30000);
+    const params = await getJson(`${server.url}/api/params`);
+    assert.equal(params.animation.playing, true, 'the scene moves');
+    const frames0 = await framesDrawn(page);
+    await sleep(5000);
+    const frames1 = await framesDrawn(page);
+    const loads = (pattern) => requests.filter((r) => pattern.test(r.path));
+    const perPath = (pattern) => loads(pattern).reduce((m, r) => m.set(r.path, (m.get(r.path) ?? 0) + 1), new Map());
+    console.log(`${frames1 - frames0} browser frames in 5 s; the page loaded: ` +
+      [...perPath(/^\/(api\/scene\.glb|shaders\/|textures\/)/)].map(([p, n]) => `${p} ×${n}`).join(', '));
+    assert.ok(frames1 - frames0 >= 10, `the page kept drawing the moving scene (${frames1 - frames0} frames)`);
+    const glb = loads(/^\/api\/scene\.glb$/);
+    assert.equal(glb.length, 1, 'scene.glb once, not per frame');
+    assert.equal(glb[0].query.get('t'), '0', 'at a fixed time, so that its ETag holds while the scene moves');
+    for (const [p, n] of perPath(/^\/(shaders|textures)\//)) assert.equal(n, 1, `${p} once, not per frame`);
+    assert.equal(perPath(/^\/textures\//).get(`/textures/${params.texture}`), 1, "the room's texture was loaded");
+    assert.ok(perPath(/^\/shaders\//).size >= 4, 'the shaders were loaded');
+
+    // A reload asks again, and the server says "not modified": the cached bytes are still right.
+    const before = (await glb[0].request.response()).headers().etag;
+    const now = await fetch(glb[0].request.url(), { signal: AbortSignal.timeout(10000) });
+    assert.equal(now.headers.get('etag'), before, 'five seconds of animation later, the same URL has the same ETag');
+    await page.reload();
+    await until(async () => (await drawnBy(page)) === 'browser', 'frames drawn by the reloaded page', 30000);
+    const again = loads(/^\/api\/scene\.glb$/);
+    assert.equal(again.length, 2, 'once more for the reloaded page');
+    assert.equal(await again[1].request.headerValue('if-none-match'), before, 'the reload revalidates the cached scene.glb');
+    const sizes = await again[1].request.sizes();
+    assert.equal(sizes.responseBodySize, 0, `revalidated, not sent again (304): ${JSON.stringify(sizes)}`);
+    const texture = loads(new RegExp(`^/textures/${params.texture}$`));
+    assert.equal(texture.length, 2, 'the texture once more for the reloaded page');
+    assert.ok(await texture[1].request.headerValue('if-none-match'), 'the reload revalidates the cached texture');
+    assert.equal((await texture[1].request.sizes()).responseBodySize, 0, 'the texture is not sent again (304)');
+
+    // Snapshot, the button, in plain Browser mode: paused so that #view holds still to compare.
+    const version = await knownVersion(page);
+    await patchJson(`${server.url}/api/params`, { animation: { playing: false } });
+    await waitForCurrentFrame(page, { after: version });
+    assert.equal(await drawnBy(page), 'browser');
+    const [download] = await Promise.all([page.waitForEvent('download', { timeout: 15000 }), page.locator('#btn-snapshot').click()]);
+    assert.match(download.suggestedFilename(), /^litstream-default-.*\.png$/);
+    const png = decodePng(await readFile(await download.path()));
+    assert.deepEqual([png.width, png.height], [params.stream.width, params.stream.height], 'at the stream size');
+    assert.deepEqual([png.width, png.height], [640, 480]);
+    const shown = await viewRgba(page);
+    assert.ok(png.rgba.every((v, i) => v === shown.rgba[i]), 'the very pixels #view shows');
+  }, {
+    path: '/?render=browser',
+    browserArgs: WEBGL_ARGS,
+    beforeLoad: (page) => page.on('request', (request) => {
+      const url = new URL(request.url());
+      requests.push({ path: url.pathname, query: url.searchParams, request });
+    }),
+  });
 });
 
 test("the page's frame rate and draw time in headless Chromium (SwiftShader), animating at 640x480", { timeout: 90000 }, async () => {

@@ -2,7 +2,8 @@
 // frame states gets them instead of JPEGs, on the frame rules (at once on a change, at
 // stream.fps while animating, nothing while paused and unchanged), and a room whose viewers
 // all draw themselves renders nothing; JSON states; switching back; textures, the schema's
-// uniforms and every mesh in scene.glb, which the page loads once.
+// uniforms and every mesh in scene.glb, which the page loads once; a stalled viewer holds one
+// pending state and does not slow a healthy one.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,6 +16,10 @@
 
 namespace litstream::itest {
 namespace {
+
+std::chrono::milliseconds scaled(std::chrono::milliseconds d) {
+  return std::chrono::milliseconds(static_cast<long>(static_cast<double>(d.count()) * slowdown()));
+}
 
 bool is_state(const WsMessage& m) { return m.binary && m.data.substr(0, 4) == "LSF1"; }
 
@@ -53,6 +58,20 @@ int count_type(const Received& r, const std::string& type) {
 
 double rendered(std::uint16_t port) {
   return metric(http(port, "GET", "/metrics").body, "litstream_frames_rendered_total");
+}
+
+double superseded(std::uint16_t port) {
+  return metric(http(port, "GET", "/metrics").body,
+                "litstream_frames_dropped_total{reason=\"superseded\"}");
+}
+
+// A frame state's seq, binary or JSON; nullopt for any other message.
+std::optional<double> state_seq(const WsMessage& m) {
+  if (is_state(m)) return f64_at(m.data, 8);
+  if (m.binary) return std::nullopt;
+  const auto j = nlohmann::json::parse(m.data, nullptr, false);
+  if (!j.is_object() || j.value("type", "") != "state") return std::nullopt;
+  return j["seq"].get<double>();
 }
 
 std::optional<nlohmann::json> switch_view(WsClient& ws, const std::string& request) {
@@ -166,6 +185,81 @@ TEST(ServerBrowserView, ABadViewMessageIsAnErrorAndChangesNothing) {
   }
   EXPECT_TRUE(ws.read_frame(5s)) << "still a JPEG viewer";
   EXPECT_FALSE(ws.closed());
+}
+
+TEST(ServerBrowserView, AStalledViewerHoldsOnePendingStateAndDoesNotSlowAHealthyOne) {
+  ServerProcess server;
+  const int fps = 30;
+  const auto patched =
+      http(server.port(), "PATCH", "/api/rooms/stall/params", R"({"stream":{"fps":30}})",
+           {{"Content-Type", "application/merge-patch+json"}});
+  ASSERT_EQ(patched.status, 200) << patched.body;
+  // The stalled viewer stops reading, with a 4 KiB receive buffer. It asks for JSON states
+  // (some 16 kB each; a binary one is 900 B): the socket buffers between the two ends (some
+  // MiB on loopback) then fill in seconds, not minutes, and from then on every new state finds
+  // the last one still pending.
+  WsClient stalled(server.port(), "/api/rooms/stall/ws", 4096);
+  ASSERT_TRUE(switch_view(stalled, R"({"type":"view","render":"browser","format":"json"})"));
+  WsClient healthy(server.port(), "/api/rooms/stall/ws");
+  ASSERT_TRUE(switch_view(healthy, R"({"type":"view","render":"browser"})"));
+  const double base = superseded(server.port());
+
+  // Until the stalled socket is full: states are being replaced, two seconds' worth.
+  const auto fill_end = std::chrono::steady_clock::now() + scaled(30s);
+  while (superseded(server.port()) < base + 2 * fps && std::chrono::steady_clock::now() < fill_end)
+    collect(healthy, 500ms);
+  ASSERT_GE(superseded(server.port()), base + 2 * fps)
+      << "the stalled viewer's states were never replaced";
+
+  // While it stays stalled, the healthy viewer gets the room's rate, and every state made
+  // meanwhile replaces the stalled viewer's pending one: one dropped per state, no queue.
+  const std::size_t rss0 = server.rss_kib();
+  const double dropped0 = superseded(server.port());
+  const auto start = std::chrono::steady_clock::now();
+  const Received window = collect(healthy, 3s);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double dropped1 = superseded(server.port());
+  const std::size_t rss1 = server.rss_kib();
+  const double healthy_fps = static_cast<double>(window.states.size()) / seconds;
+  EXPECT_GE(healthy_fps, 0.8 * fps / slowdown()) << "healthy viewer got " << healthy_fps;
+  EXPECT_LE(healthy_fps, 1.25 * fps);
+  EXPECT_GE(dropped1 - dropped0, 0.8 * static_cast<double>(window.states.size()) - 3)
+      << "states made while it was stalled: " << window.states.size();
+  EXPECT_LT(rss1, rss0 + 8 * 1024)
+      << "server memory grew from " << rss0 << " to " << rss1 << " KiB";
+  ASSERT_FALSE(window.states.empty());
+  const double live = f64_at(window.states.back(), 8);
+
+  // Resumed: what the socket buffers held, then at once the newest state (at least as recent
+  // as the healthy viewer's last), not every state of the stall one by one.
+  std::vector<double> seqs;
+  const auto resume_end = std::chrono::steady_clock::now() + scaled(10s);
+  while ((seqs.empty() || seqs.back() < live) && std::chrono::steady_clock::now() < resume_end) {
+    const auto m = stalled.read(scaled(5s));
+    if (!m) break;
+    if (const auto seq = state_seq(*m)) seqs.push_back(*seq);
+  }
+  ASSERT_FALSE(seqs.empty());
+  EXPECT_GE(seqs.back(), live) << "after " << seqs.size() << " states";
+  double jump = 0.0;
+  for (std::size_t i = 1; i < seqs.size(); ++i) {
+    EXPECT_GT(seqs[i], seqs[i - 1]) << "seq increases";
+    jump = std::max(jump, seqs[i] - seqs[i - 1]);
+  }
+  EXPECT_GE(jump, fps) << "the states of the stall were dropped, not queued: from seq "
+                       << seqs.front() << " to " << seqs.back() << " in " << seqs.size()
+                       << " states";
+  // Live again, and its own stats count what it missed.
+  const auto stats = stalled.read_type("stats", scaled(3s));
+  ASSERT_TRUE(stats);
+  EXPECT_GE((*stats)["frames_dropped"].get<double>(), 2 * fps);
+  int after = 0;
+  const auto live_end = std::chrono::steady_clock::now() + 1s;
+  while (std::chrono::steady_clock::now() < live_end)
+    if (const auto m = stalled.read(100ms); m && state_seq(*m)) ++after;
+  EXPECT_GE(after, 0.5 * fps / slowdown()) << "the resumed viewer gets states again";
+  EXPECT_FALSE(healthy.closed());
 }
 
 std::string file_text(const std::string& path) {

@@ -23,7 +23,10 @@ export function endpoints(location, room) {
     params: http(room === 'default' ? 'api/params' : `${scoped}params`),
     frame: http(room === 'default' ? 'api/frame.jpg' : `${scoped}frame.jpg`),
     framePng: http(room === 'default' ? 'api/frame.png' : `${scoped}frame.png`),
-    sceneGlb: http(room === 'default' ? 'api/scene.glb' : `${scoped}scene.glb`),
+    // The page takes only the meshes (and texture names) from scene.glb, which do not change with
+    // the animation: at a fixed time the URL and its ETag stay the same while the scene moves,
+    // so the browser's cache revalidates it (304) instead of loading it again.
+    sceneGlb: http(room === 'default' ? 'api/scene.glb?t=0' : `${scoped}scene.glb?t=0`),
     shaders: http('shaders/'),
     texture: (name) => http(`textures/${encodeURIComponent(name)}`),
     mjpeg: http(room === 'default' ? 'stream.mjpg' : `${scoped}stream.mjpg`),
