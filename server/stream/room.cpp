@@ -299,6 +299,7 @@ RenderJob Room::snapshot_job(std::optional<double> t) const {
 void Room::publish(FramePtr frame) {
   thread_local std::vector<std::shared_ptr<Subscriber>> targets;
   targets.clear();
+  std::lock_guard in_order(publish_mutex_);
   {
     std::lock_guard lock(mutex_);
     if (last_frame_ && frame->seq < last_frame_->seq) {

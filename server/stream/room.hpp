@@ -108,7 +108,8 @@ class Room {
   // Parameters and time for a one-off frame (snapshot); t = nullopt means "now".
   RenderJob snapshot_job(std::optional<double> t) const;
   // An encoded live frame: becomes the room's latest and goes to every viewer. Frames older
-  // than the latest are dropped (reason "stale").
+  // than the latest are dropped (reason "stale"); viewers get frames in seq order even when
+  // two encoder threads publish at once.
   void publish(FramePtr frame);
   // A frame state of a live frame: goes to every browser-mode viewer. `frame_follows`: the
   // JPEG of the same frame comes through publish() too (the frame is counted once).
@@ -152,6 +153,10 @@ class Room {
   std::atomic<std::size_t> slots_{0};
   std::atomic<bool> locked_{false};  // written under mutex_, read anywhere
 
+  // Lock order: publish_mutex_, then mutex_, then a viewer's own. publish_mutex_ is held from
+  // the stale check to the end of the hand-off, so that a frame cannot reach the viewers after
+  // a newer one that another encoder thread published meanwhile.
+  std::mutex publish_mutex_;
   mutable std::mutex mutex_;
   ParamsStatePtr state_;
   AnimationClock clock_;

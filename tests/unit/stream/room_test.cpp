@@ -2,6 +2,10 @@
 // (fps cap, render at once on change, nothing while paused or unwatched), fan-out, names.
 #include <gtest/gtest.h>
 
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
 #include "params/param_json.hpp"
 #include "stream/metrics.hpp"
 #include "stream/room.hpp"
@@ -142,6 +146,59 @@ TEST_F(RoomTest, OlderFramesThanTheLatestAreDropped) {
   room.publish(frame(7, 1));
   EXPECT_EQ(viewer->frames.size(), 2u);
   EXPECT_EQ(room.viewers(), 0u);
+}
+
+// Two encoder threads publish at once: the older frame, still being handed to the first
+// viewer, must not reach the second after the newer one.
+struct HoldsItsFirstFrame : Subscriber {
+  std::mutex m;
+  std::condition_variable cv;
+  bool entered = false, released = false;
+  void on_frame(FramePtr) override {
+    std::unique_lock lock(m);
+    if (entered) return;
+    entered = true;
+    cv.notify_all();
+    cv.wait(lock, [&] { return released; });
+  }
+  void on_params(ParamsStatePtr) override {}
+};
+
+struct RecordsSeqs : Subscriber {
+  std::mutex m;
+  std::vector<std::uint64_t> seqs;
+  void on_frame(FramePtr f) override {
+    std::lock_guard lock(m);
+    seqs.push_back(f->seq);
+  }
+  void on_params(ParamsStatePtr) override {}
+};
+
+TEST_F(RoomTest, ViewersGetFramesInOrderWhenTwoThreadsPublishAtOnce) {
+  auto first = std::make_shared<HoldsItsFirstFrame>();
+  auto second = std::make_shared<RecordsSeqs>();
+  room.subscribe(first);
+  room.subscribe(second);
+  {
+    std::lock_guard lock(second->m);
+    second->seqs.clear();  // the frame a new viewer is greeted with, if any
+  }
+  std::thread older([&] { room.publish(frame(10, 1)); });
+  {
+    std::unique_lock lock(first->m);
+    first->cv.wait(lock, [&] { return first->entered; });
+  }
+  std::thread newer([&] { room.publish(frame(11, 1)); });
+  std::this_thread::sleep_for(100ms);  // time enough for frame 11 to overtake, were it let
+  {
+    std::lock_guard lock(first->m);
+    first->released = true;
+  }
+  first->cv.notify_all();
+  older.join();
+  newer.join();
+  std::lock_guard lock(second->m);
+  EXPECT_EQ(second->seqs, (std::vector<std::uint64_t>{10, 11}));
 }
 
 TEST(RoomRegistry, NamesAndLimit) {
