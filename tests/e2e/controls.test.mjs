@@ -79,6 +79,9 @@ test('a change in one browser shows in a second one, and a drag is coalesced', {
     await live(page);
     await live(second);
 
+    // The drag happens in the tab in front, as a user's does: a tab behind gets its input
+    // events at the throttled frame rate of a hidden page (about one a second here).
+    await page.bringToFront();
     // Count the patches the first page sends while its slider is dragged across.
     await page.evaluate(() => {
       window.__patches = 0;
