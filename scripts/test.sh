@@ -4,42 +4,86 @@
 # first so that a failure shows early:
 #   1. the format check (scripts/check-format.sh, seconds);
 #   2. the plain build (build/, warnings are errors) and every ctest test of it but the
-#      container image: unit first, then integration, browser, manifests, bench;
-#   3. the container image test (podman builds docker/Dockerfile), in the background while
-#      4. builds: the ASan + UBSan build that also holds the fuzzers, and the TSan build
-#      (scripts/sanitize.sh; these only compile, so they do not disturb the image test's
-#      checks, and the image's downloads overlap the compiles);
-#   5. the fuzzers, each for a bounded time, from build-asan;
-#   6. the unit, integration and browser tests under ASan+UBSan, then under TSan.
-# Every stage's time is printed, and a summary at the end. LITSTREAM_SKIP_FUZZ=1 /
-# LITSTREAM_SKIP_SANITIZE=1 leave those parts out. Arguments go to the plain build's ctest
-# (e.g. -L unit, or -LE container to skip the image build); with arguments that ctest runs in
-# one go, the image test in it (if selected) as before.
+#      container image: unit first, then integration, browser, manifests, install, bench;
+#   3. the fuzzers, each for a bounded time, from the ASan build (build-asan);
+#   4. the unit, integration and browser tests under ASan+UBSan, then under TSan
+#      (scripts/sanitize.sh; any sanitizer report fails);
+#   5. the container image test (podman builds docker/Dockerfile and checks the container).
+# The tests leave much of the two cores idle (the browser suites run one at a time and mostly
+# wait), so the other builds run beside them in the background, at the lowest CPU priority
+# (SCHED_IDLE: they get only the CPU that no test wants): from the end of the plain build, the
+# ASan build and then the TSan build, one after the other, and the container image test (its
+# image build at that priority, its checks of the running container not).
+# Every stage's time is printed, and a summary at the end; a background job's output is in its
+# log (build/*.log), shown when it fails.
+#
+# LITSTREAM_TEST_OVERLAP=0 runs everything one after another (each build just before its tests,
+# the image test last). LITSTREAM_SKIP_FUZZ=1 / LITSTREAM_SKIP_SANITIZE=1 leave those parts out.
+# Arguments go to the plain build's ctest instead of its staged runs (e.g. -L unit, or
+# -LE container to skip the image build; the image test then runs in it if selected).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-root=$PWD
 t_start=$(date +%s)
-timings=()
 t_stage=$t_start
-stage_done() {  # NAME: records the time since the last stage
+timings=()
+stage_done() {  # NAME: the time since the last stage ended
   local now
   now=$(date +%s)
-  timings+=("$(printf '%-28s %5d s' "$1" $((now - t_stage)))")
-  echo "test.sh: $1 done in $((now - t_stage)) s ($((now - t_start)) s so far)"
+  timings+=("$(printf '%-36s %5d s' "$1" $((now - t_stage)))")
+  echo "test.sh: $1: $((now - t_stage)) s (at $((now - t_start)) s)"
   t_stage=$now
 }
+
 # Every ctest run's summary ("N% tests passed, F tests failed out of T") goes to this file;
 # the last line of the script adds them up ("test.sh: P passed, F failed"), the closing line
 # CI's runner reads.
 ctest_summaries=$(mktemp)
 count_ctest() { grep -Eo '[0-9]+% tests passed, [0-9]+ tests failed out of [0-9]+' "$@" >> "$ctest_summaries" || true; }
-summary() {
-  echo "test.sh: stage times"
-  printf '  %s\n' "${timings[@]}"
-  echo "test.sh: total $(($(date +%s) - t_start)) s"
-  awk '{failed += $4; total += $NF} END {printf "test.sh: %d passed, %d failed\n", total - failed, failed}' \
-    "$ctest_summaries"
+
+# --- background jobs: own process group, output to a log, stopped if this script ends first --
+overlap=${LITSTREAM_TEST_OVERLAP:-1}
+lowprio=(nice -n 19)
+command -v chrt >/dev/null && lowprio=(chrt --idle 0 nice -n 19)
+declare -A job_pid job_cmd job_log job_start
+start_job() {  # ID LOG COMMAND...: runs COMMAND in the background (or, not overlapping, later)
+  local id=$1
+  job_log[$id]=$2
+  shift 2
+  if [ "$overlap" != 1 ]; then
+    job_cmd[$id]=$(printf '%q ' "$@")
+    return 0
+  fi
+  job_start[$id]=$(date +%s)
+  setsid -w "$@" >"${job_log[$id]}" 2>&1 &
+  job_pid[$id]=$!
+  echo "test.sh: $id: started in the background (log: ${job_log[$id]})"
 }
+wait_job() {  # ID: waits for the job (not overlapping: runs it now); a failure ends the script
+  local id=$1 status=0
+  if [ -n "${job_cmd[$id]:-}" ]; then
+    job_start[$id]=$(date +%s)
+    echo "test.sh: $id (log: ${job_log[$id]})"
+    eval "${job_cmd[$id]}" >"${job_log[$id]}" 2>&1 || status=$?
+    unset "job_cmd[$id]"
+  elif [ -n "${job_pid[$id]:-}" ]; then
+    wait "${job_pid[$id]}" || status=$?
+    unset "job_pid[$id]"
+  else
+    return 0
+  fi
+  if [ $status -ne 0 ]; then
+    tail -n 80 "${job_log[$id]}"
+    echo "test.sh: $id failed (exit $status; log: ${job_log[$id]})" >&2
+    exit 1
+  fi
+  echo "test.sh: $id: done, $(($(date +%s) - ${job_start[$id]})) s after it started"
+  stage_done "wait for $id"
+}
+stop_jobs() {
+  local pid
+  for pid in "${job_pid[@]}"; do kill -TERM -- "-$pid" 2>/dev/null || true; done
+}
+trap stop_jobs EXIT
 
 scripts/install-deps.sh test
 (cd tests/e2e && { [ -d node_modules ] || npm ci --no-audit --no-fund --silent; })
@@ -62,68 +106,56 @@ elif ! grep -q '^LITSTREAM_WERROR:BOOL=ON' "$build_dir/CMakeCache.txt"; then
 fi
 LITSTREAM_BUILD_DIR=$build_dir scripts/build.sh "${werror[@]}"
 stage_done "plain build"
+logs=$(cd "$build_dir" && pwd)
 
 plain_ctest() {
-  local log
+  local log status
   log=$(mktemp)
   (cd "$build_dir" && ctest --output-on-failure --timeout 3000 -j2 "$@") 2>&1 | tee "$log"
-  local status=${PIPESTATUS[0]}
+  status=${PIPESTATUS[0]}
   count_ctest "$log"
   rm -f "$log"
   return "$status"
 }
-container_pid=""
-if [ $# -gt 0 ]; then
-  plain_ctest "$@"
-  stage_done "plain ctest $*"
-else
-  plain_ctest -L unit
-  stage_done "plain: unit"
-  plain_ctest -LE 'unit|container'
-  stage_done "plain: integration, e2e, ..."
-
-  # The image test in the background: its own process group, stopped if this script ends
-  # first. Its result is waited for after the sanitizer builds.
-  container_log=$root/$build_dir/container-image.log
-  setsid -w bash -c 'cd "$1" && exec ctest --output-on-failure --timeout 3000 -L container' \
-    _ "$build_dir" >"$container_log" 2>&1 &
-  container_pid=$!
-  trap '[ -n "$container_pid" ] && kill -TERM -- "-$container_pid" 2>/dev/null; true' EXIT
-  echo "test.sh: container image test started in the background (log: $container_log)"
-fi
-
-wait_container() {
-  [ -n "$container_pid" ] || return 0
-  local status=0
-  wait "$container_pid" || status=$?
-  container_pid=""
-  grep -E 'test_container: (PASS|FAIL|SKIP)|tests passed|Test +#' "$container_log" || true
-  if [ $status -ne 0 ]; then
-    tail -n 60 "$container_log"
-    echo "test.sh: the container image test failed (log: $container_log)" >&2
-    exit 1
-  fi
-  count_ctest "$container_log"
-  stage_done "container image (wait)"
-}
-
-# --- the sanitizer builds (the fuzzers are part of the address one) ---------------------------
+# --- the background jobs ----------------------------------------------------------------------
 fuzz=1
 [ "${LITSTREAM_SKIP_FUZZ:-0}" = 1 ] && fuzz=0
 sanitize=1
 [ "${LITSTREAM_SKIP_SANITIZE:-0}" = 1 ] && sanitize=0
 asan_dir=${LITSTREAM_ASAN_DIR:-build-asan}
+tsan_dir=${LITSTREAM_TSAN_DIR:-build-tsan}
+export LITSTREAM_SANITIZE_FUZZERS=$fuzz  # the same for the build and the tests of build-asan
+# The sanitizer builds, one after the other (the ASan one is needed first); the TSan build
+# starts when the ASan one is done. A marker file says how the ASan build ended.
+asan_built=$logs/asan-build.done
+rm -f "$asan_built"
 if [ $sanitize = 1 ] || [ $fuzz = 1 ]; then
-  LITSTREAM_SANITIZE_FUZZERS=$fuzz LITSTREAM_SANITIZE_BUILD_ONLY=1 scripts/sanitize.sh address
-  stage_done "build: asan+ubsan+fuzzers"
+  start_job "the asan build" "$logs/build-asan.log" "${lowprio[@]}" bash -c \
+    'LITSTREAM_SANITIZE_BUILD_ONLY=1 scripts/sanitize.sh address; s=$?; echo $s > "$1"; exit $s' \
+    _ "$asan_built"
 fi
 if [ $sanitize = 1 ]; then
-  LITSTREAM_SANITIZE_BUILD_ONLY=1 scripts/sanitize.sh thread
-  stage_done "build: tsan"
+  start_job "the tsan build" "$logs/build-tsan.log" "${lowprio[@]}" bash -c \
+    'while [ ! -e "$1" ] && [ "$2" = 1 ]; do sleep 2; done
+     LITSTREAM_SANITIZE_BUILD_ONLY=1 exec scripts/sanitize.sh thread' _ "$asan_built" "$overlap"
 fi
-wait_container
 
-# --- the fuzzers ----------------------------------------------------------------------------
+# --- the plain suite --------------------------------------------------------------------------
+if [ $# -gt 0 ]; then
+  plain_ctest "$@"
+  stage_done "plain: ctest $*"
+else
+  # The image test through ctest, so that its summary counts; its image build at low priority.
+  start_job "the container image test" "$logs/container-image.log" env LITSTREAM_CONTAINER_LOWPRIO=1 \
+    bash -c 'cd "$1" && exec ctest --output-on-failure --timeout 3000 -L container' _ "$build_dir"
+  plain_ctest -L unit
+  stage_done "plain: unit"
+  plain_ctest -LE 'unit|container'
+  stage_done "plain: integration, e2e, ..."
+fi
+
+# --- the fuzzers ------------------------------------------------------------------------------
+wait_job "the asan build"
 if [ $fuzz = 1 ]; then
   # Two at a time (one core each). Their output is long: kept in fuzz.log, shown whole only
   # when one fails.
@@ -138,11 +170,23 @@ fi
 
 # --- the suite against the sanitized builds (any report fails) -------------------------------
 if [ $sanitize = 1 ]; then
-  LITSTREAM_SANITIZE_FUZZERS=$fuzz scripts/sanitize.sh address
-  count_ctest "${LITSTREAM_ASAN_DIR:-build-asan}/sanitize-ctest.log"
+  scripts/sanitize.sh address
+  count_ctest "$asan_dir/sanitize-ctest.log"
   stage_done "tests: asan+ubsan"
+  wait_job "the tsan build"
   scripts/sanitize.sh thread
-  count_ctest "${LITSTREAM_TSAN_DIR:-build-tsan}/sanitize-ctest.log"
+  count_ctest "$tsan_dir/sanitize-ctest.log"
   stage_done "tests: tsan"
 fi
-summary
+
+if [ -n "${job_log[the container image test]:-}" ]; then
+  wait_job "the container image test"
+  grep -E '^test_container: ' "${job_log[the container image test]}" | tail -n 6 || true
+  count_ctest "${job_log[the container image test]}"
+fi
+
+echo "test.sh: stage times (the builds and the image test ran beside the stages; \"wait for\" is what was left)"
+printf '  %s\n' "${timings[@]}"
+echo "test.sh: total $(($(date +%s) - t_start)) s"
+awk '{failed += $4; total += $NF} END {printf "test.sh: %d passed, %d failed\n", total - failed, failed}' \
+  "$ctest_summaries"

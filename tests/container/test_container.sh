@@ -7,6 +7,9 @@
 #
 #   tests/container/test_container.sh            # uses podman's layer cache (warm build)
 #   LITSTREAM_CONTAINER_NO_CACHE=1 tests/container/test_container.sh   # cold build
+#   LITSTREAM_CONTAINER_LOWPRIO=1 ...  # base images and image built at the lowest CPU priority
+#                                      # (scripts/test.sh runs this beside the other tests);
+#                                      # the checks of the running container are not
 #
 # On a fresh Debian 12 machine it installs podman, runc, netavark and debootstrap and makes
 # the base images debian:bookworm(-slim) with debootstrap (make-base-images.sh); both, and the
@@ -59,7 +62,16 @@ cleanup() {
 }
 trap cleanup EXIT
 
-timeout 900 "$here/make-base-images.sh" || fail "could not make the base images"
+# Building is CPU work that may wait for other work (LITSTREAM_CONTAINER_LOWPRIO); checking the
+# running container is not, since some of its checks are timed.
+lowprio=()
+if [ -n "${LITSTREAM_CONTAINER_LOWPRIO:-}" ]; then
+  lowprio=(nice -n 19)
+  command -v chrt >/dev/null && lowprio=(chrt --idle 0 nice -n 19)
+fi
+t_base=$(date +%s)
+"${lowprio[@]}" timeout 900 "$here/make-base-images.sh" || fail "could not make the base images"
+log "base images ready in $(($(date +%s) - t_base)) s"
 
 # --- build ------------------------------------------------------------------------------------
 cache=()
@@ -67,7 +79,7 @@ cache=()
 log "building $image from docker/Dockerfile${cache:+ (no cache)}"
 t0=$(date +%s.%N)
 # The build's RUN steps use the default bridge network (netavark), which reaches the mirror.
-if ! timeout 2400 "${podman[@]}" build --format docker "${cache[@]}" "${ulimits[@]}" \
+if ! "${lowprio[@]}" timeout 2400 "${podman[@]}" build --format docker "${cache[@]}" "${ulimits[@]}" \
        -f "$root/docker/Dockerfile" -t "$image" "$root" >"$tmp/build.log" 2>&1; then
   tail -40 "$tmp/build.log" >&2
   fail "podman build failed (log above)"
