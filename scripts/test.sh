@@ -145,9 +145,10 @@ if [ $# -gt 0 ]; then
   plain_ctest "$@"
   stage_done "plain: ctest $*"
 else
-  # The image test through ctest, so that its summary counts; its image build at low priority.
+  # The image test through ctest, so that its summary counts (-V: its own lines, the build time
+  # and image size, go to the log, shown below); its image build at low priority.
   start_job "the container image test" "$logs/container-image.log" env LITSTREAM_CONTAINER_LOWPRIO=1 \
-    bash -c 'cd "$1" && exec ctest --output-on-failure --timeout 3000 -L container' _ "$build_dir"
+    bash -c 'cd "$1" && exec ctest -V --timeout 3000 -L container' _ "$build_dir"
   plain_ctest -L unit
   stage_done "plain: unit"
   plain_ctest -LE 'unit|container'
@@ -181,7 +182,7 @@ fi
 
 if [ -n "${job_log[the container image test]:-}" ]; then
   wait_job "the container image test"
-  grep -E '^test_container: ' "${job_log[the container image test]}" | tail -n 6 || true
+  grep -E 'test_container: ' "${job_log[the container image test]}" | tail -n 6 || true
   count_ctest "${job_log[the container image test]}"
 fi
 
