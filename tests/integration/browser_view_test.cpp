@@ -122,8 +122,9 @@ TEST(ServerBrowserView, StatesFollowTheFrameRules) {
   const auto paused = ws.read_type("params", 5s);
   ASSERT_TRUE(paused);
   const double version = (*paused)["version"];
-  // the state of the change, and any before it (later under a sanitizer)
-  collect(ws, std::chrono::milliseconds(static_cast<long long>(500 * slowdown())));
+  // the state of the change, and any before it (later on a loaded machine or under a
+  // sanitizer: a late one within 500 ms failed this once in each)
+  collect(ws, std::chrono::milliseconds(static_cast<long long>(1000 * slowdown())));
   EXPECT_TRUE(collect(ws, 1500ms).states.empty()) << "paused and unchanged: nothing";
 
   const auto sent = std::chrono::steady_clock::now();

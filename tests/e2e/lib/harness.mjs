@@ -1,11 +1,13 @@
 // What every browser test needs: the real litstream server (LITSTREAM_BINARY, on 127.0.0.1
-// with a port of its choosing), Debian's headless Chromium (a fresh context of one browser per file), the page
+// with a port of its choosing), Debian's headless Chromium with a fresh profile, the page
 // with its uncaught errors collected, and bounded waits. Nothing here stands in for a part.
 
 import { spawn } from 'node:child_process';
+import { mkdtemp, rm } from 'node:fs/promises';
+import { tmpdir } from 'node:os';
+import path from 'node:path';
 import { createInterface } from 'node:readline';
 import assert from 'node:assert/strict';
-import { after } from 'node:test';
 
 let chromium;
 try {
@@ -86,33 +88,17 @@ export async function startServer({ port = 0, timeoutMs = 30000, args = [], env 
   };
 }
 
-// One Chromium per set of switches for a whole test file (a launch costs 1.5–4 s here, more
-// than many tests take), closed after the file's last test; each launchBrowser() is a fresh
-// context of it, with its own cookies, storage and cache, as a fresh profile has. Outside the
-// test runner (tools/) a browser closes with its last context.
-const underTestRunner = Boolean(process.env.NODE_TEST_CONTEXT);
-const sharedBrowsers = new Map();  // switches -> {launched: Promise<Browser>, contexts}
-if (underTestRunner) {
-  after(async () => {
-    for (const shared of sharedBrowsers.values()) await (await shared.launched).close().catch(() => {});
-  });
-}
-function sharedBrowser(args) {
-  const key = args.join(' ');
-  if (!sharedBrowsers.has(key)) {
-    const launched = chromium.launch({ executablePath: CHROMIUM, headless: true, args: [...CHROMIUM_ARGS, ...args] });
-    sharedBrowsers.set(key, { key, launched, contexts: 0 });
-  }
-  return sharedBrowsers.get(key);
-}
-
-/** A fresh Chromium context (plus `args`, e.g. WEBGL_ARGS). Returns {context, newPage(), close()}. */
+/** Chromium with a fresh user-data dir (plus `args`, e.g. WEBGL_ARGS). Returns {context, newPage(), close()}. */
 export async function launchBrowser({ viewport = { width: 1280, height: 800 }, args = [] } = {}) {
-  const shared = sharedBrowser(args);
-  const context = await (await shared.launched).newContext({ viewport, acceptDownloads: true });
-  shared.contexts += 1;
+  const userDataDir = await mkdtemp(path.join(tmpdir(), 'litstream-e2e-'));
+  const context = await chromium.launchPersistentContext(userDataDir, {
+    executablePath: CHROMIUM,
+    headless: true,
+    args: [...CHROMIUM_ARGS, ...args],
+    viewport,
+    acceptDownloads: true,
+  });
   context.setDefaultTimeout(20000);
-  let closed = false;
   return {
     context,
     /** A new tab; its uncaught exceptions collect in page.errors. */
@@ -123,14 +109,8 @@ export async function launchBrowser({ viewport = { width: 1280, height: 800 }, a
       return page;
     },
     async close() {
-      if (closed) return;
-      closed = true;
       await context.close().catch(() => {});
-      shared.contexts -= 1;
-      if (shared.contexts === 0 && !underTestRunner) {
-        sharedBrowsers.delete(shared.key);
-        await (await shared.launched).close().catch(() => {});
-      }
+      await rm(userDataDir, { recursive: true, force: true }).catch(() => {});
     },
   };
 }
