@@ -129,19 +129,19 @@ sanitize=1
 asan_dir=${LITSTREAM_ASAN_DIR:-build-asan}
 tsan_dir=${LITSTREAM_TSAN_DIR:-build-tsan}
 export LITSTREAM_SANITIZE_FUZZERS=$fuzz  # the same for the build and the tests of build-asan
-# The sanitizer builds, one after the other (the ASan one is needed first); the TSan build
-# starts when the ASan one is done. A marker file says how the ASan build ended.
-asan_built=$logs/asan-build.done
-rm -f "$asan_built"
+# The sanitizer builds, one after the other (the ASan one is needed first): the TSan build
+# starts when a marker file says the ASan one has ended (its result is wait_job's to report).
+asan_ended=$logs/asan-build.ended
+rm -f "$asan_ended"
 if [ $sanitize = 1 ] || [ $fuzz = 1 ]; then
   start_job "the asan build" "$logs/build-asan.log" "${lowprio[@]}" bash -c \
-    'LITSTREAM_SANITIZE_BUILD_ONLY=1 scripts/sanitize.sh address; s=$?; echo $s > "$1"; exit $s' \
-    _ "$asan_built"
+    'LITSTREAM_SANITIZE_BUILD_ONLY=1 scripts/sanitize.sh address; s=$?; touch "$1"; exit $s' \
+    _ "$asan_ended"
 fi
 if [ $sanitize = 1 ]; then
   start_job "the tsan build" "$logs/build-tsan.log" "${lowprio[@]}" bash -c \
-    'while [ ! -e "$1" ] && [ "$2" = 1 ]; do sleep 2; done
-     LITSTREAM_SANITIZE_BUILD_ONLY=1 exec scripts/sanitize.sh thread' _ "$asan_built" "$overlap"
+    'while [ ! -e "$1" ]; do sleep 2; done
+     LITSTREAM_SANITIZE_BUILD_ONLY=1 exec scripts/sanitize.sh thread' _ "$asan_ended"
 fi
 
 # --- the plain suite --------------------------------------------------------------------------

@@ -17,10 +17,6 @@
 namespace litstream::itest {
 namespace {
 
-std::chrono::milliseconds scaled(std::chrono::milliseconds d) {
-  return std::chrono::milliseconds(static_cast<long>(static_cast<double>(d.count()) * slowdown()));
-}
-
 bool is_state(const WsMessage& m) { return m.binary && m.data.substr(0, 4) == "LSF1"; }
 
 double f64_at(const std::string& bytes, std::size_t at) {
@@ -124,7 +120,7 @@ TEST(ServerBrowserView, StatesFollowTheFrameRules) {
   const double version = (*paused)["version"];
   // the state of the change, and any before it (later on a loaded machine or under a
   // sanitizer: a late one within 500 ms failed this once in each)
-  collect(ws, std::chrono::milliseconds(static_cast<long long>(1000 * slowdown())));
+  collect(ws, scaled(1000ms));
   EXPECT_TRUE(collect(ws, 1500ms).states.empty()) << "paused and unchanged: nothing";
 
   const auto sent = std::chrono::steady_clock::now();

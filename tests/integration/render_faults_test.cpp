@@ -20,10 +20,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::chrono::milliseconds scaled(std::chrono::milliseconds d) {
-  return std::chrono::milliseconds(static_cast<long>(static_cast<double>(d.count()) * slowdown()));
-}
-
 const std::vector<std::pair<std::string, std::string>> kMergePatch{
     {"Content-Type", "application/merge-patch+json"}};
 

@@ -147,6 +147,10 @@ double slowdown() {
   return f >= 1.0 ? f : 1.0;
 }
 
+std::chrono::milliseconds scaled(std::chrono::milliseconds d) {
+  return std::chrono::milliseconds(static_cast<long>(static_cast<double>(d.count()) * slowdown()));
+}
+
 std::string file_text(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::stringstream text;

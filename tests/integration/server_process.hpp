@@ -45,6 +45,8 @@ class ServerProcess {
 // How much slower than a plain build this one runs (LITSTREAM_TEST_SLOWDOWN, set by
 // scripts/sanitize.sh; at least 1): timing limits multiply by it.
 double slowdown();
+// d stretched by slowdown(), for waits and limits that a slower build needs longer for.
+std::chrono::milliseconds scaled(std::chrono::milliseconds d);
 
 // A file's whole content ("" when it cannot be read): logs and saved state the server wrote.
 std::string file_text(const std::filesystem::path& path);
