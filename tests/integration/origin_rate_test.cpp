@@ -156,15 +156,25 @@ TEST(RateLimit, RestChangesBeyondTheRateGet429OnThatConnectionOnly) {
   const auto port = server.port();
   HttpConnection conn(port);
   const Headers json = {{"Content-Type", "application/json"}};
-  for (int i = 0; i < 5; ++i)
-    ASSERT_EQ(conn.request("PATCH", "/api/params", shininess_patch(20 + i), json).status, 200) << i;
-  const std::string after_burst = version_of(port);
-  auto r = conn.request("PATCH", "/api/params", shininess_patch(99), json);
-  EXPECT_EQ(r.status, 429);
+  // The bucket holds 5 and refills at 5 a second, so a slow machine (a sanitizer build) may get
+  // one more change through for every 200 ms the burst takes: count them, do not assume none.
+  const auto burst_start = std::chrono::steady_clock::now();
+  int accepted = 0;
+  HttpResult r;
+  for (int i = 0; i < 40; ++i) {
+    r = conn.request("PATCH", "/api/params", shininess_patch(20 + i), json);
+    if (r.status != 200) break;
+    ++accepted;
+  }
+  const double burst_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - burst_start).count();
+  ASSERT_EQ(r.status, 429) << "after " << accepted << " changes: " << r.body;
+  EXPECT_GE(accepted, 5) << "the burst";
+  EXPECT_LE(accepted, 5 + static_cast<int>(burst_s * 5) + 1) << "more than 5 + 5/s in " << burst_s;
   EXPECT_NE(r.json()["error"].get<std::string>().find("rate limited"), std::string::npos) << r.body;
   EXPECT_GE(std::stoi(r.header("retry-after")), 1);
-  EXPECT_EQ(version_of(port), after_burst) << "the refused change was not applied";
-  EXPECT_EQ(http(port, "GET", "/api/params").json()["material"]["shininess"], 24);
+  EXPECT_EQ(http(port, "GET", "/api/params").json()["material"]["shininess"], 20 + accepted - 1)
+      << "the refused change was not applied";
   // Reading is not limited, and other connections have their own budget.
   for (int i = 0; i < 20; ++i) ASSERT_EQ(conn.request("GET", "/api/params").status, 200) << i;
   EXPECT_EQ(http(port, "PATCH", "/api/params", shininess_patch(30), json).status, 200);
