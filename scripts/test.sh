@@ -105,9 +105,10 @@ elif ! grep -q '^LITSTREAM_WERROR:BOOL=ON' "$build_dir/CMakeCache.txt"; then
   echo "test.sh: note: $build_dir/ was configured without LITSTREAM_WERROR; its warnings are not errors" >&2
 fi
 LITSTREAM_BUILD_DIR=$build_dir scripts/build.sh "${werror[@]}"
-# GoogleTest's tests are listed when ctest first reads the folder (DISCOVERY_MODE PRE_TEST);
-# two ctest runs that start together (the image test's beside the unit tests) would both write
-# the lists and register every test twice. So they are listed once here.
+# Built with LITSTREAM_CTEST_PER_TEST=ON, GoogleTest's tests are listed when ctest first reads
+# the folder (DISCOVERY_MODE PRE_TEST); two ctest runs that start together (the image test's
+# beside the unit tests) would both write the lists and register every test twice. So they are
+# listed once here.
 (cd "$build_dir" && ctest -N >/dev/null)
 stage_done "plain build"
 logs=$(cd "$build_dir" && pwd)

@@ -1,7 +1,15 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# A GoogleTest binary, its tests discovered by ctest: litstream_test(NAME SOURCES ... LIBS ... LABELS ...)
+# A GoogleTest binary and its ctest test: litstream_test(NAME SOURCES ... LIBS ... LABELS ...)
+# One ctest test per binary, named after it: most integration and render tests start a server
+# or an EGL context, and one process per binary starts it once per test suite instead of once
+# per test (the hostile-input table's 135 rows: 1.5 s in one process, about 140 s as 135
+# processes; the whole suite's C++ tests: about 140 s against 530 s). A failing test is named in
+# the binary's output (ctest --output-on-failure shows it). LITSTREAM_CTEST_PER_TEST=ON makes
+# every GoogleTest test its own ctest test instead, for `ctest -R Suite.Test` while working on
+# one (or run the binary: `build/tests/.../NAME --gtest_filter=Suite.Test`).
+option(LITSTREAM_CTEST_PER_TEST "One ctest test per GoogleTest test, not per binary" OFF)
 function(litstream_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
@@ -10,9 +18,14 @@ function(litstream_test name)
   target_compile_definitions(${name} PRIVATE
     LITSTREAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     LITSTREAM_BINARY="$<TARGET_FILE:litstream>")
-  # PRE_TEST: listing the tests needs no GL at build time.
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "${T_LABELS}"
-                       TIMEOUT 300)
+  if(LITSTREAM_CTEST_PER_TEST)
+    # PRE_TEST: listing the tests needs no GL at build time.
+    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "${T_LABELS}"
+                         TIMEOUT 300)
+  else()
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}" TIMEOUT 900)
+  endif()
 endfunction()
 
 add_subdirectory(unit)
