@@ -16,8 +16,10 @@ set(LITSTREAM_SANITIZE "" CACHE STRING "Sanitizers: '', 'address,undefined' or '
 # CI's builds (scripts/test.sh, scripts/sanitize.sh) turn these on; users' builds need neither.
 option(LITSTREAM_WERROR "Treat compiler warnings as errors" OFF)
 option(LITSTREAM_PCH "Precompile the Boost.Beast/Asio, nlohmann::json and GoogleTest headers" OFF)
-set(LITSTREAM_ITEST_CXX_FLAGS "" CACHE STRING
-    "Extra compile flags for the integration tests' clients only, not the server (sanitize.sh: -O0)")
+set(LITSTREAM_TEST_CXX_FLAGS "-O0" CACHE STRING
+    "Extra compile flags for the tests' own code, never for the server's (cmake/LitstreamBuildSpeed.cmake)")
+set(LITSTREAM_UNFUZZED_CXX_FLAGS "" CACHE STRING
+    "Extra compile flags for the bench and the connection code, which no fuzzer runs (sanitize.sh: -O0)")
 # A unity build is CMake's own switch: -DCMAKE_UNITY_BUILD=ON (see cmake/LitstreamBuildSpeed.cmake).
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")

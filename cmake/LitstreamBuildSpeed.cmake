@@ -3,12 +3,19 @@
 #
 #  LITSTREAM_PCH=ON     precompiles the heavy third-party headers (Boost.Beast/Asio,
 #                       nlohmann::json, GoogleTest) once per target instead of once per file.
-#  LITSTREAM_ITEST_CXX_FLAGS  extra flags for the integration tests' own code (their HTTP and
-#                       WebSocket clients, litstream_itest_support and the server_*_test
-#                       binaries), never for the server they start, the unit tests or the
-#                       fuzzers: scripts/sanitize.sh gives -O0, which compiles those clients in
-#                       a third to a half of the time of -O1. (The unit tests stay at -O1: they
-#                       run the server's code in-process, and some of them time it.)
+#  LITSTREAM_TEST_CXX_FLAGS  extra flags for the tests' own code: every test binary's sources
+#                       and the integration tests' HTTP and WebSocket clients
+#                       (litstream_itest_support), never the libraries and server they test.
+#                       -O0 by default: the test code is a third of the plain build's CPU time
+#                       at -O2, and it only drives and checks; what the tests time runs in the
+#                       libraries, at the build's own optimisation.
+#  LITSTREAM_UNFUZZED_CXX_FLAGS  extra flags for the bench and litstream_net's connection code
+#                       (the sessions, listener, server and probe: litstream_net_connection_sources
+#                       below), which no fuzzer runs. scripts/sanitize.sh gives -O0 (with the
+#                       tests at -O0 too, the ASan build takes about 470 CPU-s instead of 870;
+#                       clang 14, 2 cores). What the fuzzers run (parameters, rooms, rendering,
+#                       the request handling of litstream_net) keeps the build's -O1: fuzzers
+#                       built at -O0 made 3 to 16 times fewer runs in their time.
 #  CMAKE_UNITY_BUILD=ON CMake's unity build: the .cpp files of a target are compiled together in
 #                       batches, so those headers are parsed and their templates instantiated
 #                       once per batch. The files listed in litstream_no_unity below are
@@ -32,6 +39,11 @@ set(litstream_no_unity
   render_pixels_test:tests/unit/render/render_deform_test.cpp
   # const std::filesystem::path kSource, also in render_behaviour_test.cpp
   render_behaviour_test:tests/unit/render/texture_failure_test.cpp)
+
+# litstream_net's files that hold connections (Beast's streams: most of the library's compile
+# time) and that no fuzzer runs (tests/fuzz: the request handling and message parsing).
+set(litstream_net_connection_sources http_session.cpp websocket_session.cpp mjpeg_session.cpp
+  teacher_session.cpp listener.cpp server.cpp stream_probe.cpp)
 
 # The headers each kind of target spends its compile time on.
 set(litstream_pch_net
@@ -69,15 +81,25 @@ function(litstream_apply_build_speed)
   endforeach()
 
   get_property(test_targets GLOBAL PROPERTY LITSTREAM_TEST_TARGETS)
-  if(LITSTREAM_ITEST_CXX_FLAGS AND TARGET litstream_itest_support)
-    separate_arguments(itest_flags UNIX_COMMAND "${LITSTREAM_ITEST_CXX_FLAGS}")
-    target_compile_options(litstream_itest_support PRIVATE ${itest_flags})
-    foreach(t IN LISTS test_targets)
-      get_target_property(libs ${t} LINK_LIBRARIES)
-      if("litstream_itest_support" IN_LIST libs)
-        target_compile_options(${t} PRIVATE ${itest_flags})
+  if(LITSTREAM_TEST_CXX_FLAGS)
+    separate_arguments(test_flags UNIX_COMMAND "${LITSTREAM_TEST_CXX_FLAGS}")
+    foreach(t IN LISTS test_targets ITEMS litstream_itest_support)
+      if(TARGET ${t})
+        target_compile_options(${t} PRIVATE ${test_flags})
       endif()
     endforeach()
+  endif()
+  if(LITSTREAM_UNFUZZED_CXX_FLAGS)
+    separate_arguments(unfuzzed_flags UNIX_COMMAND "${LITSTREAM_UNFUZZED_CXX_FLAGS}")
+    if(TARGET litstream_bench)
+      target_compile_options(litstream_bench PRIVATE ${unfuzzed_flags})
+    endif()
+    if(TARGET litstream_net)
+      list(TRANSFORM litstream_net_connection_sources PREPEND ${PROJECT_SOURCE_DIR}/server/net/)
+      # A file with its own options is compiled on its own, outside the unity batches.
+      set_source_files_properties(${litstream_net_connection_sources} TARGET_DIRECTORY litstream_net
+                                  PROPERTIES COMPILE_OPTIONS "${unfuzzed_flags}")
+    endif()
   endif()
 
   if(NOT LITSTREAM_PCH)

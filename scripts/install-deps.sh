@@ -8,9 +8,9 @@ packages=(cmake g++ make pkg-config libegl-dev libgles-dev libegl-mesa0 libgl1-m
           libopengl-dev libglm-dev libjpeg62-turbo-dev libboost-dev libboost-program-options-dev libturbojpeg0-dev
           nlohmann-json3-dev libpng-dev)
 if [ "$want" = test ]; then
-  # ccache: the sanitizer builds (scripts/sanitize.sh) recompile only what changed since the
-  # last run on this machine, in any clone.
-  packages+=(libgtest-dev chromium clang libclang-rt-14-dev ccache)
+  # ccache: the builds (scripts/build.sh, scripts/sanitize.sh) recompile only what
+  # changed since the last run on this machine, in any clone. lld: the sanitizer builds' linker.
+  packages+=(libgtest-dev chromium clang libclang-rt-14-dev lld ccache)
   command -v node >/dev/null && command -v npm >/dev/null || packages+=(nodejs npm)
 fi
 

@@ -10,8 +10,10 @@
 #
 # Build speed (a fresh CI machine has an empty ccache; cmake/LitstreamBuildSpeed.cmake): both
 # are unity builds (LITSTREAM_UNITY=0 turns that off; LITSTREAM_PCH=1 adds precompiled headers,
-# which save nothing more on top of it), and the integration tests' own client code is
-# compiled with -O0 (the server they test keeps -O1). Warnings are errors. The address build
+# which save nothing more on top of it), and the code no fuzzer runs (the tests' own code, the
+# bench, the server's connection code) is compiled with -O0, the rest with -O1
+# (LITSTREAM_TEST_CXX_FLAGS, LITSTREAM_UNFUZZED_CXX_FLAGS in cmake/LitstreamBuildSpeed.cmake).
+# lld links. Warnings are errors. The address build
 # compiles everything with -fsanitize=fuzzer-no-link as well, so the fuzzers (`ctest -L fuzz`
 # in build-asan) need no build of their own; LITSTREAM_SANITIZE_FUZZERS=0 leaves them out.
 set -euo pipefail
@@ -45,6 +47,10 @@ if [ "$fuzzers" = 1 ]; then
   targets+=(litstream_fuzzers)
 fi
 
+# lld links the sanitized binaries in about a third of the CPU time of ld.bfd.
+linker=()
+command -v ld.lld >/dev/null && linker=(-DCMAKE_EXE_LINKER_FLAGS=-fuse-ld=lld)
+
 t0=$(date +%s)
 # clang: its TSan is the one Debian's compiler-rt ships, and it compiles this code faster
 # than g++. -O1 and line tables only: the sanitizer builds compile in about half the time of
@@ -55,8 +61,8 @@ CC=${CC:-clang} CXX=${CXX:-clang++} cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelW
       -DLITSTREAM_SANITIZE="$flags" -DLITSTREAM_BUILD_TESTS=ON -DLITSTREAM_FUZZERS=$fuzz \
       -DLITSTREAM_WERROR=ON -DCMAKE_UNITY_BUILD=$([ "${LITSTREAM_UNITY:-1}" = 1 ] && echo ON || echo OFF) \
       -DLITSTREAM_PCH=$([ "${LITSTREAM_PCH:-0}" = 1 ] && echo ON || echo OFF) \
-      -DLITSTREAM_ITEST_CXX_FLAGS=-O0 \
-      "${launcher[@]}" >/dev/null
+      -DLITSTREAM_TEST_CXX_FLAGS=-O0 -DLITSTREAM_UNFUZZED_CXX_FLAGS=-O0 \
+      "${launcher[@]}" "${linker[@]}" >/dev/null
 cmake --build "$dir" -j"$jobs" --target "${targets[@]}"
 t1=$(date +%s)
 if [ "${LITSTREAM_SANITIZE_BUILD_ONLY:-0}" = 1 ]; then
