@@ -12,8 +12,8 @@
 # The tests leave much of the two cores idle (the browser suites run one at a time and mostly
 # wait), so the other builds run beside them in the background, at the lowest CPU priority
 # (SCHED_IDLE: they get only the CPU that no test wants): from the end of the plain build, the
-# ASan build and then the TSan build, one after the other, and the container image test (its
-# image build at that priority, its checks of the running container not).
+# ASan build, then the TSan build and the container image test (its image build at that
+# priority, its checks of the running container not).
 # Every stage's time is printed, and a summary at the end; a background job's output is in its
 # log (build/*.log), shown when it fails.
 #
@@ -151,9 +151,14 @@ if [ $# -gt 0 ]; then
   stage_done "plain: ctest $*"
 else
   # The image test through ctest, so that its summary counts (-V: its own lines, the build time
-  # and image size, go to the log, shown below); its image build at low priority.
+  # and image size, go to the log, shown below); its image build at low priority. It starts
+  # when the ASan build has ended: that build is needed first, and beside the plain tests it
+  # gets the spare CPU alone.
+  image_after=
+  [ -n "${job_pid[the asan build]:-}${job_cmd[the asan build]:-}" ] && image_after=$asan_ended
   start_job "the container image test" "$logs/container-image.log" env LITSTREAM_CONTAINER_LOWPRIO=1 \
-    bash -c 'cd "$1" && exec ctest -V --timeout 3000 -L container' _ "$build_dir"
+    bash -c 'while [ -n "$2" ] && [ ! -e "$2" ]; do sleep 2; done
+             cd "$1" && exec ctest -V --timeout 3000 -L container' _ "$build_dir" "$image_after"
   plain_ctest -L unit
   stage_done "plain: unit"
   plain_ctest -LE 'unit|container'
