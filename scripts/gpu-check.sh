@@ -55,7 +55,7 @@ step() {
 }
 
 # The render tests that draw pixels on the GPU: against the CPU Phong formula (render_pixels_test,
-# ctest's PixelTest.*, Deformation.*), and determinism, animation, multisampling, textures, shader
+# its tests PixelTest.*, Deformation.*), and determinism, animation, multisampling, textures, shader
 # errors (render_behaviour_test: RendererTest.*, Shader*.*, Texture*.*, RendererTextures.*).
 test_names=(render_pixels_test render_behaviour_test)
 

@@ -64,10 +64,15 @@ trap cleanup EXIT
 
 # Building is CPU work that may wait for other work (LITSTREAM_CONTAINER_LOWPRIO); checking the
 # running container is not, since some of its checks are timed.
+# The build's RUN steps run in a cgroup of their own, which the scheduler shares the CPU with
+# as a whole whatever the priority of its processes: it gets the smallest CPU weight too (seen
+# without it: the image's compiles beside the sanitizer tests made those 2.5 times slower).
 lowprio=()
+build_weight=()
 if [ -n "${LITSTREAM_CONTAINER_LOWPRIO:-}" ]; then
   lowprio=(nice -n 19)
   command -v chrt >/dev/null && lowprio=(chrt --idle 0 nice -n 19)
+  build_weight=(--cpu-shares 2)
 fi
 t_base=$(date +%s)
 "${lowprio[@]}" timeout 900 "$here/make-base-images.sh" || fail "could not make the base images"
@@ -80,7 +85,7 @@ log "building $image from docker/Dockerfile${cache:+ (no cache)}"
 t0=$(date +%s.%N)
 # The build's RUN steps use the default bridge network (netavark), which reaches the mirror.
 if ! "${lowprio[@]}" timeout 2400 "${podman[@]}" build --format docker "${cache[@]}" "${ulimits[@]}" \
-       -f "$root/docker/Dockerfile" -t "$image" "$root" >"$tmp/build.log" 2>&1; then
+       "${build_weight[@]}" -f "$root/docker/Dockerfile" -t "$image" "$root" >"$tmp/build.log" 2>&1; then
   tail -40 "$tmp/build.log" >&2
   fail "podman build failed (log above)"
 fi
