@@ -85,8 +85,9 @@ TEST(ServerBrowserView, StatesReplaceJpegsAndTheRoomRendersNothing) {
             (nlohmann::json{{"type", "view"}, {"render", "browser"}, {"format", "binary"}}));
   collect(ws, 300ms);  // what was on its way before the switch
   const double before = rendered(server.port());
-  const Received r = collect(ws, 2s);
-  // 30 fps for 2 s on a loaded machine: well over half of them, and no JPEG.
+  const Received r = collect(ws, scaled(2000ms));
+  // 30 fps for 2 s on a loaded machine (longer in a sanitizer build): well over half of them,
+  // and no JPEG.
   EXPECT_GE(r.states.size(), 40u);
   EXPECT_EQ(r.jpegs, 0);
   EXPECT_EQ(count_type(r, "frame"), 0);
@@ -160,7 +161,7 @@ TEST(ServerBrowserView, JsonStatesAndSwitchingBack) {
   const auto frame = ws.read_frame(5s);
   ASSERT_TRUE(frame) << "JPEG frames come back at once";
   EXPECT_TRUE(decode_jpeg(frame->jpeg));
-  const Received after = collect(ws, 1s);
+  const Received after = collect(ws, scaled(1000ms));
   EXPECT_EQ(count_type(after, "state"), 0);
   EXPECT_GT(after.jpegs, 10);
 }

@@ -113,9 +113,10 @@ TEST(ServerWebSocket, SigtermClosesViewersAndExitsZeroWithin2s) {
   ASSERT_TRUE(b.read_frame(5s));
   ASSERT_TRUE(mj.next_part(5s));
   std::chrono::milliseconds took{0};
-  const int status = server.terminate(3000ms, &took);
+  // 2 s; a sanitizer build gets 2 s x LITSTREAM_TEST_SLOWDOWN (ASan beside a build: 2.4 s seen).
+  const int status = server.terminate(scaled(3000ms), &took);
   EXPECT_EQ(status, 0);
-  EXPECT_LT(took.count(), 2000);
+  EXPECT_LT(took.count(), scaled(2000ms).count());
   for (WsClient* ws : {&a, &b}) {
     for (int i = 0; i < 10000 && !ws->closed(); ++i) ws->read(2s);
     EXPECT_TRUE(ws->closed());
