@@ -134,7 +134,9 @@ export LITSTREAM_SANITIZE_FUZZERS=$fuzz  # the same for the build and the tests 
 # starts when a marker file says the ASan one has ended (its result is wait_job's to report).
 asan_ended=$logs/asan-build.ended
 rm -f "$asan_ended"
-if [ $sanitize = 1 ] || [ $fuzz = 1 ]; then
+asan_build=0
+{ [ $sanitize = 1 ] || [ $fuzz = 1 ]; } && asan_build=1
+if [ $asan_build = 1 ]; then
   start_job "the asan build" "$logs/build-asan.log" "${lowprio[@]}" bash -c \
     'LITSTREAM_SANITIZE_BUILD_ONLY=1 scripts/sanitize.sh address; s=$?; touch "$1"; exit $s' \
     _ "$asan_ended"
@@ -155,7 +157,7 @@ else
   # when the ASan build has ended: that build is needed first, and beside the plain tests it
   # gets the spare CPU alone.
   image_after=
-  [ -n "${job_pid[the asan build]:-}${job_cmd[the asan build]:-}" ] && image_after=$asan_ended
+  [ $asan_build = 1 ] && image_after=$asan_ended
   start_job "the container image test" "$logs/container-image.log" env LITSTREAM_CONTAINER_LOWPRIO=1 \
     bash -c 'while [ -n "$2" ] && [ ! -e "$2" ]; do sleep 2; done
              cd "$1" && exec ctest -V --timeout 3000 -L container' _ "$build_dir" "$image_after"

@@ -3,7 +3,8 @@
 # browser suites, which run one at a time (RESOURCE_LOCK), came last, on one core, while the
 # other waited. Given costs here (seconds under ASan, one ctest test per test binary; only
 # their order matters), the browser suites start first and run one after another beside the
-# rest, and the longest tests do not come last. A name that no longer exists is ignored: then only the order gets worse.
+# rest, and the longest tests do not come last. A name that no longer exists is ignored: then
+# only the order gets worse.
 # After a run ctest keeps measured costs in Testing/Temporary/CTestCostData.txt and uses those.
 # Only the sanitizer builds use it (scripts/sanitize.sh; their timing checks are widened by
 # LITSTREAM_TEST_SLOWDOWN): in the plain build the browser suites starting first would run
