@@ -1,12 +1,10 @@
 // What every browser test needs: the real litstream server (LITSTREAM_BINARY, on 127.0.0.1
-// with a port of its choosing), Debian's headless Chromium with a fresh profile, the page
+// with a port of its choosing), Debian's headless Chromium with a fresh context, the page
 // with its uncaught errors collected, and bounded waits. Nothing here stands in for a part.
 
 import { spawn } from 'node:child_process';
-import { mkdtemp, rm } from 'node:fs/promises';
-import { tmpdir } from 'node:os';
-import path from 'node:path';
 import { createInterface } from 'node:readline';
+import { after } from 'node:test';
 import assert from 'node:assert/strict';
 
 let chromium;
@@ -88,16 +86,24 @@ export async function startServer({ port = 0, timeoutMs = 30000, args = [], env 
   };
 }
 
-/** Chromium with a fresh user-data dir (plus `args`, e.g. WEBGL_ARGS). Returns {context, newPage(), close()}. */
+// One Chromium per test file and set of switches, started when a test first asks for it: every
+// launchBrowser() is a new context of it, with its own cookies, storage and cache as a fresh
+// profile has, for a fraction of a browser start's CPU (about 2.5 core-s a start here).
+const browsers = new Map();  // the switches, as JSON -> Promise<Browser>
+function sharedBrowser(args) {
+  const key = JSON.stringify(args);
+  if (!browsers.has(key)) {
+    browsers.set(key, chromium.launch({ executablePath: CHROMIUM, headless: true, args: [...CHROMIUM_ARGS, ...args] }));
+  }
+  return browsers.get(key);
+}
+after(async () => {
+  for (const browser of browsers.values()) await (await browser).close().catch(() => {});
+});
+
+/** A fresh browser context (plus Chromium switches `args`, e.g. WEBGL_ARGS). Returns {context, newPage(), close()}. */
 export async function launchBrowser({ viewport = { width: 1280, height: 800 }, args = [] } = {}) {
-  const userDataDir = await mkdtemp(path.join(tmpdir(), 'litstream-e2e-'));
-  const context = await chromium.launchPersistentContext(userDataDir, {
-    executablePath: CHROMIUM,
-    headless: true,
-    args: [...CHROMIUM_ARGS, ...args],
-    viewport,
-    acceptDownloads: true,
-  });
+  const context = await (await sharedBrowser(args)).newContext({ viewport, acceptDownloads: true });
   context.setDefaultTimeout(20000);
   return {
     context,
@@ -110,7 +116,6 @@ export async function launchBrowser({ viewport = { width: 1280, height: 800 }, a
     },
     async close() {
       await context.close().catch(() => {});
-      await rm(userDataDir, { recursive: true, force: true }).catch(() => {});
     },
   };
 }
