@@ -509,3 +509,33 @@ test('status texts, keys and snapshot names', async () => {
   assert.equal(snapshotName('default', at, 42), 'litstream-default-20240506-070809-v42.jpg');
   assert.equal(snapshotName('lab-2', at, undefined), 'litstream-lab-2-20240506-070809.jpg');
 });
+
+test('teacher link: a second sign-in replaces the class WebSocket, never adds one', async () => {
+  const { TeacherLink } = await load('teacher/teacher-link.js');
+  const sockets = [];
+  class Socket {
+    constructor(url) { this.url = url; this.sent = []; this.closed = false; sockets.push(this); }
+    send(text) { this.sent.push(JSON.parse(text)); }
+    close() { this.closed = true; }
+  }
+  const listings = [];
+  let token = 'first';
+  const link = new TeacherLink('ws://h/api/class/ws', {
+    token: () => token, onAuth: () => {}, onRooms: (l) => listings.push(l), onTile: () => {}, onState: () => {},
+    WebSocketImpl: Socket,
+  });
+  link.start();
+  sockets[0].onopen();
+  token = 'second';
+  link.start();
+  assert.equal(sockets.length, 2);
+  assert.equal(sockets[0].closed, true, 'the first socket is closed');
+  assert.equal(sockets[0].onmessage, null, 'and heard no more');
+  sockets[1].onopen();
+  assert.deepEqual(sockets[1].sent, [{ type: 'auth', token: 'second' }]);
+  sockets[1].onmessage({ data: JSON.stringify({ type: 'rooms', rooms: [] }) });
+  assert.equal(listings.length, 1);
+  sockets[0].onclose();  // the old socket's close, late: no reconnect
+  assert.equal(sockets.length, 2);
+  link.stop();
+});

@@ -9,11 +9,12 @@ export class TeacherLink {
    * @param {string} url  the WebSocket URL
    * @param {{token: () => string, onAuth: (ok: boolean, retryAfterMs?: number) => void,
    *          onRooms: (listing: object) => void, onTile: (meta: object, blob: Blob) => void,
-   *          onState: (state: string) => void}} o
+   *          onState: (state: string) => void, WebSocketImpl?: typeof WebSocket}} o
    */
-  constructor(url, { token, onAuth, onRooms, onTile, onState }) {
+  constructor(url, { token, onAuth, onRooms, onTile, onState, WebSocketImpl = globalThis.WebSocket }) {
     this.url = url;
     this.on = { token, auth: onAuth, rooms: onRooms, tile: onTile, state: onState };
+    this.WebSocketImpl = WebSocketImpl;
     this.ws = null;
     this.pendingTile = null;  // the "tile" message whose JPEG comes next
     this.attempt = 0;
@@ -21,19 +22,27 @@ export class TeacherLink {
     this.stopped = true;
   }
 
+  /** Signs in with the current token; a connection already open or waiting is replaced, never kept beside the new one. */
   start() {
+    this.stop();
     this.stopped = false;
+    this.attempt = 0;
+    this.pendingTile = null;
     this.open();
   }
 
   stop() {
     this.stopped = true;
     clearTimeout(this.timer);
-    if (this.ws) this.ws.close();
+    if (this.ws) {
+      this.ws.onmessage = null;  // nothing more from it counts
+      this.ws.close();
+      this.ws = null;
+    }
   }
 
   open() {
-    const ws = new WebSocket(this.url);
+    const ws = new this.WebSocketImpl(this.url);
     ws.binaryType = 'blob';
     this.ws = ws;
     this.on.state('connecting');

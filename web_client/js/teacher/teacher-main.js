@@ -118,8 +118,12 @@ for (const [id, on] of [['#act-lock', true], ['#act-unlock', false]]) {
 }
 $('#act-unspot').addEventListener('click', () => act(() => api.endSpotlight()));
 
+// A sign-in on this page: init() then leaves the link to it (a sign-in while init() still
+// waited for the server opened a second class WebSocket beside the first).
+const signIn = { done: false };
 $('#sign-in-form').addEventListener('submit', (e) => {
   e.preventDefault();
+  signIn.done = true;
   safeSet(window.sessionStorage, TOKEN_KEY, $('#admin-token').value);
   $('#sign-in-status').textContent = '';
   link.start();
@@ -173,6 +177,6 @@ async function init() {
     $('#sign-in-form').hidden = true;
     return;
   }
-  if (token()) link.start();
+  if (token() && !signIn.done) link.start();  // a token kept from earlier in this tab
 }
 init().catch((err) => toast.show(String(err)));
