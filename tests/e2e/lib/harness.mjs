@@ -21,6 +21,11 @@ const CHROMIUM_ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable
 // without the "unsafe" switch. Only the suites that draw in the browser ask for it.
 export const WEBGL_ARGS = ['--use-angle=swiftshader', '--enable-unsafe-swiftshader'];
 
+// Sanitizer builds run the server several times slower (scripts/sanitize.sh sets the factor):
+// every wait here is that much longer there. A test's own timings stay as they are.
+const SLOWDOWN = Math.max(1, Number(process.env.LITSTREAM_TEST_SLOWDOWN) || 1);
+export const scaled = (ms) => ms * SLOWDOWN;
+
 export function binary() {
   const bin = process.env.LITSTREAM_BINARY;
   assert.ok(bin, 'LITSTREAM_BINARY must name the litstream binary (ctest sets it)');
@@ -45,6 +50,7 @@ export async function startServer({ port = 0, timeoutMs = 30000, args = [], env 
   });
   const exited = new Promise((resolve) => proc.once('exit', (code, signal) => resolve({ code, signal })));
   const lines = createInterface({ input: proc.stdout });
+  timeoutMs = scaled(timeoutMs);
   const url = await new Promise((resolve, reject) => {
     const timer = setTimeout(() => {
       proc.kill('SIGKILL');
@@ -104,7 +110,7 @@ after(async () => {
 /** A fresh browser context (plus Chromium switches `args`, e.g. WEBGL_ARGS). Returns {context, newPage(), close()}. */
 export async function launchBrowser({ viewport = { width: 1280, height: 800 }, args = [] } = {}) {
   const context = await (await sharedBrowser(args)).newContext({ viewport, acceptDownloads: true });
-  context.setDefaultTimeout(20000);
+  context.setDefaultTimeout(scaled(20000));
   return {
     context,
     /** A new tab; its uncaught exceptions collect in page.errors. */
@@ -148,8 +154,12 @@ export async function withSession(body, { path: pagePath = '/', viewport, before
     `the server exits 0 on SIGTERM (got ${JSON.stringify(status)}); stderr:\n${server.log().slice(-4000)}`);
 }
 
-/** Polls fn until it returns a truthy value (returned) or timeoutMs passes (throws with what). */
+/**
+ * Polls fn until it returns a truthy value (returned) or timeoutMs passes (throws with what);
+ * the limit is scaled by LITSTREAM_TEST_SLOWDOWN.
+ */
 export async function until(fn, what, timeoutMs = 20000, intervalMs = 100) {
+  timeoutMs = scaled(timeoutMs);
   const deadline = Date.now() + timeoutMs;
   let last;
   for (;;) {
