@@ -9,8 +9,8 @@
 #   4. the unit, integration and browser tests under ASan+UBSan, then under TSan
 #      (scripts/sanitize.sh; any sanitizer report fails);
 #   5. the container image test (podman builds docker/Dockerfile and checks the container).
-# The tests leave much of the two cores idle (the browser suites run one at a time and mostly
-# wait), so the other builds run beside them in the background, at the lowest CPU priority
+# Many tests spend part of their time waiting (on timers, on the server's frames), so the
+# other builds run beside them in the background, at the lowest CPU priority
 # (SCHED_IDLE: they get only the CPU that no test wants): from the end of the plain build, the
 # ASan build, then the TSan build and the container image test (its image build at that
 # priority, its checks of the running container not).
