@@ -24,7 +24,7 @@ export const WEBGL_ARGS = ['--use-angle=swiftshader', '--enable-unsafe-swiftshad
 // Sanitizer builds run the server several times slower (scripts/sanitize.sh sets the factor):
 // every wait here is that much longer there. A test's own timings stay as they are.
 const SLOWDOWN = Math.max(1, Number(process.env.LITSTREAM_TEST_SLOWDOWN) || 1);
-export const scaled = (ms) => ms * SLOWDOWN;
+const scaled = (ms) => ms * SLOWDOWN;
 
 export function binary() {
   const bin = process.env.LITSTREAM_BINARY;
@@ -104,7 +104,7 @@ function sharedBrowser(args) {
   return browsers.get(key);
 }
 after(async () => {
-  for (const browser of browsers.values()) await (await browser).close().catch(() => {});
+  for (const browser of browsers.values()) await browser.then((b) => b.close()).catch(() => {});
 });
 
 /** A fresh browser context (plus Chromium switches `args`, e.g. WEBGL_ARGS). Returns {context, newPage(), close()}. */

@@ -27,7 +27,6 @@ export class TeacherLink {
     this.stop();
     this.stopped = false;
     this.attempt = 0;
-    this.pendingTile = null;
     this.open();
   }
 
@@ -38,6 +37,7 @@ export class TeacherLink {
       this.ws.onmessage = null;  // nothing more from it counts
       this.ws.close();
       this.ws = null;
+      this.pendingTile = null;
     }
   }
 
