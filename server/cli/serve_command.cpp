@@ -145,9 +145,10 @@ int run_serve(int argc, char** argv) {
                                                  po::value(&cfg.host)->default_value("127.0.0.1"),
                                                  "address to listen on (0.0.0.0 for all)")(
       "port", po::value(&port)->default_value(8080), "TCP port; 0 picks a free one")(
-      "threads", po::value(&cfg.io_threads)->default_value(std::min(cores, 4)),
-      "I/O threads")("encoders", po::value(&cfg.encoder_threads)->default_value(std::min(cores, 4)),
-                     "JPEG encoder threads")(
+      "threads", po::value(&cfg.io_threads)->default_value(std::min(cores, 4)), "I/O threads")(
+      "encoders", po::value(&cfg.encoder_threads)->default_value(std::min(cores, 4)),
+      "JPEG encoder threads")("render-threads", po::value(&cfg.render_threads)->default_value(0),
+                              "render threads (0: 2 on llvmpipe with two cores or more, else 1)")(
       "web-root", po::value(&web_root)->default_value((data / "web_client").string()),
       "folder served at /")("shaders",
                             po::value(&shaders)->default_value((data / "shaders").string()),
@@ -182,6 +183,11 @@ int run_serve(int argc, char** argv) {
   if (auto exit_code = parse_options(desc, argc, argv, cfg.admin_token)) return *exit_code;
   if (port < 0 || port > 65535) {
     std::cerr << "litstream serve: --port must be 0..65535, got " << port << "\n";
+    return 2;
+  }
+  if (cfg.render_threads < 0 || cfg.render_threads > 8) {
+    std::cerr << "litstream serve: --render-threads must be 0 (pick) to 8, got "
+              << cfg.render_threads << "\n";
     return 2;
   }
   if (cfg.io_threads < 1 || cfg.encoder_threads < 1 || cfg.max_rooms < 1 || cfg.max_fps < 1) {

@@ -91,6 +91,7 @@ Response handle_healthz(ServerState& state, const Request& req) {
                  {"last_error", renderer.last_error},
                  {"rebuild_attempts", renderer.rebuild_attempts},
                  {"detects_resets", info.detects_resets},
+                 {"render_threads", info.render_threads},
                  {"rooms_failing", state.metrics.rooms_render_failing.load()}}}};
   return json_ok(req, body,
                  state.stopping || renderer.unhealthy ? http::status::service_unavailable

@@ -55,6 +55,7 @@ stream::RenderServiceOptions render_options(const ServeConfig& cfg,
   o.texture_dir = cfg.texture_dir;
   o.textures = table.find("texture")->choices;  // the schema's list, read once
   o.encoder_threads = cfg.encoder_threads;
+  o.render_threads = cfg.render_threads;
   return o;
 }
 

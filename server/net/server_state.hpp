@@ -29,6 +29,7 @@ struct ServeConfig {
   std::uint16_t port = 8080;
   int io_threads = 2;
   int encoder_threads = 2;
+  int render_threads = 0;  // 0: the render service picks
   std::filesystem::path web_root;
   std::filesystem::path shader_dir;
   std::filesystem::path texture_dir;

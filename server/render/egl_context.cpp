@@ -6,6 +6,7 @@
 // gl2ext.h needs the types of gl3.h: its own block, so that sorting keeps it second.
 #include <GLES2/gl2ext.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -242,7 +243,7 @@ unsigned int (*reset_status_function())() {
 
 }  // namespace
 
-EglContext::EglContext() {
+EglContext::EglContext(const std::vector<EGLDisplay>& in_use) {
   std::vector<std::string> failures;
   // Without EGL_EXT_client_extensions the client string is NULL: no flag is set, and only the
   // default display is tried.
@@ -272,6 +273,10 @@ EglContext::EglContext() {
     auto fail = [&](const std::string& what) {
       failures.push_back(c.name + ": " + what + ": " + egl_error_name(eglGetError()));
     };
+    if (std::find(in_use.begin(), in_use.end(), c.display) != in_use.end()) {
+      failures.push_back(c.name + ": in use by another renderer of this process");
+      continue;
+    }
     EGLint major = 0, minor = 0;
     if (!eglInitialize(c.display, &major, &minor)) {
       fail("eglInitialize failed");

@@ -7,6 +7,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace litstream::render {
 
@@ -14,12 +15,15 @@ class EglContext {
  public:
   // Throws std::runtime_error listing every path tried and why it failed.
   // LITSTREAM_EGL_DEVICE=N (read here, once per context) forces EGL device N.
-  EglContext();
+  // `in_use`: displays that other contexts of this process hold; they are passed over (each
+  // context terminates its own display when it ends).
+  explicit EglContext(const std::vector<EGLDisplay>& in_use = {});
   ~EglContext();
   EglContext(const EglContext&) = delete;
   EglContext& operator=(const EglContext&) = delete;
 
   const std::string& path() const { return path_; }  // which path was taken, for logs
+  EGLDisplay display() const { return display_; }
 
   // True when the context was created with reset notification (EGL_LOSE_CONTEXT_ON_RESET_EXT)
   // and GL_KHR_robustness / GL_EXT_robustness gives its reset status.

@@ -42,7 +42,8 @@ std::array<GpuMesh, sizeof...(Kind)> make_meshes(std::index_sequence<Kind...>) {
 
 struct Renderer::Impl {
   explicit Impl(const RendererOptions& options)
-      : scene_program(options.shader_dir, table), marker_program(options.shader_dir),
+      : context(options.displays_in_use), scene_program(options.shader_dir, table),
+        marker_program(options.shader_dir),
         meshes(make_meshes(std::make_index_sequence<kMeshKinds>())), textures(options.texture_dir) {
     frame.draws.reserve(kSpiralObjects + 2);
   }
@@ -73,6 +74,8 @@ Renderer::~Renderer() = default;
 const ContextInfo& Renderer::info() const { return impl_->info; }
 
 const RenderStageTimes& Renderer::last_times() const { return impl_->times; }
+
+DisplayId Renderer::display() const { return impl_->context.display(); }
 
 void Renderer::render(const params::Params& params, double t, RgbaFrame& out) {
   Impl& r = *impl_;

@@ -26,9 +26,14 @@ struct RenderStageTimes {
   double readback_ms = 0.0;
 };
 
+// An EGL display, opaque here (EGLDisplay): which one a renderer draws on.
+using DisplayId = void*;
+
 struct RendererOptions {
   std::filesystem::path shader_dir;   // GLSL ES 3.00 sources
   std::filesystem::path texture_dir;  // *.jpg textures; may be missing (built-ins only)
+  // Displays that other renderers of this process draw on: this one takes another EGL path.
+  std::vector<DisplayId> displays_in_use = {};
 };
 
 // Which EGL path was taken and what GL reports, for logs and /healthz.
@@ -59,6 +64,7 @@ class Renderer {
 
   const ContextInfo& info() const;
   const RenderStageTimes& last_times() const;
+  DisplayId display() const;
 
  private:
   struct Impl;

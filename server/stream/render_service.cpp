@@ -1,5 +1,6 @@
 #include "stream/render_service.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 
@@ -25,8 +26,9 @@ std::string seconds_text(std::chrono::steady_clock::duration d, int decimals = 1
   return buf;
 }
 
-render::RendererOptions renderer_options(const RenderServiceOptions& o) {
-  return {o.shader_dir, o.texture_dir};
+render::RendererOptions renderer_options(const RenderServiceOptions& o,
+                                         std::vector<render::DisplayId> in_use) {
+  return {o.shader_dir, o.texture_dir, std::move(in_use)};
 }
 
 RendererInfo renderer_info(const render::Renderer& r) {
@@ -34,12 +36,52 @@ RendererInfo renderer_info(const render::Renderer& r) {
   return {i.egl_path, i.gl_renderer, i.gl_version, i.reset_notification};
 }
 
+// How many render threads pay. llvmpipe rasterizes the frames of one EGL display one at a
+// time: Mesa 22's flush queues a frame for its rasterizer threads and waits for them under a
+// lock of the display's screen, so while one render thread shades vertices and sets up
+// triangles the rasterizers idle, and while they rasterize it waits. A second render thread
+// on a display of its own fills that gap (measured on 2 cores, default scene at 640x480: two
+// threads on two displays 430 frames/s at 1.98 cores; the same two on one display 316 at
+// 1.59; one thread 288-343 at 1.3-1.4). A GPU overlaps its work without help.
+int render_threads_for(const RenderServiceOptions& o, const RendererInfo& first) {
+  if (o.render_threads > 0) return o.render_threads;
+  const bool llvmpipe = first.gl_renderer.find("llvmpipe") != std::string::npos;
+  return llvmpipe && std::thread::hardware_concurrency() >= 2 ? 2 : 1;
+}
+
+std::vector<render::DisplayId> held(const std::vector<void*>& displays) {
+  std::vector<render::DisplayId> out;
+  for (void* d : displays)
+    if (d) out.push_back(d);
+  return out;
+}
+
 }  // namespace
 
+struct RenderService::Worker {
+  int index = 0;
+  std::thread thread;
+  std::unique_ptr<render::Renderer> renderer;  // null while being rebuilt, or given up
+  std::uint64_t epoch = 0;                     // renderer_epoch_ when `renderer` was made
+  std::optional<std::uint64_t> failed_epoch;   // a helper: no renderer could be made in it
+  render::RgbaFrame probe_frame;
+  std::vector<std::shared_ptr<Room>> room_list;  // scratch of pick_due_room
+  std::vector<const Room*> busy;                 // scratch: rooms being drawn when it looked
+  std::size_t round_robin = 0;     // where pick_due_room starts among rooms due at once
+  bool last_was_snapshot = false;  // snapshots and live frames alternate when both wait
+  // A helper: kept by start() until the helper's first try at a renderer (or its end).
+  std::optional<std::promise<void>> first_try;
+  bool primary() const { return index == 0; }
+  void tried() {
+    if (first_try) first_try->set_value();
+    first_try.reset();
+  }
+};
+
+namespace {}  // namespace
+
 RenderService::RenderService(RenderServiceOptions options, Metrics& metrics)
-    : options_(std::move(options)), metrics_(metrics),
-      probe_frame_(std::make_unique<render::RgbaFrame>()),
-      frames_(std::make_unique<FramePool>(std::max(2, options_.rgba_buffers))) {}
+    : options_(std::move(options)), metrics_(metrics) {}
 
 RenderService::~RenderService() { stop(); }
 
@@ -51,23 +93,51 @@ void RenderService::start(RoomRegistry& rooms, GiveUp give_up) {
     log::warn("render", std::string("FAULT INJECTION ACTIVE (") + kFaultInjectEnv + "=" + spec +
                             "): " + faults_.describe() + ". For tests only: never in production.");
   }
+  displays_.assign(1, nullptr);
+  Worker& primary = *workers_.emplace_back(std::make_unique<Worker>());
   std::promise<void> ready;
   auto ready_future = ready.get_future();
-  render_thread_ = std::thread([this, &ready] { render_loop(ready); });
+  primary.thread = std::thread([this, &primary, &ready] { render_loop(primary, &ready); });
   try {
     ready_future.get();
   } catch (...) {
-    render_thread_.join();
+    primary.thread.join();
+    workers_.clear();
     throw;
   }
   const int encoders = std::max(1, options_.encoder_threads);
   for (int i = 0; i < encoders; ++i) encoders_.emplace_back([this] { encode_loop(); });
+  start_helpers();
   started_ = true;
 }
 
+void RenderService::start_helpers() {
+  {
+    std::lock_guard lock(mutex_);
+    displays_.resize(std::size_t(render_threads_), nullptr);
+  }
+  // The server listens once every render thread is drawing (or has said why it is not).
+  std::vector<std::future<void>> tried;
+  for (int i = 1; i < render_threads_; ++i) {
+    Worker& w = *workers_.emplace_back(std::make_unique<Worker>());
+    w.index = i;
+    tried.push_back(w.first_try.emplace().get_future());
+    w.thread = std::thread([this, &w] { render_loop(w, nullptr); });
+  }
+  for (auto& t : tried) t.wait();
+}
+
 RendererInfo RenderService::info() const {
-  std::lock_guard lock(health_mutex_);
-  return info_;
+  std::lock_guard lock(mutex_);
+  std::lock_guard health(health_mutex_);
+  RendererInfo i = info_;
+  i.render_threads = int(held(displays_).size());
+  return i;
+}
+
+std::string RenderService::last_error() const {
+  std::lock_guard health(health_mutex_);
+  return last_error_;
 }
 
 std::vector<std::string> RenderService::texture_names(const std::filesystem::path& texture_dir) {
@@ -94,7 +164,8 @@ void RenderService::stop() {
     stopping_ = true;
   }
   cv_.notify_all();
-  if (render_thread_.joinable()) render_thread_.join();
+  for (auto& w : workers_)
+    if (w->thread.joinable()) w->thread.join();
   {
     std::lock_guard lock(encode_mutex_);
     encode_stopping_ = true;
@@ -147,40 +218,56 @@ std::future<FramePtr> RenderService::snapshot(std::shared_ptr<Room> room, std::o
   return future;
 }
 
-void RenderService::render_loop(std::promise<void>& ready) {
-  if (!create_first_renderer(ready)) return;
+void RenderService::render_loop(Worker& w, std::promise<void>* ready) {
+  if (ready && !create_first_renderer(w, *ready)) return;
   std::unique_lock lock(mutex_);
   while (!stopping_) {
-    if (!renderer_) {
-      wait_for_renderer(lock);
+    if (w.renderer && w.epoch != renderer_epoch_) {  // another thread found it broken
+      drop_renderer(w, lock);
       continue;
     }
-    if (!frames_->available()) {  // every buffer is being encoded: an encoder will wake us
+    if (!w.renderer) {
+      if (w.primary()) wait_for_renderer(w, lock);
+      else make_helper_renderer(w, lock);
+      continue;
+    }
+    if (!frames_->available()) {  // every buffer is in use: a release wakes us
       cv_.wait(lock);
       continue;
     }
     const std::uint64_t gen = wake_gen_;
-    const bool have_snapshot = !snapshots_.empty();
+    const bool have_snapshot = w.primary() && !snapshots_.empty();
+    w.busy = drawing_;
     lock.unlock();
-    DueRoom due = pick_due_room(Clock::now());
+    DueRoom due = pick_due_room(w, Clock::now());
     lock.lock();
     if (stopping_) break;
-    if (draw_next(lock, due, have_snapshot)) continue;
+    if (draw_next(w, lock, due, have_snapshot)) continue;
     const auto next = due.due;
     due.room.reset();                // hold no room alive while waiting
     if (wake_gen_ != gen) continue;  // something changed while we looked
-    wait_for_work(lock, next);
+    wait_for_work(w, lock, next);
   }
-  lock.unlock();
-  renderer_.reset();  // the GL context ends on the thread that made it
+  drop_renderer(w, lock);
+  w.tried();
 }
 
-bool RenderService::create_first_renderer(std::promise<void>& ready) {
+bool RenderService::create_first_renderer(Worker& w, std::promise<void>& ready) {
   try {
-    renderer_ = std::make_unique<render::Renderer>(renderer_options(options_));
+    w.renderer = std::make_unique<render::Renderer>(renderer_options(options_, {}));
+    const RendererInfo info = renderer_info(*w.renderer);
+    render_threads_ = render_threads_for(options_, info);
+    // Each render thread holds a buffer while it draws.
+    frames_ = std::make_unique<FramePool>(std::max(2, options_.rgba_buffers) + render_threads_ - 1);
+    {
+      std::lock_guard lock(mutex_);
+      displays_[0] = w.renderer->display();
+      primary_epoch_ = w.epoch;
+    }
     std::lock_guard health(health_mutex_);
-    info_ = renderer_info(*renderer_);
+    info_ = info;
   } catch (...) {
+    w.renderer.reset();
     ready.set_exception(std::current_exception());
     return false;
   }
@@ -188,11 +275,20 @@ bool RenderService::create_first_renderer(std::promise<void>& ready) {
   return true;
 }
 
-void RenderService::wait_for_renderer(std::unique_lock<std::mutex>& lock) {
+void RenderService::drop_renderer(Worker& w, std::unique_lock<std::mutex>& lock) {
+  if (w.primary()) primary_epoch_.reset();
+  if (!w.renderer) return;
+  lock.unlock();
+  w.renderer.reset();
+  lock.lock();
+  displays_[std::size_t(w.index)] = nullptr;  // only now: its context ended the display
+}
+
+void RenderService::wait_for_renderer(Worker& w, std::unique_lock<std::mutex>& lock) {
   refuse_snapshots(lock,
                    gave_up_at_
                        ? "render failed: the renderer could not be rebuilt; the server is exiting"
-                       : "render failed: the renderer is being rebuilt after: " + last_error_);
+                       : "render failed: the renderer is being rebuilt after: " + last_error());
   if (stopping_) return;
   if (gave_up_at_) {
     // The owner stops us (stopping_); should that hang, the process ends anyway.
@@ -208,60 +304,130 @@ void RenderService::wait_for_renderer(std::unique_lock<std::mutex>& lock) {
     }
     return;
   }
-  if (Clock::now() < recovery_.next_attempt()) {
-    cv_.wait_until(lock, recovery_.next_attempt());
+  const auto next_attempt = [this] {
+    std::lock_guard health(health_mutex_);
+    return recovery_.next_attempt();
+  }();
+  if (Clock::now() < next_attempt) {
+    cv_.wait_until(lock, next_attempt);
     return;
   }
   lock.unlock();
-  rebuild_renderer();
+  rebuild_renderer(w);
   lock.lock();
 }
 
-RenderService::DueRoom RenderService::pick_due_room(Clock::time_point now) {
-  rooms_->list(room_list_);
-  log_summaries(now);
-  DueRoom best;
-  for (std::size_t i = 0; i < room_list_.size(); ++i) {
-    const std::size_t k = (round_robin_ + i) % room_list_.size();
-    const auto due = room_list_[k]->next_due(now);
-    if (due && (!best.due || *due < *best.due)) best = {room_list_[k], due, k};
+void RenderService::make_helper_renderer(Worker& w, std::unique_lock<std::mutex>& lock) {
+  const std::uint64_t epoch = renderer_epoch_;
+  if (primary_epoch_ != epoch || w.failed_epoch == epoch) {
+    w.tried();
+    cv_.wait(lock);  // the primary's renderer proving itself, or the next epoch, wakes us
+    return;
   }
-  room_list_.clear();  // the rooms stay alive only through `best`
+  const auto in_use = held(displays_);
+  lock.unlock();
+  const std::string thread = "render thread " + std::to_string(w.index + 1);
+  std::unique_ptr<render::Renderer> renderer;
+  std::string why_not;
+  try {
+    renderer = std::make_unique<render::Renderer>(renderer_options(options_, in_use));
+    // Pixels must not depend on the thread that drew them.
+    if (const std::string want = info().gl_renderer; renderer->info().gl_renderer != want)
+      why_not = "its display draws with " + renderer->info().gl_renderer + ", not " + want;
+  } catch (const std::exception& e) {
+    why_not = e.what();
+  }
+  if (!why_not.empty()) {
+    renderer.reset();
+    log::warn("render", thread + " does not draw: " + why_not);
+  } else {
+    log::info("render", thread + " draws beside the first, on " + renderer->info().egl_path);
+  }
+  lock.lock();
+  if (renderer) {
+    w.renderer = std::move(renderer);
+    w.epoch = epoch;  // should the epoch have moved on meanwhile, the loop ends it at once
+    displays_[std::size_t(w.index)] = w.renderer->display();
+  } else {
+    w.failed_epoch = epoch;
+  }
+  w.tried();
+}
+
+RenderService::DueRoom RenderService::pick_due_room(Worker& w, Clock::time_point now) {
+  rooms_->list(w.room_list);
+  if (w.primary()) log_summaries(now);
+  DueRoom best;
+  const auto& list = w.room_list;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::size_t k = (w.round_robin + i) % list.size();
+    if (std::find(w.busy.begin(), w.busy.end(), list[k].get()) != w.busy.end()) continue;
+    const auto due = list[k]->next_due(now);
+    if (due && (!best.due || *due < *best.due)) best = {list[k], due, k};
+  }
+  w.room_list.clear();  // the rooms stay alive only through `best`
   return best;
 }
 
-bool RenderService::draw_next(std::unique_lock<std::mutex>& lock, const DueRoom& due,
+bool RenderService::draw_next(Worker& w, std::unique_lock<std::mutex>& lock, const DueRoom& due,
                               bool have_snapshot) {
   const bool live_due = due.room && *due.due <= Clock::now();
+  // One thread at a time draws a room, snapshots included, so that its frames are drawn (and
+  // leave) in the order they were asked for.
+  const bool snapshot_ready =
+      have_snapshot && !snapshots_.empty() && !drawing(snapshots_.front().room.get());
   // Snapshots and live frames alternate when both wait, so neither starves the other.
-  const bool take_snapshot =
-      have_snapshot && !snapshots_.empty() && (!live_due || !last_was_snapshot_);
-  if (!take_snapshot && !live_due) return false;
-  if (take_snapshot) {
-    const int buffer = *frames_->acquire();  // the loop checked that one is free
-    Snapshot s = std::move(snapshots_.front());
-    snapshots_.pop_front();
-    lock.unlock();
-    last_was_snapshot_ = true;
-    RenderJob job = s.room->snapshot_job(s.t);
-    draw(buffer, std::move(s.room), std::move(job), std::move(s.done), s.encoding);
-    lock.lock();
-    return true;
-  }
+  const bool take_snapshot = snapshot_ready && (!live_due || !w.last_was_snapshot);
+  if (take_snapshot) return draw_snapshot(w, lock);
+  if (live_due) return draw_live(w, lock, due);
+  return false;
+}
+
+bool RenderService::drawing(const Room* room) const {
+  return std::find(drawing_.begin(), drawing_.end(), room) != drawing_.end();
+}
+
+void RenderService::done_drawing(const Room* room) {
+  drawing_.erase(std::find(drawing_.begin(), drawing_.end(), room));
+  if (!snapshots_.empty()) cv_.notify_all();  // the primary may wait for this room
+}
+
+bool RenderService::draw_snapshot(Worker& w, std::unique_lock<std::mutex>& lock) {
+  const auto buffer = frames_->acquire();
+  if (!buffer) return true;  // another render thread took the last one: the loop waits
+  Snapshot s = std::move(snapshots_.front());
+  snapshots_.pop_front();
+  const Room* room = s.room.get();
+  drawing_.push_back(room);
   lock.unlock();
-  last_was_snapshot_ = false;
+  w.last_was_snapshot = true;
+  RenderJob job = s.room->snapshot_job(s.t);
+  draw(w, *buffer, std::move(s.room), std::move(job), std::move(s.done), s.encoding);
+  lock.lock();
+  done_drawing(room);
+  return true;
+}
+
+bool RenderService::draw_live(Worker& w, std::unique_lock<std::mutex>& lock, const DueRoom& due) {
+  const Room* room = due.room.get();
+  if (drawing(room)) return true;  // another thread took it since we looked
+  const auto buffer = frames_->acquire();
+  if (!buffer) return true;  // another render thread took the last one: the loop waits
+  drawing_.push_back(room);
+  lock.unlock();
+  w.last_was_snapshot = false;
   auto job = due.room->begin_render(Clock::now());
   if (job) {
-    round_robin_ = due.index + 1;
+    w.round_robin = due.index + 1;
     if (job->states) send_frame_state(*due.room, *job);
   }
+  const bool drawn = job && job->pixels;
+  if (drawn) draw(w, *buffer, due.room, std::move(*job), nullptr);
   lock.lock();
-  if (job && job->pixels) {
-    // Only this thread takes buffers, so the one the loop saw free still is.
-    const int buffer = *frames_->acquire();
-    lock.unlock();
-    draw(buffer, due.room, std::move(*job), nullptr);
-    lock.lock();
+  done_drawing(room);
+  if (!drawn) {
+    frames_->release(*buffer);
+    cv_.notify_all();  // a render thread may wait for a buffer
   }
   return true;
 }
@@ -277,30 +443,37 @@ void RenderService::send_frame_state(Room& room, const RenderJob& job) {
   }
 }
 
-void RenderService::wait_for_work(std::unique_lock<std::mutex>& lock,
+void RenderService::wait_for_work(Worker& w, std::unique_lock<std::mutex>& lock,
                                   std::optional<Clock::time_point> due) {
-  if (recovery_.state() == RenderRecovery::State::Failing) {
+  if (w.primary() && recovery_state_ == RenderRecovery::State::Failing) {
     // Frames failed and none is due to tell whether the renderer works: ask a probe frame
     // rather than leave the renderer marked as failing (and /healthz unhealthy).
     lock.unlock();
-    act(RenderRecovery::Action::Probe);
+    act(w, RenderRecovery::Action::Probe);
     lock.lock();
     return;
   }
-  if (const auto summary = log_limiter_.next_due(); summary && (!due || *summary < *due))
-    due = summary;
+  if (w.primary()) {
+    std::lock_guard log(log_mutex_);
+    if (const auto summary = log_limiter_.next_due(); summary && (!due || *summary < *due))
+      due = summary;
+  }
   if (due) cv_.wait_until(lock, *due);
   else cv_.wait(lock);
 }
 
-void RenderService::draw(int buffer, std::shared_ptr<Room> room, RenderJob job, SnapshotDone done,
-                         ImageEncoding encoding) {
+void RenderService::draw(Worker& w, int buffer, std::shared_ptr<Room> room, RenderJob job,
+                         SnapshotDone done, ImageEncoding encoding) {
   const auto start = Clock::now();
   std::optional<FrameFailure> failure;
   std::string error;
   try {
-    renderer_->render(job.state->params, job.time, frames_->at(buffer));
-    if (faults_.lose_context_now())  // test only: handled exactly as a real loss
+    w.renderer->render(job.state->params, job.time, frames_->at(buffer));
+    const bool lose = [this] {
+      std::lock_guard faults(faults_mutex_);
+      return faults_.lose_context_now();
+    }();
+    if (lose)  // test only: handled exactly as a real loss
       throw render::ContextLostError(std::string("GL context lost (injected by ") +
                                      kFaultInjectEnv + ")");
   } catch (const render::FrameInputError& e) {
@@ -316,12 +489,13 @@ void RenderService::draw(int buffer, std::shared_ptr<Room> room, RenderJob job, 
   if (failure) {
     release_buffer(buffer);
     if (done) done(nullptr, "render failed: " + error);
-    frame_failed(*room, *failure, error);
+    frame_failed(w, *room, *failure, error);
     return;
   }
   metrics_.render_seconds.observe(std::chrono::duration<double>(Clock::now() - start).count());
   metrics_.frames_rendered.fetch_add(1, std::memory_order_relaxed);
-  if (recovery_.state() != RenderRecovery::State::Ok) {
+  // A good frame of a renderer that was ended meanwhile says nothing about the new one.
+  if (recovery_state_ != RenderRecovery::State::Ok && w.epoch == renderer_epoch_) {
     std::lock_guard health(health_mutex_);
     recovery_.frame_ok();
     publish_health();
@@ -343,7 +517,8 @@ void RenderService::hand_to_encoders(EncodeJob job) {
   encode_cv_.notify_one();
 }
 
-void RenderService::frame_failed(Room& room, FrameFailure failure, const std::string& error) {
+void RenderService::frame_failed(Worker& w, Room& room, FrameFailure failure,
+                                 const std::string& error) {
   metrics_.drop(DropReason::Error);
   metrics_.render_failed(failure == FrameFailure::Input         ? RenderFailureCause::Params
                          : failure == FrameFailure::ContextLost ? RenderFailureCause::ContextLost
@@ -357,39 +532,38 @@ void RenderService::frame_failed(Room& room, FrameFailure failure, const std::st
     action = recovery_.frame_failed(failure, Clock::now());
     publish_health();
   }
-  act(action);
+  act(w, action);
 }
 
-void RenderService::act(RenderRecovery::Action action) {
+void RenderService::act(Worker& w, RenderRecovery::Action action) {
   switch (action) {
     case RenderRecovery::Action::None: return;
     case RenderRecovery::Action::Probe: {
       RenderRecovery::Action next;
-      const bool works = probe(next);
+      const bool works = probe(w, next);
       log_limited(works
                       ? "frames failed without a known cause, but a probe frame with default "
                         "parameters renders: the renderer works, the failures are those rooms' own"
                       : "a probe frame with default parameters fails too: the renderer is broken");
-      return act(next);
+      return act(w, next);
     }
     case RenderRecovery::Action::Recreate:
-      log::error("render", "the renderer is unusable (" + last_error_ +
+      log::error("render", "the renderer is unusable (" + last_error() +
                                "): tearing down the EGL context and GL objects to rebuild them");
-      renderer_.reset();
-      return;
-    case RenderRecovery::Action::GiveUp: return give_up();
+      return end_renderers(w);
+    case RenderRecovery::Action::GiveUp: return give_up(w);
   }
 }
 
-bool RenderService::probe(RenderRecovery::Action& next) {
+bool RenderService::probe(Worker& w, RenderRecovery::Action& next) {
   params::Params p;  // the defaults: a built-in texture, no file
   p.stream.width = 64;
   p.stream.height = 64;
   bool works = false;
   std::string error = "no renderer";
-  if (renderer_) {
+  if (w.renderer) {
     try {
-      renderer_->render(p, 0.0, *probe_frame_);
+      w.renderer->render(p, 0.0, w.probe_frame);
       works = true;
     } catch (const std::exception& e) {
       error = e.what();
@@ -402,15 +576,24 @@ bool RenderService::probe(RenderRecovery::Action& next) {
   return works;
 }
 
-void RenderService::rebuild_renderer() {
+void RenderService::rebuild_renderer(Worker& w) {
   log_summaries(Clock::now());
+  std::vector<render::DisplayId> in_use;
+  {
+    std::lock_guard lock(mutex_);
+    in_use = held(displays_);  // a helper may still be ending its renderer
+  }
   try {
-    if (faults_.fail_recreate_now())  // test only
+    const bool fail = [this] {
+      std::lock_guard faults(faults_mutex_);
+      return faults_.fail_recreate_now();
+    }();
+    if (fail)  // test only
       throw std::runtime_error(std::string("cannot create the renderer (injected by ") +
                                kFaultInjectEnv + ")");
-    renderer_ = std::make_unique<render::Renderer>(renderer_options(options_));
+    w.renderer = std::make_unique<render::Renderer>(renderer_options(options_, in_use));
   } catch (const std::exception& e) {
-    renderer_.reset();
+    w.renderer.reset();
     metrics_.render_recreate_failures.fetch_add(1, std::memory_order_relaxed);
     RenderRecovery::Action next;
     {
@@ -420,8 +603,13 @@ void RenderService::rebuild_renderer() {
       publish_health();
     }
     log_limited(std::string("rebuilding the renderer failed: ") + e.what());
-    if (next == RenderRecovery::Action::GiveUp) give_up();
+    if (next == RenderRecovery::Action::GiveUp) give_up(w);
     return;
+  }
+  {
+    std::lock_guard lock(mutex_);
+    w.epoch = renderer_epoch_;
+    displays_[0] = w.renderer->display();
   }
   metrics_.render_recoveries.fetch_add(1, std::memory_order_relaxed);
   std::string took;
@@ -429,7 +617,7 @@ void RenderService::rebuild_renderer() {
   {
     std::lock_guard health(health_mutex_);
     recovery_.recreated();
-    info_ = renderer_info(*renderer_);
+    info_ = renderer_info(*w.renderer);
     attempts = recovery_.attempts();
     const auto now = Clock::now();
     took = seconds_text(now - recovery_.failing_since().value_or(now));
@@ -437,25 +625,40 @@ void RenderService::rebuild_renderer() {
   }
   // The rebuilt renderer proves itself at once, even when no room is watched.
   RenderRecovery::Action next;
-  if (!probe(next)) {
-    log_limited("the rebuilt renderer fails a probe frame: " + last_error_);
-    return act(next);
+  if (!probe(w, next)) {
+    log_limited("the rebuilt renderer fails a probe frame: " + last_error());
+    return act(w, next);
   }
   log::info("render", "renderer rebuilt (attempt " + std::to_string(attempts) + ", " + took +
                           " s after the first failure) and drawing again");
+  {
+    std::lock_guard lock(mutex_);
+    primary_epoch_ = w.epoch;  // the helpers may make theirs again
+  }
+  cv_.notify_all();
   std::vector<std::shared_ptr<Room>> rooms;
   rooms_->list(rooms);
   for (const auto& r : rooms) r->redraw();  // frames lost while rebuilding
 }
 
-void RenderService::give_up() {
-  gave_up_at_ = Clock::now();
-  renderer_.reset();
+void RenderService::end_renderers(Worker& w) {
+  std::unique_lock lock(mutex_);
+  ++renderer_epoch_;  // every other render thread ends its renderer before its next frame
+  cv_.notify_all();
+  drop_renderer(w, lock);
+}
+
+void RenderService::give_up(Worker& w) {
+  const auto now = Clock::now();
+  {
+    std::lock_guard lock(mutex_);
+    gave_up_at_ = now;
+  }
+  end_renderers(w);
   std::string why;
   {
     std::lock_guard health(health_mutex_);
-    why = "no working renderer for " +
-          seconds_text(*gave_up_at_ - recovery_.failing_since().value_or(*gave_up_at_)) +
+    why = "no working renderer for " + seconds_text(now - recovery_.failing_since().value_or(now)) +
           " s after " + std::to_string(recovery_.attempts()) +
           " rebuild attempts (last error: " + last_error_ + ")";
     publish_health();
@@ -478,16 +681,27 @@ void RenderService::refuse_snapshots(std::unique_lock<std::mutex>& lock, const s
 }
 
 void RenderService::publish_health() {
+  recovery_state_ = recovery_.state();
   metrics_.renderer_failing.store(recovery_.state() == RenderRecovery::State::Ok ? 0 : 1,
                                   std::memory_order_relaxed);
 }
 
 void RenderService::log_limited(const std::string& line) {
-  if (log_limiter_.should_log(line, Clock::now())) log::error("render", line);
+  bool log = false;
+  {
+    std::lock_guard limiter(log_mutex_);
+    log = log_limiter_.should_log(line, Clock::now());
+  }
+  if (log) log::error("render", line);
 }
 
 void RenderService::log_summaries(Clock::time_point now) {
-  for (const auto& s : log_limiter_.take_summaries(now)) {
+  std::vector<RepeatLogLimiter::Summary> summaries;
+  {
+    std::lock_guard limiter(log_mutex_);
+    summaries = log_limiter_.take_summaries(now);
+  }
+  for (const auto& s : summaries) {
     log::warn("render", s.key + " (" + std::to_string(s.repeats) + " more in the last " +
                             seconds_text(s.over, 0) + " s)");
   }

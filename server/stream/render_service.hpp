@@ -1,11 +1,15 @@
-// The frame loop: ONE render thread owns the Renderer (the GL context) and draws, earliest
-// deadline first, every room that has viewers; an encoder pool turns each RGBA frame into one
-// shared JPEG Frame. RGBA buffers are pooled so render and encode overlap without allocating.
+// The frame loop: a render thread owns a Renderer (a GL context) and draws, earliest deadline
+// first, every room that has viewers; an encoder pool turns each RGBA frame into one shared
+// JPEG Frame. RGBA buffers are pooled so render and encode overlap without allocating.
+// On llvmpipe a second render thread draws beside the first, on a renderer and EGL display of
+// its own (render_service.cpp says why), so that two cores are kept busy; one room's frames are
+// drawn by one thread at a time.
 // A failing frame is counted, logged (rate-limited) and answered; a renderer that stops
 // working is rebuilt on the render thread, and one that cannot be rebuilt for
 // kRendererGiveUpAfter makes the server exit (render_recovery.hpp).
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -27,7 +31,6 @@
 #include "stream/room_registry.hpp"
 
 namespace litstream::render {
-class Renderer;
 struct RgbaFrame;
 }  // namespace litstream::render
 namespace litstream::encode {
@@ -58,6 +61,7 @@ struct RendererInfo {
   std::string gl_renderer;
   std::string gl_version;
   bool detects_resets = false;  // the context reports GPU resets (GL_KHR_robustness)
+  int render_threads = 1;       // drawing now: 2 where a second one draws beside the first
 };
 
 struct RenderServiceOptions {
@@ -66,7 +70,9 @@ struct RenderServiceOptions {
   // The texture names in the schema's order: a frame state sends the index of its texture.
   std::vector<std::string> textures;
   int encoder_threads = 2;
-  int rgba_buffers = 3;            // frames in flight between render and encode
+  // Render threads: 0 picks (2 on a software renderer with two cores or more, else 1).
+  int render_threads = 0;
+  int rgba_buffers = 3;            // frames in flight between render and encode, per render thread
   std::size_t max_snapshots = 16;  // queued one-off frames before refusing
 };
 
@@ -131,20 +137,36 @@ class RenderService {
     std::size_t index = 0;                 // in the room list, for the round robin
   };
 
-  // --- the render loop (render thread), one named step each ---
-  void render_loop(std::promise<void>& ready);
-  bool create_first_renderer(std::promise<void>& ready);
+  // A render thread and what only it touches (render_service.cpp).
+  struct Worker;
+
+  // --- the render loop (render threads), one named step each ---
+  void render_loop(Worker& w, std::promise<void>* ready);
+  bool create_first_renderer(Worker& w, std::promise<void>& ready);
+  // Starts the helpers that the first renderer called for (render_threads_).
+  void start_helpers();
+  // Ends this worker's renderer (outside the lock; the GL context ends on its thread).
+  void drop_renderer(Worker& w, std::unique_lock<std::mutex>& lock);
   // No renderer: answer snapshots, wait out the backoff, rebuild (or wait to be stopped).
-  void wait_for_renderer(std::unique_lock<std::mutex>& lock);
-  // The room whose live frame is due first (round robin among equals). mutex_ not held.
-  DueRoom pick_due_room(Clock::time_point now);
+  void wait_for_renderer(Worker& w, std::unique_lock<std::mutex>& lock);
+  // A helper without a renderer: makes one while the primary's works, else waits.
+  void make_helper_renderer(Worker& w, std::unique_lock<std::mutex>& lock);
+  // The room whose live frame is due first (round robin among equals), leaving out the rooms
+  // in w.busy. mutex_ not held.
+  DueRoom pick_due_room(Worker& w, Clock::time_point now);
   // Draws a snapshot or the due room's frame if either waits; false when neither does.
-  bool draw_next(std::unique_lock<std::mutex>& lock, const DueRoom& due, bool have_snapshot);
+  bool draw_next(Worker& w, std::unique_lock<std::mutex>& lock, const DueRoom& due,
+                 bool have_snapshot);
+  bool draw_snapshot(Worker& w, std::unique_lock<std::mutex>& lock);
+  bool draw_live(Worker& w, std::unique_lock<std::mutex>& lock, const DueRoom& due);
+  bool drawing(const Room* room) const;  // mutex_ held: a render thread draws it now
+  void done_drawing(const Room* room);   // mutex_ held
   // Nothing to draw: sleep until the next frame or log summary is due, or until woken.
-  void wait_for_work(std::unique_lock<std::mutex>& lock, std::optional<Clock::time_point> due);
+  void wait_for_work(Worker& w, std::unique_lock<std::mutex>& lock,
+                     std::optional<Clock::time_point> due);
   // Draws into `buffer` (the caller's, from the pool) and hands it to the encoders, or
   // counts the failure and gives the buffer back.
-  void draw(int buffer, std::shared_ptr<Room> room, RenderJob job, SnapshotDone done,
+  void draw(Worker& w, int buffer, std::shared_ptr<Room> room, RenderJob job, SnapshotDone done,
             ImageEncoding encoding = ImageEncoding::Jpeg);
   void hand_to_encoders(EncodeJob job);
   // The frame state of `job` to the room's browser-mode viewers (no GL: it is computed).
@@ -156,63 +178,77 @@ class RenderService {
   void encode(EncodeJob& job, encode::JpegEncoder& encoder, std::vector<std::uint8_t>& scratch);
   void release_buffer(int buffer);
 
-  // --- failures and recovery (render thread) ---
-  void frame_failed(Room& room, FrameFailure failure, const std::string& error);
-  void act(RenderRecovery::Action action);
+  // --- failures and recovery (render threads) ---
+  void frame_failed(Worker& w, Room& room, FrameFailure failure, const std::string& error);
+  void act(Worker& w, RenderRecovery::Action action);
   // Draws a small frame of default parameters and records whether it rendered; `next`: what
   // the recovery wants done then.
-  bool probe(RenderRecovery::Action& next);
-  void rebuild_renderer();
-  void give_up();
+  bool probe(Worker& w, RenderRecovery::Action& next);
+  void rebuild_renderer(Worker& w);
+  // The renderer is broken: this worker's ends now, every other one's before its next frame.
+  void end_renderers(Worker& w);
+  void give_up(Worker& w);
   // Without a renderer: answer every queued snapshot with `why`, without drawing.
   void refuse_snapshots(std::unique_lock<std::mutex>& lock, const std::string& why);
   void log_limited(const std::string& line);
   void log_summaries(Clock::time_point now);
-  void publish_health();  // health_mutex_ held: the renderer_failing gauge
+  void publish_health();  // health_mutex_ held: the renderer_failing gauge and state mirror
+  std::string last_error() const;
 
-  // Lock order: no two of mutex_, encode_mutex_ and health_mutex_ are ever held at once, and
-  // none is held while calling into a Room, the registry or a SnapshotDone.
+  // Lock order: mutex_ may be held while taking health_mutex_, never the other way round;
+  // encode_mutex_ is taken alone; faults_mutex_ and log_mutex_ last (nothing is locked under
+  // them). None is held while calling into a Room, the registry or a SnapshotDone.
 
   RenderServiceOptions options_;
   Metrics& metrics_;
   RoomRegistry* rooms_ = nullptr;
   GiveUp give_up_;
 
-  // Render thread only: no lock.
-  std::unique_ptr<render::Renderer> renderer_;  // null while being rebuilt, or given up
-  FaultInjection faults_;
-  RepeatLogLimiter log_limiter_;
-  std::unique_ptr<render::RgbaFrame> probe_frame_;
-  std::optional<Clock::time_point> gave_up_at_;
-  std::vector<std::shared_ptr<Room>> room_list_;  // scratch of pick_due_room
-  std::size_t round_robin_ = 0;     // where pick_due_room starts among rooms due at once
-  bool last_was_snapshot_ = false;  // snapshots and live frames alternate when both wait
+  std::vector<std::unique_ptr<Worker>> workers_;  // [0] the primary; fixed once started
+  int render_threads_ = 1;                        // chosen by the primary with its first renderer
 
-  // health_mutex_ guards info_, recovery_ and last_error_: the render thread writes them,
-  // /healthz and info() read them. The render thread, their only writer, reads without it.
+  std::mutex faults_mutex_;  // guards faults_: every render thread counts its frames there
+  FaultInjection faults_;
+  std::mutex log_mutex_;  // guards log_limiter_
+  RepeatLogLimiter log_limiter_;
+
+  // health_mutex_ guards info_, recovery_ and last_error_: render threads write them,
+  // /healthz and info() read them. recovery_state_ mirrors recovery_.state() for reads
+  // without it.
   mutable std::mutex health_mutex_;
   RendererInfo info_;
   RenderRecovery recovery_;
   std::string last_error_;
+  std::atomic<RenderRecovery::State> recovery_state_{RenderRecovery::State::Ok};
 
-  // mutex_ guards the schedule: stopping_, wake_gen_, snapshots_ and which buffers of
-  // frames_ are free (acquire/release). A buffer's pixels need no lock: a buffer acquired
-  // from the pool belongs to its holder alone (the render thread while it draws, then the
-  // encoder that took its job) until that holder releases it.
-  std::mutex mutex_;
+  // mutex_ guards the schedule: stopping_, wake_gen_, snapshots_, which buffers of frames_
+  // are free (acquire/release), drawing_, gave_up_at_, displays_, primary_epoch_ and writes
+  // to renderer_epoch_. A buffer's pixels need no lock: a buffer acquired from the pool belongs
+  // to its holder alone (the render thread while it draws, then the encoder that took its
+  // job) until that holder releases it.
+  mutable std::mutex mutex_;
   std::condition_variable cv_;
   bool stopping_ = false;
   std::uint64_t wake_gen_ = 0;  // bumped by every wake(): the loop re-evaluates
   std::unique_ptr<FramePool> frames_;
   std::deque<Snapshot> snapshots_;
+  std::vector<const Room*> drawing_;  // rooms a render thread is drawing a frame of
+  std::optional<Clock::time_point> gave_up_at_;
+  // Each worker's EGL display while it has a renderer, else null: a new renderer takes
+  // another one (each one's context ends its display).
+  std::vector<void*> displays_;
+  // The epoch of the primary's renderer once it has proved to work: helpers make theirs only
+  // while it is the current one.
+  std::optional<std::uint64_t> primary_epoch_;
+  // Bumped when the renderer is found broken: a renderer of an older epoch is ended.
+  std::atomic<std::uint64_t> renderer_epoch_{0};
 
-  // encode_mutex_ guards encode_stopping_ and encode_jobs_ (render thread → encoders).
+  // encode_mutex_ guards encode_stopping_ and encode_jobs_ (render threads → encoders).
   std::mutex encode_mutex_;
   std::condition_variable encode_cv_;
   bool encode_stopping_ = false;
   std::deque<EncodeJob> encode_jobs_;
 
-  std::thread render_thread_;
   std::vector<std::thread> encoders_;
   bool started_ = false;
 };

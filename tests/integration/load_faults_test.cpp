@@ -86,6 +86,16 @@ TEST(ServerLoad, ConnectionChurnLeaksNoFdsOrThreads) {
 
 TEST(ServerLoad, ManyRoomsStreamAtOnce) {
   ServerProcess server({"--max-rooms", "16"});
+  // warm up: both render threads (llvmpipe) and the encoders have drawn and encoded; under
+  // TSan the first frames may also start its symbolizer (two pipes), once
+  {
+    std::vector<std::unique_ptr<WsClient>> warm;
+    for (int i = 0; i < 4; ++i)
+      warm.push_back(std::make_unique<WsClient>(server.port(),
+                                                "/api/rooms/room-" + std::to_string(i) + "/ws"));
+    for (int frame = 0; frame < 3; ++frame)
+      for (auto& w : warm) ASSERT_TRUE(w->read_frame(scaled(10s)));
+  }
   const Counts before = settle(server);
   std::vector<std::unique_ptr<WsClient>> viewers;
   for (int i = 0; i < 15; ++i) {  // 15 rooms + "default" = the limit

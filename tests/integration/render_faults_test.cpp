@@ -190,6 +190,8 @@ TEST(RenderFaults, ALostContextIsRebuiltAndFramesResume) {
   EXPECT_EQ(health.json().value("status", ""), "ok");
   EXPECT_EQ(health.json()["renderer"].value("state", ""), "ok");
   EXPECT_FALSE(health.json().value("gl_renderer", "").empty());
+  const int threads = health.json()["renderer"].value("render_threads", 0);
+  EXPECT_GE(threads, 1);
   const auto frame = http(port, "GET", "/api/frame.jpg");
   ASSERT_EQ(frame.status, 200);
   EXPECT_TRUE(decode_jpeg(frame.body));
@@ -199,12 +201,17 @@ TEST(RenderFaults, ALostContextIsRebuiltAndFramesResume) {
   EXPECT_NE(text.find("FAULT INJECTION ACTIVE"), std::string::npos) << text;
   EXPECT_NE(text.find("tearing down the EGL context"), std::string::npos) << text;
   EXPECT_NE(text.find("renderer rebuilt"), std::string::npos) << text;
-  // the real rebuild: a second EGL context was created
-  std::size_t contexts = 0;
-  for (auto at = text.find("EGL path:"); at != std::string::npos;
-       at = text.find("EGL path:", at + 1))
-    ++contexts;
-  EXPECT_EQ(contexts, 2u) << text;
+  const auto count = [&text](const std::string& what) {
+    std::size_t n = 0;
+    for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+    return n;
+  };
+  // The real rebuild: every render thread made a second EGL context, a second thread's
+  // (llvmpipe) only once the first one's had proved itself.
+  const std::size_t helpers = count("draws beside the first");
+  EXPECT_EQ(helpers, 2u * std::size_t(threads - 1)) << text;
+  EXPECT_EQ(count("EGL path:"), 2u + helpers) << text;
+  EXPECT_LT(text.find("renderer rebuilt"), text.rfind("draws beside the first")) << text;
   std::filesystem::remove(log);
 }
 

@@ -1,12 +1,16 @@
 // Frames through a real server: WebSocket and MJPEG viewers get valid JPEGs of the requested
 // size, changes show in the picture and reach every viewer, snapshots are deterministic, a
-// paused scene is not re-rendered, a stalled viewer does not slow a healthy one.
+// paused scene is not re-rendered, rooms drawn by two render threads stay in order, a stalled
+// viewer does not slow a healthy one.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <fstream>
+#include <functional>
+#include <memory>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "clients.hpp"
 #include "server_process.hpp"
@@ -227,6 +231,52 @@ TEST(ServerStream, PausedAndUnchangedIsNotRerendered) {
   EXPECT_EQ(rendered(server.port()), r1 + 1);
   // the animation time did not move while paused
   EXPECT_DOUBLE_EQ(changed->meta["time"].get<double>(), first->meta["time"].get<double>());
+}
+
+// On llvmpipe with two cores a second render thread draws beside the first
+// (render_service.cpp); rooms still get every frame in order, none dropped as stale.
+TEST(ServerStream, RoomsDrawnByTwoRenderThreadsStreamInOrder) {
+  ServerProcess server;
+  const auto port = server.port();
+  const auto gl = http(port, "GET", "/healthz").json().value("gl_renderer", "");
+  const int want =
+      gl.find("llvmpipe") != std::string::npos && std::thread::hardware_concurrency() >= 2 ? 2 : 1;
+  int threads = 0;
+  for (const auto until = std::chrono::steady_clock::now() + scaled(5s);
+       threads != want && std::chrono::steady_clock::now() < until;
+       std::this_thread::sleep_for(50ms))
+    threads = http(port, "GET", "/healthz").json()["renderer"].value("render_threads", 0);
+  ASSERT_EQ(threads, want) << gl;
+
+  constexpr int kRooms = 6;
+  std::vector<std::unique_ptr<WsClient>> viewers;
+  for (int i = 0; i < kRooms; ++i) {
+    const std::string room = "order-" + std::to_string(i);
+    patch(port, room, R"({"stream":{"width":160,"height":120,"fps":60}})");
+    viewers.push_back(std::make_unique<WsClient>(port, "/api/rooms/" + room + "/ws"));
+  }
+  std::vector<std::vector<std::uint64_t>> seqs(kRooms);
+  for (const auto until = std::chrono::steady_clock::now() + 2s;
+       std::chrono::steady_clock::now() < until;) {
+    for (int i = 0; i < kRooms; ++i) {
+      const auto f = viewers[std::size_t(i)]->read_frame(scaled(2s));
+      ASSERT_TRUE(f) << "room " << i << " stopped";
+      ASSERT_TRUE(decode_jpeg(f->jpeg)) << "room " << i;
+      seqs[std::size_t(i)].push_back(f->meta["seq"].get<std::uint64_t>());
+    }
+  }
+  for (int i = 0; i < kRooms; ++i) {
+    const auto& s = seqs[std::size_t(i)];
+    EXPECT_GE(s.size(), 10u) << "room " << i;
+    EXPECT_EQ(std::adjacent_find(s.begin(), s.end(), std::greater_equal<>()), s.end())
+        << "room " << i << ": frames out of order";
+  }
+  EXPECT_EQ(metric(http(port, "GET", "/metrics").body,
+                   "litstream_frames_dropped_total{reason=\"stale\"}"),
+            0.0);
+
+  ServerProcess one({"--render-threads", "1"});
+  EXPECT_EQ(http(one.port(), "GET", "/healthz").json()["renderer"].value("render_threads", 0), 1);
 }
 
 TEST(ServerStream, StalledViewerDoesNotSlowAHealthyOne) {

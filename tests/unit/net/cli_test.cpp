@@ -36,6 +36,14 @@ TEST(CommandLine, VersionIsTheProjectVersion) {
   EXPECT_NE(help.find("--version"), std::string::npos) << help;
 }
 
+TEST(CommandLine, RenderThreadsOutOfRangeAreRefused) {
+  for (const char* n : {"-1", "9"}) {
+    const auto [status, out] =
+        run_command({LITSTREAM_BINARY, "serve", "--port", "0", "--render-threads", n});
+    EXPECT_EQ(status, 2) << n << ": " << out;  // the reason goes to stderr
+  }
+}
+
 TEST(ServeAdminToken, CommandLineTokenWinsAndLeavesNoCopyInCmdlineOrEnviron) {
   const std::string cli = "cli-Token-7f3a9c-0123456789abcdef";
   const std::string env = "env-Token-51b2e8-fedcba9876543210";

@@ -9,8 +9,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "render/renderer.hpp"
 
@@ -79,6 +81,53 @@ TEST_F(RendererTest, SameParamsAndTimeGiveIdenticalBytes) {
   renderer_.reset();
   renderer_ = std::make_unique<Renderer>(source_options());
   EXPECT_EQ(render(small(), 0.5).pixels, a.pixels);
+}
+
+// The server's second render thread draws on a display of its own (render_service.cpp): the
+// same params and time must give the same bytes there. Each renderer lives on a thread of its
+// own, as in the server (a GL context is current on one thread).
+TEST(RendererDisplays, ASecondRendererTakesAnotherDisplayAndDrawsTheSameBytes) {
+  params::Params p = small();
+  p.shading = "fragment";
+  p.render.samples = 4;
+  std::promise<DisplayId> first_display;
+  std::promise<void> second_done;
+  RgbaFrame a, b;
+  std::string first_path, first_gl;
+  std::thread first([&] {
+    Renderer r(source_options());
+    r.render(p, 1.25, a);
+    first_path = r.info().egl_path;
+    first_gl = r.info().gl_renderer;
+    first_display.set_value(r.display());
+    second_done.get_future().wait();  // the second is made while this one holds its display
+  });
+  const DisplayId taken = first_display.get_future().get();
+  std::string second_path, second_gl, error;
+  DisplayId second_display = nullptr;
+  std::thread second([&] {
+    try {
+      RendererOptions o = source_options();
+      o.displays_in_use = {taken};
+      Renderer r(o);
+      r.render(p, 1.25, b);
+      second_path = r.info().egl_path;
+      second_gl = r.info().gl_renderer;
+      second_display = r.display();
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+    second_done.set_value();
+  });
+  second.join();
+  first.join();
+  if (first_gl.find("llvmpipe") == std::string::npos)
+    GTEST_SKIP() << "the server draws with one thread on " << first_gl;
+  ASSERT_TRUE(error.empty()) << error;
+  EXPECT_NE(second_display, taken);
+  EXPECT_NE(second_path, first_path);
+  EXPECT_EQ(second_gl, first_gl);
+  EXPECT_EQ(a.pixels, b.pixels) << first_path << " and " << second_path << " differ";
 }
 
 TEST_F(RendererTest, AnimationChangesTheFrameOverTime) {
