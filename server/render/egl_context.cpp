@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -47,6 +48,15 @@ std::string egl_error_name(EGLint e) {
 }
 
 namespace {
+
+// Display set-up and tear-down, one at a time in this process: with several render threads one
+// may end its context (eglTerminate) while another makes one (eglInitialize), and EGL
+// implementations keep process-wide display state that such overlaps have been seen to break
+// (maplibre-native#4332 serialises the same calls for the same reason).
+std::mutex& display_lifecycle_mutex() {
+  static std::mutex m;
+  return m;
+}
 
 // True when the space-separated extension list `list` names `name` (whole words only:
 // "EGL_KHR_surfaceless_context" is not found in "EGL_KHR_surfaceless_context_foo"). Used only
@@ -244,6 +254,7 @@ unsigned int (*reset_status_function())() {
 }  // namespace
 
 EglContext::EglContext(const std::vector<EGLDisplay>& in_use) {
+  std::lock_guard lifecycle(display_lifecycle_mutex());
   std::vector<std::string> failures;
   // Without EGL_EXT_client_extensions the client string is NULL: no flag is set, and only the
   // default display is tried.
@@ -365,6 +376,7 @@ std::optional<std::string> EglContext::egl_failure() const {
 
 EglContext::~EglContext() {
   if (display_ == EGL_NO_DISPLAY) return;
+  std::lock_guard lifecycle(display_lifecycle_mutex());
   eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   if (surface_ != EGL_NO_SURFACE) eglDestroySurface(display_, surface_);
   if (context_ != EGL_NO_CONTEXT) eglDestroyContext(display_, context_);

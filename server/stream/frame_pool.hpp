@@ -1,4 +1,4 @@
-// A fixed set of RGBA frame buffers that the render thread draws into and the encoders read
+// A fixed set of RGBA frame buffers that the render threads draw into and the encoders read
 // from, handed out by index (as µStreamer's ring): acquire() gives the caller a free buffer
 // that is then its own, and whoever holds it last gives it back with release().
 // Not synchronised: the owner guards acquire/release with its own mutex. The pixels need no

@@ -1,5 +1,5 @@
 // A frame state: what a browser-mode viewer draws for one frame (docs/browser-rendering.md),
-// built once per frame on the render thread from the same draw list the renderer draws, and
+// built once per frame on a render thread from the same draw list the renderer draws, and
 // shared read-only by every browser viewer of the room.
 #pragma once
 

@@ -51,7 +51,7 @@ std::string Metrics::prometheus() const {
   out.reserve(4096);
   const auto get = [](const auto& a) { return a.load(std::memory_order_relaxed); };
   counter(out, "litstream_frames_rendered_total",
-          "Frames drawn by the render thread (live and snapshots).", get(frames_rendered));
+          "Frames drawn by the render threads (live and snapshots).", get(frames_rendered));
   counter(out, "litstream_frames_encoded_total", "Frames encoded to JPEG.", get(frames_encoded));
   line(out,
        "# HELP litstream_frames_sent_total Frames written to viewers.\n"

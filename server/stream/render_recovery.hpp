@@ -1,4 +1,4 @@
-// What the render thread does about failing frames, as a state machine without GL: which
+// What the render threads do about failing frames, as a state machine without GL: which
 // failures point at the renderer rather than at one room's parameters, when to rebuild the
 // renderer (EGL context + GL objects), how long to back off between tries, and when to give up
 // so that the process exits and its supervisor starts a fresh one.

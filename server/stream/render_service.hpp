@@ -5,7 +5,7 @@
 // its own (render_service.cpp says why), so that two cores are kept busy; one room's frames are
 // drawn by one thread at a time.
 // A failing frame is counted, logged (rate-limited) and answered; a renderer that stops
-// working is rebuilt on the render thread, and one that cannot be rebuilt for
+// working is rebuilt on the first render thread, and one that cannot be rebuilt for
 // kRendererGiveUpAfter makes the server exit (render_recovery.hpp).
 #pragma once
 
@@ -72,7 +72,8 @@ struct RenderServiceOptions {
   int encoder_threads = 2;
   // Render threads: 0 picks (2 on a software renderer with two cores or more, else 1).
   int render_threads = 0;
-  int rgba_buffers = 3;            // frames in flight between render and encode, per render thread
+  // Frames in flight between render and encode (one more per further render thread).
+  int rgba_buffers = 3;
   std::size_t max_snapshots = 16;  // queued one-off frames before refusing
 };
 
@@ -80,7 +81,7 @@ class RenderService {
  public:
   // Called on an encoder thread with the frame, or with null and the reason it failed.
   using SnapshotDone = std::function<void(FramePtr frame, const std::string& error)>;
-  // Called once on the render thread when the renderer cannot be rebuilt: the owner stops
+  // Called once on a render thread when the renderer cannot be rebuilt: the owner stops
   // the server and exits with kExitRendererGaveUp. If it has not stopped the service within
   // kGiveUpGrace, the process exits at once with that status.
   using GiveUp = std::function<void(const std::string& why)>;
@@ -91,7 +92,7 @@ class RenderService {
   RenderService(const RenderService&) = delete;
   RenderService& operator=(const RenderService&) = delete;
 
-  // Starts the render thread and the encoders; throws std::runtime_error when the renderer
+  // Starts the render threads and the encoders; throws std::runtime_error when the renderer
   // cannot be created (the message says why) or LITSTREAM_FAULT_INJECT is not understood.
   // Without `give_up`, a renderer that cannot be rebuilt leaves every frame failing.
   void start(RoomRegistry& rooms, GiveUp give_up = {});
@@ -100,7 +101,7 @@ class RenderService {
   // The schedule changed (new params, a viewer joined): re-evaluate at once.
   void wake();
 
-  // One frame of `room` at animation time `t` (now when nullopt), through the render thread.
+  // One frame of `room` at animation time `t` (now when nullopt), through the first render thread.
   // Returns false (and never calls `done`) when too many snapshots are queued.
   // `encoding`: JPEG at the room's stream.quality, or lossless PNG.
   bool snapshot(std::shared_ptr<Room> room, std::optional<double> t, SnapshotDone done,

@@ -174,7 +174,8 @@ TEST(RenderFaults, ALostContextIsRebuiltAndFramesResume) {
   WsClient viewer(port, "/ws");
   // 30 fps: the 21st frame reports the lost context, about 0.7 s in
   const Received r = watch(viewer, scaled(4000ms));
-  EXPECT_GE(r.frames, 60) << "frames did not resume after the rebuild";
+  EXPECT_GE(r.frames, 60) << "frames did not resume after the rebuild; the server's log:\n"
+                          << file_text(log);
   ASSERT_EQ(r.errors.size(), 1u);
   EXPECT_NE(r.errors[0].find("GL context lost"), std::string::npos) << r.errors[0];
 
@@ -193,7 +194,7 @@ TEST(RenderFaults, ALostContextIsRebuiltAndFramesResume) {
   const int threads = health.json()["renderer"].value("render_threads", 0);
   EXPECT_GE(threads, 1);
   const auto frame = http(port, "GET", "/api/frame.jpg");
-  ASSERT_EQ(frame.status, 200);
+  ASSERT_EQ(frame.status, 200) << frame.body;
   EXPECT_TRUE(decode_jpeg(frame.body));
   EXPECT_EQ(server.terminate(scaled(5s)), 0);
 
