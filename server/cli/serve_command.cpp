@@ -128,6 +128,35 @@ std::optional<int> parse_options(const po::options_description& desc, int argc, 
   return std::nullopt;
 }
 
+// The numeric options' ranges: exit status 2 and what is wrong, or nothing.
+std::optional<int> out_of_range(const net::ServeConfig& cfg, int port) {
+  if (port < 0 || port > 65535) {
+    std::cerr << "litstream serve: --port must be 0..65535, got " << port << "\n";
+    return 2;
+  }
+  if (cfg.render_threads < 0 || cfg.render_threads > 8) {
+    std::cerr << "litstream serve: --render-threads must be 0 (pick) to 8, got "
+              << cfg.render_threads << "\n";
+    return 2;
+  }
+  if (cfg.io_threads < 1 || cfg.encoder_threads < 1 || cfg.max_rooms < 1 || cfg.max_fps < 1) {
+    std::cerr
+        << "litstream serve: --threads, --encoders, --max-rooms and --max-fps must be at least 1\n";
+    return 2;
+  }
+  if (cfg.frame_budget < 0.0 || !(cfg.frame_budget < 1e6)) {
+    std::cerr << "litstream serve: --frame-budget must be 0 (none) or a positive number of frames "
+                 "per second\n";
+    return 2;
+  }
+  if (!(cfg.patch_rate >= 0.0 && cfg.patch_rate < 1e6)) {
+    std::cerr
+        << "litstream serve: --patch-rate must be 0 (no limit) or a positive number a second\n";
+    return 2;
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 int run_serve(int argc, char** argv) {
@@ -181,30 +210,7 @@ int run_serve(int argc, char** argv) {
       "WebSocket messages, or REST changes, one connection may send a second (bursts up to as "
       "many); beyond it they are refused (0: no limit)");
   if (auto exit_code = parse_options(desc, argc, argv, cfg.admin_token)) return *exit_code;
-  if (port < 0 || port > 65535) {
-    std::cerr << "litstream serve: --port must be 0..65535, got " << port << "\n";
-    return 2;
-  }
-  if (cfg.render_threads < 0 || cfg.render_threads > 8) {
-    std::cerr << "litstream serve: --render-threads must be 0 (pick) to 8, got "
-              << cfg.render_threads << "\n";
-    return 2;
-  }
-  if (cfg.io_threads < 1 || cfg.encoder_threads < 1 || cfg.max_rooms < 1 || cfg.max_fps < 1) {
-    std::cerr
-        << "litstream serve: --threads, --encoders, --max-rooms and --max-fps must be at least 1\n";
-    return 2;
-  }
-  if (cfg.frame_budget < 0.0 || !(cfg.frame_budget < 1e6)) {
-    std::cerr << "litstream serve: --frame-budget must be 0 (none) or a positive number of frames "
-                 "per second\n";
-    return 2;
-  }
-  if (!(cfg.patch_rate >= 0.0 && cfg.patch_rate < 1e6)) {
-    std::cerr
-        << "litstream serve: --patch-rate must be 0 (no limit) or a positive number a second\n";
-    return 2;
-  }
+  if (auto exit_code = out_of_range(cfg, port)) return *exit_code;
   try {
     cfg.origins = net::OriginPolicy(split_list(allow_origin));
   } catch (const std::invalid_argument& e) {

@@ -251,22 +251,20 @@ unsigned int (*reset_status_function())() {
   return reinterpret_cast<unsigned int (*)()>(eglGetProcAddress(name));
 }
 
-}  // namespace
-
-EglContext::EglContext(const std::vector<EGLDisplay>& in_use) {
-  std::lock_guard lifecycle(display_lifecycle_mutex());
-  std::vector<std::string> failures;
+// Every display to try, best first: EGL devices (real GPUs before software), Mesa's surfaceless
+// platform, the default display. Displays that cannot even be had are noted in `failures`.
+std::vector<Candidate> candidates(std::vector<std::string>& failures) {
   // Without EGL_EXT_client_extensions the client string is NULL: no flag is set, and only the
   // default display is tried.
   const ClientExtensions client = ClientExtensions::query();
-  std::vector<Candidate> candidates = device_candidates(client, failures);
+  std::vector<Candidate> out = device_candidates(client, failures);
   if (client.MESA_platform_surfaceless) {
     const DeviceFns f = load_device_fns();
     EGLDisplay d = f.get_platform_display ? f.get_platform_display(EGL_PLATFORM_SURFACELESS_MESA,
                                                                    EGL_DEFAULT_DISPLAY, nullptr)
                                           : EGL_NO_DISPLAY;
     if (d != EGL_NO_DISPLAY) {
-      candidates.push_back({"EGL_MESA_platform_surfaceless", d});
+      out.push_back({"EGL_MESA_platform_surfaceless", d});
     } else {
       failures.push_back("EGL_MESA_platform_surfaceless: no display: " +
                          egl_error_name(eglGetError()));
@@ -275,85 +273,94 @@ EglContext::EglContext(const std::vector<EGLDisplay>& in_use) {
     failures.push_back("EGL_MESA_platform_surfaceless: not supported by the EGL client library");
   }
   if (EGLDisplay d = eglGetDisplay(EGL_DEFAULT_DISPLAY); d != EGL_NO_DISPLAY) {
-    candidates.push_back({"default display", d});
+    out.push_back({"default display", d});
   } else {
     failures.push_back("default display: eglGetDisplay failed: " + egl_error_name(eglGetError()));
   }
+  return out;
+}
 
-  for (const auto& c : candidates) {
-    auto fail = [&](const std::string& what) {
-      failures.push_back(c.name + ": " + what + ": " + egl_error_name(eglGetError()));
-    };
+// An ES 3 context on `c`'s display, current on this thread; or nothing, with why in `failures`
+// (and the display released again).
+struct OpenContext {
+  EGLContext context = EGL_NO_CONTEXT;
+  EGLSurface surface = EGL_NO_SURFACE;  // a 1x1 pbuffer, only without surfaceless contexts
+  bool reports_resets = false;
+};
+std::optional<OpenContext> open_context(const Candidate& c, std::vector<std::string>& failures) {
+  auto fail = [&](const std::string& what) {
+    failures.push_back(c.name + ": " + what + ": " + egl_error_name(eglGetError()));
+  };
+  EGLint major = 0, minor = 0;
+  if (!eglInitialize(c.display, &major, &minor)) {
+    fail("eglInitialize failed");
+    return std::nullopt;
+  }
+  // From here on a failure must release the display again.
+  auto give_up = [&](const std::string& what) {
+    fail(what);
+    eglTerminate(c.display);
+    return std::nullopt;
+  };
+  if (!eglBindAPI(EGL_OPENGL_ES_API)) return give_up("eglBindAPI(EGL_OPENGL_ES_API) failed");
+  const DisplayExtensions ext = DisplayExtensions::query(c.display);
+  const bool surfaceless = ext.KHR_surfaceless_context;
+  // EGL_SURFACE_TYPE defaults to EGL_WINDOW_BIT, and device and surfaceless displays have no
+  // window configs: ask for no surface type at all when no surface will be made.
+  const EGLint config_attribs[] = {EGL_SURFACE_TYPE,
+                                   surfaceless ? 0 : EGL_PBUFFER_BIT,
+                                   EGL_RENDERABLE_TYPE,
+                                   EGL_OPENGL_ES3_BIT,
+                                   EGL_RED_SIZE,
+                                   8,
+                                   EGL_GREEN_SIZE,
+                                   8,
+                                   EGL_BLUE_SIZE,
+                                   8,
+                                   EGL_NONE};
+  EGLConfig config = nullptr;
+  EGLint num_configs = 0;
+  if (!eglChooseConfig(c.display, config_attribs, &config, 1, &num_configs) || num_configs < 1)
+    return give_up("no OpenGL ES 3 config");
+  OpenContext out;
+  out.context = create_es3_context(c.display, ext, config, out.reports_resets);
+  if (out.context == EGL_NO_CONTEXT) return give_up("eglCreateContext (ES 3.0) failed");
+  if (!surfaceless) {  // without EGL_KHR_surfaceless_context, current needs a surface
+    const EGLint pbuffer_attribs[] = {EGL_WIDTH, 1, EGL_HEIGHT, 1, EGL_NONE};
+    out.surface = eglCreatePbufferSurface(c.display, config, pbuffer_attribs);
+    if (out.surface == EGL_NO_SURFACE) {
+      eglDestroyContext(c.display, out.context);
+      return give_up("no surfaceless context and eglCreatePbufferSurface failed");
+    }
+  }
+  if (!eglMakeCurrent(c.display, out.surface, out.surface, out.context)) {
+    if (out.surface != EGL_NO_SURFACE) eglDestroySurface(c.display, out.surface);
+    eglDestroyContext(c.display, out.context);
+    return give_up("eglMakeCurrent failed");
+  }
+  return out;
+}
+
+}  // namespace
+
+EglContext::EglContext(const std::vector<EGLDisplay>& in_use) {
+  std::lock_guard lifecycle(display_lifecycle_mutex());
+  std::vector<std::string> failures;
+  for (const auto& c : candidates(failures)) {
     if (std::find(in_use.begin(), in_use.end(), c.display) != in_use.end()) {
       failures.push_back(c.name + ": in use by another renderer of this process");
       continue;
     }
-    EGLint major = 0, minor = 0;
-    if (!eglInitialize(c.display, &major, &minor)) {
-      fail("eglInitialize failed");
-      continue;
-    }
-    // From here on a failure must release the display again.
-    auto give_up = [&](const std::string& what) {
-      fail(what);
-      eglTerminate(c.display);
-    };
-    if (!eglBindAPI(EGL_OPENGL_ES_API)) {
-      give_up("eglBindAPI(EGL_OPENGL_ES_API) failed");
-      continue;
-    }
-    const DisplayExtensions ext = DisplayExtensions::query(c.display);
-    const bool surfaceless = ext.KHR_surfaceless_context;
-    // EGL_SURFACE_TYPE defaults to EGL_WINDOW_BIT, and device and surfaceless displays have no
-    // window configs: ask for no surface type at all when no surface will be made.
-    const EGLint config_attribs[] = {EGL_SURFACE_TYPE,
-                                     surfaceless ? 0 : EGL_PBUFFER_BIT,
-                                     EGL_RENDERABLE_TYPE,
-                                     EGL_OPENGL_ES3_BIT,
-                                     EGL_RED_SIZE,
-                                     8,
-                                     EGL_GREEN_SIZE,
-                                     8,
-                                     EGL_BLUE_SIZE,
-                                     8,
-                                     EGL_NONE};
-    EGLConfig config = nullptr;
-    EGLint num_configs = 0;
-    if (!eglChooseConfig(c.display, config_attribs, &config, 1, &num_configs) || num_configs < 1) {
-      give_up("no OpenGL ES 3 config");
-      continue;
-    }
-    bool reports_resets = false;
-    EGLContext ctx = create_es3_context(c.display, ext, config, reports_resets);
-    if (ctx == EGL_NO_CONTEXT) {
-      give_up("eglCreateContext (ES 3.0) failed");
-      continue;
-    }
-    EGLSurface surface = EGL_NO_SURFACE;
-    if (!surfaceless) {  // without EGL_KHR_surfaceless_context, current needs a surface
-      const EGLint pbuffer_attribs[] = {EGL_WIDTH, 1, EGL_HEIGHT, 1, EGL_NONE};
-      surface = eglCreatePbufferSurface(c.display, config, pbuffer_attribs);
-      if (surface == EGL_NO_SURFACE) {
-        eglDestroyContext(c.display, ctx);
-        give_up("no surfaceless context and eglCreatePbufferSurface failed");
-        continue;
-      }
-    }
-    if (!eglMakeCurrent(c.display, surface, surface, ctx)) {
-      if (surface != EGL_NO_SURFACE) eglDestroySurface(c.display, surface);
-      eglDestroyContext(c.display, ctx);
-      give_up("eglMakeCurrent failed");
-      continue;
-    }
+    const auto opened = open_context(c, failures);
+    if (!opened) continue;
     display_ = c.display;
-    context_ = ctx;
-    surface_ = surface;
-    path_ = c.name + (surfaceless ? "" : " (pbuffer)");
-    if (reports_resets) reset_status_ = reset_status_function();
+    context_ = opened->context;
+    surface_ = opened->surface;
+    path_ = c.name + (opened->surface == EGL_NO_SURFACE ? "" : " (pbuffer)");
+    if (opened->reports_resets) reset_status_ = reset_status_function();
     for (const auto& f : failures) log::debug("render", "EGL path not taken: " + f);
     return;
   }
-
   std::string message = "no usable EGL display for OpenGL ES 3.0; tried:";
   for (const auto& f : failures) message += "\n  " + f;
   throw std::runtime_error(message);
