@@ -9,7 +9,8 @@
 #                       -O0 by default: the test code is a third of the plain build's CPU time
 #                       at -O2, and it only drives and checks; what the tests time runs in the
 #                       libraries, at the build's own optimisation.
-#  LITSTREAM_UNFUZZED_CXX_FLAGS  extra flags for the bench and litstream_net's connection code
+#  LITSTREAM_UNFUZZED_CXX_FLAGS  extra flags for the bench, the WebSocket stream
+#                       (litstream_ws) and litstream_net's connection code
 #                       (the sessions, listener, server and probe: litstream_net_connection_sources
 #                       below), which no fuzzer runs. scripts/sanitize.sh gives -O0 (with the
 #                       tests at -O0 too, the ASan build takes about 470 CPU-s instead of 870;
@@ -91,9 +92,11 @@ function(litstream_apply_build_speed)
   endif()
   if(LITSTREAM_UNFUZZED_CXX_FLAGS)
     separate_arguments(unfuzzed_flags UNIX_COMMAND "${LITSTREAM_UNFUZZED_CXX_FLAGS}")
-    if(TARGET litstream_bench)
-      target_compile_options(litstream_bench PRIVATE ${unfuzzed_flags})
-    endif()
+    foreach(t litstream_bench litstream_ws)
+      if(TARGET ${t})
+        target_compile_options(${t} PRIVATE ${unfuzzed_flags})
+      endif()
+    endforeach()
     if(TARGET litstream_net)
       list(TRANSFORM litstream_net_connection_sources PREPEND ${PROJECT_SOURCE_DIR}/server/net/)
       # A file with its own options is compiled on its own, outside the unity batches.

@@ -23,6 +23,7 @@ add_subdirectory(protocol)
 add_subdirectory(encode)
 add_subdirectory(render)
 add_subdirectory(stream)
+add_subdirectory(ws)
 add_subdirectory(net)
 add_subdirectory(bench)
 

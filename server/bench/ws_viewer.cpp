@@ -2,8 +2,11 @@
 #include "bench/ws_viewer.hpp"
 
 #include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/post.hpp>
 #include <boost/asio/strand.hpp>
+#include <boost/beast/websocket/error.hpp>
 #include <cstdlib>
+#include <cstring>
 #include <nlohmann/json.hpp>
 
 namespace litstream::bench {
@@ -32,21 +35,16 @@ Viewer::Viewer(asio::io_context& ioc, std::uint16_t port, std::string target)
 
 void Viewer::start() {
   asio::post(ws_.get_executor(), [self = shared_from_this()] {
-    auto& sock = beast::get_lowest_layer(self->ws_);
-    sock.expires_after(std::chrono::seconds(10));
-    sock.async_connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), self->port_),
-                       [self](beast::error_code ec) { self->on_connect(ec); });
+    self->ws_.connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), self->port_),
+                      std::chrono::seconds(10),
+                      [self](beast::error_code ec) { self->on_connect(ec); });
   });
 }
 
 void Viewer::on_connect(beast::error_code ec) {
   if (ec) return fail("connect", ec);
-  beast::get_lowest_layer(ws_).socket().set_option(tcp::no_delay(true), ec);
-  beast::get_lowest_layer(ws_).expires_never();
-  ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::client));
-  ws_.read_message_max(64u << 20);
-  ws_.async_handshake("127.0.0.1:" + std::to_string(port_), target_,
-                      [self = shared_from_this()](beast::error_code e) { self->on_handshake(e); });
+  ws_.handshake("127.0.0.1:" + std::to_string(port_), target_, {}, 64u << 20, true,
+                [self = shared_from_this()](beast::error_code e) { self->on_handshake(e); });
 }
 
 void Viewer::on_handshake(beast::error_code ec) {
@@ -62,9 +60,8 @@ void Viewer::on_handshake(beast::error_code ec) {
 }
 
 void Viewer::do_read() {
-  ws_.async_read(buffer_, [self = shared_from_this()](beast::error_code ec, std::size_t n) {
-    self->on_read(ec, n);
-  });
+  ws_.read(
+      [self = shared_from_this()](beast::error_code ec, std::size_t n) { self->on_read(ec, n); });
 }
 
 void Viewer::on_read(beast::error_code ec, std::size_t bytes) {
@@ -79,8 +76,7 @@ void Viewer::on_read(beast::error_code ec, std::size_t bytes) {
   }
   const auto now = Clock::now();
   if (ws_.got_text()) {
-    const std::string text = beast::buffers_to_string(buffer_.data());
-    buffer_.consume(buffer_.size());
+    const std::string text(ws_.message());
     if (text.starts_with("{\"type\":\"frame\"")) {
       if (auto v = quick_version(text)) meta_version_ = *v;
     } else if (text.starts_with("{\"type\":\"state\"")) {  // a JSON frame state
@@ -107,14 +103,12 @@ void Viewer::on_read(beast::error_code ec, std::size_t bytes) {
     // A binary frame state ("LSF1", its params version a double at byte 16), else a JPEG
     // announced by the "frame" message before it.
     std::uint64_t version = meta_version_;
-    char magic[4] = {};
-    asio::buffer_copy(asio::buffer(magic), buffer_.data());
-    if (bytes >= 24 && std::string_view(magic, 4) == "LSF1") {
+    const std::string_view message = ws_.message();
+    if (bytes >= 24 && message.starts_with("LSF1")) {
       double v = 0.0;
-      asio::buffer_copy(asio::buffer(&v, sizeof v), buffer_.data() + 16);
+      std::memcpy(&v, message.data() + 16, sizeof v);
       version = std::uint64_t(v);
     }
-    buffer_.consume(buffer_.size());
     record_arrival(now, bytes, version);
   }
   do_read();
@@ -143,14 +137,13 @@ void Viewer::send_text(std::string text) {
 void Viewer::pump() {
   if (!open_io_ || writing_ || closing_ || outbox_.empty()) return;
   writing_ = true;
-  ws_.text(true);
-  ws_.async_write(asio::buffer(outbox_.front()),
-                  [self = shared_from_this()](beast::error_code ec, std::size_t) {
-                    self->writing_ = false;
-                    self->outbox_.pop_front();
-                    if (ec) return self->fail("write", ec);
-                    self->pump();
-                  });
+  ws_.write(asio::buffer(outbox_.front()), true,
+            [self = shared_from_this()](beast::error_code ec, std::size_t) {
+              self->writing_ = false;
+              self->outbox_.pop_front();
+              if (ec) return self->fail("write", ec);
+              self->pump();
+            });
 }
 
 void Viewer::close() {
@@ -159,14 +152,14 @@ void Viewer::close() {
     self->closing_ = true;
     if (!self->open_io_) {
       beast::error_code ignored;
-      beast::get_lowest_layer(self->ws_).socket().close(ignored);
+      self->ws_.socket().close(ignored);
       std::lock_guard lock(self->mutex_);
       self->finished_ = true;
       self->cv_.notify_all();
       return;
     }
     // A close handshake; the pending read completes with `closed` (or the timeout fires).
-    self->ws_.async_close(websocket::close_code::normal, [self](beast::error_code) {});
+    self->ws_.close(websocket::close_code::normal, [self](beast::error_code) {});
   });
 }
 

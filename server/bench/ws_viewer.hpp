@@ -6,8 +6,6 @@
 
 #include <boost/asio/executor_work_guard.hpp>
 #include <boost/asio/io_context.hpp>
-#include <boost/beast/core.hpp>
-#include <boost/beast/websocket.hpp>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -18,6 +16,8 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "ws/stream.hpp"
 
 namespace litstream::bench {
 
@@ -54,8 +54,7 @@ class Viewer : public std::enable_shared_from_this<Viewer> {
   // A frame (JPEG or frame state) of `bytes` with params `version` arrived.
   void record_arrival(Clock::time_point now, std::size_t bytes, std::uint64_t version);
 
-  boost::beast::websocket::stream<boost::beast::tcp_stream> ws_;
-  boost::beast::flat_buffer buffer_;
+  ws::Stream ws_;
   const std::uint16_t port_;
   const std::string target_;
   std::deque<std::string> outbox_;  // io thread only

@@ -7,7 +7,7 @@ add_library(litstream_net STATIC routes.cpp static_files.cpp origin_policy.cpp r
 litstream_expose(litstream_net net PUBLIC)
 target_compile_definitions(litstream_net PUBLIC BOOST_ASIO_NO_DEPRECATED)
 target_link_libraries(litstream_net PUBLIC litstream_stream litstream_params litstream_protocol
-                      litstream_common Boost::boost Threads::Threads)
+                      litstream_common litstream_ws Boost::boost Threads::Threads)
 
 # litstream-probe: fps and change-to-frame latency of a running server (see stream_probe.hpp).
 add_executable(litstream-probe probe_main.cpp)

@@ -5,7 +5,8 @@
 #include <boost/asio/strand.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
-#include <boost/beast/websocket.hpp>
+#include <boost/beast/websocket/error.hpp>    // websocket::error, for the sessions
+#include <boost/beast/websocket/rfc6455.hpp>  // websocket::is_upgrade, close codes
 #include <string>
 #include <string_view>
 

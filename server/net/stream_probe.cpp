@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "net/http_types.hpp"
+#include "ws/stream.hpp"
 
 namespace litstream::net {
 
@@ -17,14 +18,14 @@ using Clock = std::chrono::steady_clock;
 
 class Probe {
  public:
-  explicit Probe(const ProbeOptions& o) : o_(o), ws_(ioc_), http_(ioc_) {}
+  explicit Probe(const ProbeOptions& o) : o_(o), ws_(ioc_.get_executor()), http_(ioc_) {}
 
   ProbeResult run() {
     const tcp::endpoint ep(asio::ip::make_address(o_.host), o_.port);
     const std::string base = "/api/rooms/" + o_.room;
-    connect(beast::get_lowest_layer(ws_), ep);
-    ws_.read_message_max(64u << 20);
-    wait_for([&](auto done) { ws_.async_handshake(o_.host, base + "/ws", done); }, "handshake");
+    wait_for([&](auto done) { ws_.connect(ep, std::chrono::milliseconds(0), done); }, "connect");
+    wait_for([&](auto done) { ws_.handshake(o_.host, base + "/ws", {}, 64u << 20, false, done); },
+             "handshake");
     connect(http_, ep);
 
     ProbeResult r;
@@ -68,7 +69,7 @@ class Probe {
       r.http_latency_ms.push_back(std::chrono::duration<double>(Clock::now() - t0).count() * 1e3);
     }
     beast::error_code ignored;
-    ws_.next_layer().socket().close(ignored);
+    ws_.socket().close(ignored);
     http_.socket().close(ignored);
     return r;
   }
@@ -88,7 +89,7 @@ class Probe {
     while (!done && Clock::now() < deadline) ioc_.run_one_until(deadline);
     if (!done) {
       beast::error_code ignored;
-      ws_.next_layer().socket().close(ignored);
+      ws_.socket().close(ignored);
       http_.socket().close(ignored);
       ioc_.restart();
       ioc_.run_for(std::chrono::milliseconds(200));
@@ -118,19 +119,17 @@ class Probe {
   }
 
   void write_ws(const std::string& text) {
-    ws_.text(true);
-    wait_for([&](auto done) { ws_.async_write(asio::buffer(text), done); }, "WebSocket write");
+    wait_for([&](auto done) { ws_.write(asio::buffer(text), true, done); }, "WebSocket write");
   }
 
   // Reads one message; text messages update what the probe knows.
   bool read_message() {
-    ws_buffer_.consume(ws_buffer_.size());
-    wait_for([&](auto done) { ws_.async_read(ws_buffer_, done); }, "a WebSocket message");
+    wait_for([&](auto done) { ws_.read(done); }, "a WebSocket message");
     if (!ws_.got_text()) {
-      last_jpeg_bytes_ = ws_buffer_.size();
+      last_jpeg_bytes_ = ws_.message().size();
       return true;
     }
-    const auto msg = nlohmann::json::parse(beast::buffers_to_string(ws_buffer_.data()));
+    const auto msg = nlohmann::json::parse(ws_.message());
     const std::string type = msg.value("type", "");
     if (type == "frame") pending_version_ = msg.value("version", std::uint64_t{0});
     if (type == "params")
@@ -158,9 +157,8 @@ class Probe {
 
   const ProbeOptions& o_;
   asio::io_context ioc_;
-  websocket::stream<beast::tcp_stream> ws_;
+  ws::Stream ws_;
   beast::tcp_stream http_;
-  beast::flat_buffer ws_buffer_;
   beast::flat_buffer http_buffer_;
   std::size_t last_jpeg_bytes_ = 0;
   std::uint64_t pending_version_ = 0;

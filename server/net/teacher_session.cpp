@@ -21,27 +21,23 @@ TeacherSession::TeacherSession(tcp::socket&& socket, ServerState& state, std::st
     : ws_(std::move(socket)), strand_(ws_.get_executor()), state_(state), klass_(std::move(klass)),
       timer_(strand_) {
   beast::error_code ec;
-  const auto ep = ws_.next_layer().socket().remote_endpoint(ec);
+  const auto ep = ws_.socket().remote_endpoint(ec);
   if (!ec) client_ = ep.address().to_string();
 }
 
 TeacherSession::~TeacherSession() { state_.sessions.remove(this); }
 
 void TeacherSession::run(Request req) {
-  ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
-  ws_.set_option(websocket::stream_base::decorator(
-      [](websocket::response_type& res) { set_common_headers(res); }));
-  ws_.read_message_max(state_.config.ws_message_limit);
-  ws_.auto_fragment(false);
-  ws_.async_accept(req, beast::bind_front_handler(&TeacherSession::on_accept, shared_from_this()));
+  ws_.accept(req, state_.config.ws_message_limit, set_common_headers,
+             beast::bind_front_handler(&TeacherSession::on_accept, shared_from_this()));
 }
 
 void TeacherSession::shutdown() {
   asio::post(strand_, [self = shared_from_this()] {
     if (self->finished_) return;
     self->timer_.cancel();
-    self->ws_.async_close(websocket::close_code::going_away,
-                          [self](beast::error_code) { self->finish(); });
+    self->ws_.close(websocket::close_code::going_away,
+                    [self](beast::error_code) { self->finish(); });
   });
 }
 
@@ -51,9 +47,9 @@ void TeacherSession::on_accept(beast::error_code ec) {
     open_sessions.fetch_sub(1);
     finished_ = true;
     log::warn("class", "refused a teacher page: " + std::to_string(kMaxSessions) + " are open");
-    ws_.async_close(websocket::close_reason(websocket::close_code::try_again_later,
-                                            "too many teacher pages open"),
-                    [self = shared_from_this()](beast::error_code) {});
+    ws_.close(websocket::close_reason(websocket::close_code::try_again_later,
+                                      "too many teacher pages open"),
+              [self = shared_from_this()](beast::error_code) {});
     return;
   }
   counted_ = true;
@@ -63,15 +59,12 @@ void TeacherSession::on_accept(beast::error_code ec) {
 }
 
 void TeacherSession::do_read() {
-  ws_.async_read(read_buffer_,
-                 beast::bind_front_handler(&TeacherSession::on_read, shared_from_this()));
+  ws_.read(beast::bind_front_handler(&TeacherSession::on_read, shared_from_this()));
 }
 
 void TeacherSession::on_read(beast::error_code ec, std::size_t) {
   if (ec) return finish();
-  const std::string text = beast::buffers_to_string(read_buffer_.data());
-  read_buffer_.consume(read_buffer_.size());
-  handle_text(text);
+  handle_text(std::string(ws_.message()));
   do_read();
 }
 
@@ -150,18 +143,16 @@ void TeacherSession::pump() {
   }
   writing_ = true;
   sending_binary_ = false;
-  ws_.text(true);
-  ws_.async_write(asio::buffer(sending_->text),
-                  beast::bind_front_handler(&TeacherSession::on_write, shared_from_this()));
+  ws_.write(asio::buffer(sending_->text), true,
+            beast::bind_front_handler(&TeacherSession::on_write, shared_from_this()));
 }
 
 void TeacherSession::on_write(beast::error_code ec, std::size_t bytes) {
   if (ec) return finish();
   if (!sending_binary_ && sending_->binary) {
     sending_binary_ = true;
-    ws_.binary(true);
-    ws_.async_write(asio::buffer(*sending_->binary),
-                    beast::bind_front_handler(&TeacherSession::on_write, shared_from_this()));
+    ws_.write(asio::buffer(*sending_->binary), false,
+              beast::bind_front_handler(&TeacherSession::on_write, shared_from_this()));
     return;
   }
   state_.metrics.bytes_sent.fetch_add(bytes, std::memory_order_relaxed);

@@ -16,6 +16,7 @@
 #include "net/http_types.hpp"
 #include "net/server_state.hpp"
 #include "stream/tile_feed.hpp"
+#include "ws/stream.hpp"
 
 namespace litstream::net {
 
@@ -46,12 +47,11 @@ class TeacherSession : public std::enable_shared_from_this<TeacherSession>, publ
   void on_write(beast::error_code ec, std::size_t bytes);
   void finish();
 
-  websocket::stream<beast::tcp_stream> ws_;
+  ws::Stream ws_;
   asio::any_io_executor strand_;
   ServerState& state_;
   const std::string klass_;  // "" : every room of the server
   std::string client_;
-  beast::flat_buffer read_buffer_;
   asio::steady_timer timer_;
   std::optional<stream::TileFeed> feed_;  // made once the admin token was accepted
   int ticks_ = 0;

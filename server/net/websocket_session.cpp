@@ -20,7 +20,7 @@ WebsocketSession::WebsocketSession(tcp::socket&& socket, ServerState& state,
     : ws_(std::move(socket)), strand_(ws_.get_executor()), state_(state), room_(std::move(room)),
       stats_timer_(strand_), limiter_(state.config.patch_rate, state.config.patch_rate) {
   beast::error_code ec;
-  const auto ep = ws_.next_layer().socket().remote_endpoint(ec);
+  const auto ep = ws_.socket().remote_endpoint(ec);
   if (!ec) {
     client_ = ep.address().to_string();
     peer_ = client_ + ":" + std::to_string(ep.port());
@@ -35,16 +35,8 @@ WebsocketSession::~WebsocketSession() {
 
 void WebsocketSession::run(Request req) {
   // The HTTP session already ran on this strand; the handshake continues here.
-  ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
-  ws_.set_option(websocket::stream_base::decorator(
-      [](websocket::response_type& res) { set_common_headers(res); }));
-  ws_.read_message_max(state_.config.ws_message_limit);
-  // One WebSocket frame per message: with auto_fragment on, Beast cuts every message at its
-  // 4 KiB write buffer, so a 32 KiB JPEG took 8 frames and 8 sendmsg calls. Unfragmented, a
-  // server frame (never masked) goes out as header + payload in one gathered write.
-  ws_.auto_fragment(false);
-  ws_.async_accept(req,
-                   beast::bind_front_handler(&WebsocketSession::on_accept, shared_from_this()));
+  ws_.accept(req, state_.config.ws_message_limit, set_common_headers,
+             beast::bind_front_handler(&WebsocketSession::on_accept, shared_from_this()));
 }
 
 void WebsocketSession::on_accept(beast::error_code ec) {
@@ -73,8 +65,7 @@ void WebsocketSession::on_accept(beast::error_code ec) {
 }
 
 void WebsocketSession::do_read() {
-  ws_.async_read(read_buffer_,
-                 beast::bind_front_handler(&WebsocketSession::on_read, shared_from_this()));
+  ws_.read(beast::bind_front_handler(&WebsocketSession::on_read, shared_from_this()));
 }
 
 void WebsocketSession::on_read(beast::error_code ec, std::size_t) {
@@ -86,18 +77,12 @@ void WebsocketSession::on_read(beast::error_code ec, std::size_t) {
       log::debug("ws", "viewer " + peer_ + ": " + ec.message());
     return finish();
   }
-  if (!admit_message()) {
-    read_buffer_.consume(read_buffer_.size());
-    return do_read();
-  }
+  if (!admit_message()) return do_read();
   if (!ws_.got_text()) {
-    read_buffer_.consume(read_buffer_.size());
     send_error("binary messages are not understood; send JSON text", "");
     return do_read();
   }
-  const std::string text = beast::buffers_to_string(read_buffer_.data());
-  read_buffer_.consume(read_buffer_.size());
-  handle_text(text);
+  handle_text(std::string(ws_.message()));
   do_read();
 }
 
@@ -246,9 +231,8 @@ void WebsocketSession::pump() {
     pending_frame_.reset();
     lock.unlock();
     sending_ = Sending::Meta;
-    ws_.text(true);
-    ws_.async_write(asio::buffer(sending_frame_->meta_json),
-                    beast::bind_front_handler(&WebsocketSession::on_write, shared_from_this()));
+    ws_.write(asio::buffer(sending_frame_->meta_json), true,
+              beast::bind_front_handler(&WebsocketSession::on_write, shared_from_this()));
     return;
   }
   if (pending_state_) {
@@ -275,17 +259,15 @@ void WebsocketSession::pump() {
 
 void WebsocketSession::write_text() {
   sending_ = Sending::Text;
-  ws_.text(true);
-  ws_.async_write(asio::buffer(sending_text_),
-                  beast::bind_front_handler(&WebsocketSession::on_write, shared_from_this()));
+  ws_.write(asio::buffer(sending_text_), true,
+            beast::bind_front_handler(&WebsocketSession::on_write, shared_from_this()));
 }
 
 void WebsocketSession::write_state(bool as_json) {
   sending_ = Sending::State;
-  ws_.text(as_json);
   const std::string& message = as_json ? sending_state_->json : sending_state_->binary;
-  ws_.async_write(asio::buffer(message),
-                  beast::bind_front_handler(&WebsocketSession::on_write, shared_from_this()));
+  ws_.write(asio::buffer(message), as_json,
+            beast::bind_front_handler(&WebsocketSession::on_write, shared_from_this()));
 }
 
 void WebsocketSession::on_write(beast::error_code ec, std::size_t bytes) {
@@ -298,9 +280,8 @@ void WebsocketSession::on_write(beast::error_code ec, std::size_t bytes) {
   }
   if (sending_ == Sending::Meta) {
     sending_ = Sending::Jpeg;
-    ws_.binary(true);
-    ws_.async_write(asio::buffer(sending_frame_->image),
-                    beast::bind_front_handler(&WebsocketSession::on_write, shared_from_this()));
+    ws_.write(asio::buffer(sending_frame_->image), false,
+              beast::bind_front_handler(&WebsocketSession::on_write, shared_from_this()));
     return;
   }
   if (sending_ == Sending::Jpeg) {
@@ -367,8 +348,8 @@ void WebsocketSession::on_room_closed() {
 
 void WebsocketSession::do_close() {
   close_sent_ = true;
-  ws_.async_close(websocket::close_reason(websocket::close_code::going_away, close_reason_),
-                  [self = shared_from_this()](beast::error_code) {});
+  ws_.close(websocket::close_reason(websocket::close_code::going_away, close_reason_),
+            [self = shared_from_this()](beast::error_code) {});
 }
 
 void WebsocketSession::finish() {

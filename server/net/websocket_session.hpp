@@ -18,6 +18,7 @@
 #include "net/rate_limiter.hpp"
 #include "net/server_state.hpp"
 #include "stream/subscriber.hpp"
+#include "ws/stream.hpp"
 
 namespace litstream::net {
 
@@ -61,11 +62,10 @@ class WebsocketSession : public std::enable_shared_from_this<WebsocketSession>,
   // A frame (JPEG) or frame state of `bytes` went out: `counter` and this viewer's stats.
   void count_frame_sent(std::atomic<std::uint64_t>& counter, std::size_t bytes);
 
-  websocket::stream<beast::tcp_stream> ws_;
+  ws::Stream ws_;
   asio::any_io_executor strand_;
   ServerState& state_;
   std::shared_ptr<stream::Room> room_;
-  beast::flat_buffer read_buffer_;
   asio::steady_timer stats_timer_;
   std::string peer_;    // address:port, for the log
   std::string client_;  // address, for the auth throttle

@@ -2,7 +2,7 @@
 add_library(litstream_itest_support STATIC server_process.cpp clients.cpp)
 target_compile_definitions(litstream_itest_support PUBLIC
   LITSTREAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" LITSTREAM_BINARY="$<TARGET_FILE:litstream>")
-target_link_libraries(litstream_itest_support PUBLIC Boost::boost nlohmann_json::nlohmann_json
+target_link_libraries(litstream_itest_support PUBLIC litstream_ws Boost::boost nlohmann_json::nlohmann_json
                       libjpeg-turbo::turbojpeg PNG::PNG GTest::gtest Threads::Threads)
 
 # A test binary that starts the real litstream binary: it is rebuilt with the server.

@@ -9,15 +9,15 @@
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
-#include <boost/beast/websocket.hpp>
 #include <sstream>
 #include <stdexcept>
+
+#include "ws/stream.hpp"
 
 namespace litstream::itest {
 
 namespace beast = boost::beast;
 namespace bhttp = beast::http;
-namespace websocket = beast::websocket;
 namespace asio = boost::asio;
 using tcp = asio::ip::tcp;
 
@@ -254,8 +254,7 @@ std::vector<WsFrameHeader> ws_frame_headers(std::uint16_t port, const std::strin
 
 struct WsClient::Impl {
   asio::io_context ioc;
-  websocket::stream<beast::tcp_stream> ws{ioc};
-  beast::flat_buffer buffer;
+  ws::Stream ws{ioc.get_executor()};
   bool read_pending = false;
   bool read_done = false;
   beast::error_code read_ec;
@@ -265,26 +264,22 @@ struct WsClient::Impl {
 WsClient::WsClient(std::uint16_t port, const std::string& target, int receive_buffer,
                    const std::vector<std::pair<std::string, std::string>>& headers)
     : impl_(std::make_unique<Impl>()) {
-  auto& sock = beast::get_lowest_layer(impl_->ws).socket();
+  auto& sock = impl_->ws.socket();
   sock.open(tcp::v4());
   bind_client_address(sock);
   if (receive_buffer > 0) sock.set_option(asio::socket_base::receive_buffer_size(receive_buffer));
   const auto deadline = std::chrono::steady_clock::now() + 10s;
   bool done = false;
   beast::error_code ec;
-  sock.async_connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port),
-                     [&](beast::error_code e) {
-                       ec = e;
-                       done = true;
-                     });
+  impl_->ws.connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port), 0ms,
+                    [&](beast::error_code e) {
+                      ec = e;
+                      done = true;
+                    });
   if (!run_until(impl_->ioc, done, deadline) || ec)
     throw std::runtime_error("ws connect failed: " + ec.message());
   done = false;
-  impl_->ws.read_message_max(64u << 20);
-  impl_->ws.set_option(websocket::stream_base::decorator([headers](websocket::request_type& req) {
-    for (const auto& [k, v] : headers) req.set(k, v);
-  }));
-  impl_->ws.async_handshake("127.0.0.1", target, [&](beast::error_code e) {
+  impl_->ws.handshake("127.0.0.1", target, headers, 64u << 20, false, [&](beast::error_code e) {
     ec = e;
     done = true;
   });
@@ -295,7 +290,7 @@ WsClient::WsClient(std::uint16_t port, const std::string& target, int receive_bu
 
 WsClient::~WsClient() {
   beast::error_code ignored;
-  beast::get_lowest_layer(impl_->ws).socket().close(ignored);
+  impl_->ws.socket().close(ignored);
   impl_->ioc.restart();
   impl_->ioc.poll();
 }
@@ -312,15 +307,14 @@ bool WsClient::send_message(const std::string& text, bool binary,
                             std::chrono::milliseconds timeout) {
   bool done = false;
   beast::error_code ec;
-  impl_->ws.binary(binary);
-  impl_->ws.async_write(asio::buffer(text), [&](beast::error_code e, std::size_t) {
+  impl_->ws.write(asio::buffer(text), !binary, [&](beast::error_code e, std::size_t) {
     ec = e;
     done = true;
   });
   const bool ok = run_until(impl_->ioc, done, std::chrono::steady_clock::now() + timeout);
   if (!ok) {  // the write must not outlive `text`
     beast::error_code ignored;
-    beast::get_lowest_layer(impl_->ws).socket().close(ignored);
+    impl_->ws.socket().close(ignored);
     impl_->is_closed = true;
     run_until(impl_->ioc, done, std::chrono::steady_clock::now() + 1s);
   }
@@ -332,7 +326,7 @@ std::optional<WsMessage> WsClient::read(std::chrono::milliseconds timeout) {
   if (!impl_->read_pending) {
     impl_->read_pending = true;
     impl_->read_done = false;
-    impl_->ws.async_read(impl_->buffer, [this](beast::error_code e, std::size_t) {
+    impl_->ws.read([this](beast::error_code e, std::size_t) {
       impl_->read_ec = e;
       impl_->read_done = true;
     });
@@ -344,9 +338,7 @@ std::optional<WsMessage> WsClient::read(std::chrono::milliseconds timeout) {
     impl_->is_closed = true;
     return std::nullopt;
   }
-  WsMessage m{impl_->ws.got_binary(), beast::buffers_to_string(impl_->buffer.data())};
-  impl_->buffer.consume(impl_->buffer.size());
-  return m;
+  return WsMessage{!impl_->ws.got_text(), std::string(impl_->ws.message())};
 }
 
 std::optional<nlohmann::json> WsClient::read_type(const std::string& type,
@@ -382,7 +374,7 @@ std::optional<WsClient::Frame> WsClient::read_frame(std::chrono::milliseconds ti
 
 bool WsClient::closed() const { return impl_->is_closed; }
 
-int WsClient::close_code() const { return static_cast<int>(impl_->ws.reason().code); }
+int WsClient::close_code() const { return impl_->ws.close_code(); }
 
 struct MjpegClient::Impl {
   asio::io_context ioc;
