@@ -30,7 +30,10 @@ add_subdirectory(bench)
 add_executable(litstream main.cpp cli/data_dir.cpp cli/render_command.cpp cli/serve_command.cpp
                cli/bench_command.cpp cli/option_list.cpp cli/read_options.cpp)
 litstream_expose(litstream cli PRIVATE)
-target_compile_definitions(litstream PRIVATE LITSTREAM_SOURCE_DATA_DIR="${LITSTREAM_DATA_DIR}")
+# Only the file that reads it: the other files' objects do not depend on where the checkout is
+# (so a ccache serves them to another checkout, the image's build included).
+set_source_files_properties(cli/data_dir.cpp PROPERTIES
+  COMPILE_DEFINITIONS LITSTREAM_SOURCE_DATA_DIR="${LITSTREAM_DATA_DIR}")
 set_target_properties(litstream PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(litstream PRIVATE litstream_bench litstream_net litstream_stream litstream_render
                       litstream_encode litstream_params litstream_common Boost::program_options)
