@@ -19,32 +19,29 @@ FROM ${DEBIAN_IMAGE} AS build
 # Two packages a bare Debian lacks that install-deps.sh does not list yet (a no-op once it
 # does; developer machines happen to have both): libopengl-dev (FindOpenGL with COMPONENTS EGL
 # requires libOpenGL.so) and libjpeg62-turbo-dev (libturbojpeg0-dev's CMake config checks that
-# libjpeg.so.62 and libjpeg.a exist). And ccache, used only when a cache is mounted (below).
+# libjpeg.so.62 and libjpeg.a exist).
 COPY scripts/install-deps.sh /src/scripts/install-deps.sh
 RUN /src/scripts/install-deps.sh build \
- && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends libopengl-dev libjpeg62-turbo-dev ccache \
+ && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends libopengl-dev libjpeg62-turbo-dev \
  && rm -rf /var/lib/apt/lists/*
 
 # Only what the build reads: tests/ are off, so the test sources are not part of the image.
 COPY CMakeLists.txt /src/
 COPY cmake/ /src/cmake/
-COPY scripts/build.sh /src/scripts/build.sh
 COPY server/ /src/server/
 COPY shaders/ /src/shaders/
 COPY web_client/ /src/web_client/
 COPY textures/ /src/textures/
 
-# Compiled by the script and with the flags of a machine's build (scripts/build.sh, as
-# scripts/serve.sh and CI build; warnings are errors, as in CI), so the same sources give the
-# same objects: with a ccache of such a build mounted at /ccache (podman build -v DIR:/ccache,
-# as tests/container/test_container.sh does) the compiles are cache hits. Without one, ccache
-# stays off. Installed stripped: the line tables of -g1 do not reach the image.
-RUN if [ -d /ccache ]; then export CCACHE_DIR=/ccache CCACHE_STATSLOG=/tmp/ccache-stats.log; \
-    else export CCACHE_DISABLE=1; fi \
- && /src/scripts/build.sh -DLITSTREAM_WERROR=ON -DLITSTREAM_BUILD_TESTS=OFF \
-                          -DCMAKE_INSTALL_PREFIX=/opt/litstream \
- && if [ -d /ccache ]; then echo "ccache of this build:" && ccache --show-log-stats; fi \
- && cmake --install /src/build --strip \
+# A unity build, each library's sources compiled as one file (batch size 0): the same code in
+# less CPU time (2 cores: 145 core-s, against 181 with CMake's batches of 8;
+# cmake/LitstreamBuildSpeed.cmake). No ccache: a machine's cache could not serve this stage,
+# whose Debian packages (glibc's headers, say) are the mirror's newest, not the machine's.
+RUN cmake -S /src -B /build -DCMAKE_BUILD_TYPE=Release -DLITSTREAM_BUILD_TESTS=OFF \
+          -DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=0 \
+          -DCMAKE_INSTALL_PREFIX=/opt/litstream \
+ && cmake --build /build -j"$(nproc)" --target litstream \
+ && cmake --install /build --strip \
  && test -x /opt/litstream/bin/litstream \
  && test -d /opt/litstream/share/litstream/shaders
 

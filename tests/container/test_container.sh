@@ -7,7 +7,6 @@
 #
 #   tests/container/test_container.sh            # uses podman's layer cache (warm build)
 #   LITSTREAM_CONTAINER_NO_CACHE=1 tests/container/test_container.sh   # cold build
-#   LITSTREAM_CONTAINER_CCACHE=0 ...   # without this machine's ccache (mounted by default)
 #   LITSTREAM_CONTAINER_LOWPRIO=1 ...  # base images and image built at the lowest CPU priority
 #                                      # (scripts/test.sh runs this beside the other tests);
 #                                      # the checks of the running container are not
@@ -82,22 +81,11 @@ log "base images ready in $(($(date +%s) - t_base)) s"
 # --- build ------------------------------------------------------------------------------------
 cache=()
 [ -n "${LITSTREAM_CONTAINER_NO_CACHE:-}" ] && cache=(--no-cache)
-# This machine's ccache, mounted where the image's build stage looks for one: the image
-# compiles with scripts/build.sh's flags, so the objects of this checkout's build (scripts/test.sh
-# made them minutes before) are hits. LITSTREAM_CONTAINER_CCACHE=0 builds without it.
-ccache_mount=()
-ccache_dir=
-if [ "${LITSTREAM_CONTAINER_CCACHE:-1}" = 1 ] && command -v ccache >/dev/null; then
-  ccache_dir=$(ccache --get-config cache_dir)
-  mkdir -p "$ccache_dir"
-  ccache_mount=(--volume "$ccache_dir:/ccache")
-fi
-log "building $image from docker/Dockerfile${cache:+ (no cache)}${ccache_dir:+ (ccache: $ccache_dir)}"
+log "building $image from docker/Dockerfile${cache:+ (no cache)}"
 t0=$(date +%s.%N)
 # The build's RUN steps use the default bridge network (netavark), which reaches the mirror.
 if ! "${lowprio[@]}" timeout 2400 "${podman[@]}" build --format docker "${cache[@]}" "${ulimits[@]}" \
-       "${build_weight[@]}" "${ccache_mount[@]}" -f "$root/docker/Dockerfile" -t "$image" "$root" \
-       >"$tmp/build.log" 2>&1; then
+       "${build_weight[@]}" -f "$root/docker/Dockerfile" -t "$image" "$root" >"$tmp/build.log" 2>&1; then
   tail -40 "$tmp/build.log" >&2
   fail "podman build failed (log above)"
 fi
@@ -105,11 +93,6 @@ t1=$(date +%s.%N)
 build_s=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.0f", b - a }')
 size=$("${podman[@]}" image inspect --format '{{.Size}}' "$image")
 log "built in ${build_s} s; image size $((size / 1000000)) MB ($size bytes)"
-if [ -n "$ccache_dir" ]; then
-  # The build stage prints ccache's counts of its own compiles (none: it was in podman's cache).
-  hits=$(grep -Eo '^ +Hits: +[0-9]+ / +[0-9]+' "$tmp/build.log" | tr -s ' ' | cut -d' ' -f3,5 || true)
-  log "compiles from the ccache: ${hits:+${hits% *} hits of ${hits#* }}${hits:-none (build stage cached)}"
-fi
 
 # --- what the image declares ------------------------------------------------------------------
 inspect() { "${podman[@]}" image inspect --format "$1" "$image"; }
