@@ -30,15 +30,18 @@ std::vector<char*> c_args(std::vector<std::string>& args) {
 ServerProcess::ServerProcess(std::vector<std::string> args,
                              std::vector<std::pair<std::string, std::string>> env,
                              std::string stderr_file) {
-  std::vector<std::string> argv{
-      LITSTREAM_BINARY, "serve", "--host",     "127.0.0.1",
-      "--port",         "0",     "--shaders",  std::string(LITSTREAM_SOURCE_DIR) + "/shaders",
-      "--threads",      "2",     "--encoders", "2"};
-  if (std::find(args.begin(), args.end(), "--textures") ==
-      args.end()) {  // a test may bring its own
-    argv.push_back("--textures");
-    argv.push_back(std::string(LITSTREAM_SOURCE_DIR) + "/textures");
-  }
+  std::vector<std::string> argv{LITSTREAM_BINARY, "serve",
+                                "--host",         "127.0.0.1",
+                                "--port",         "0",
+                                "--shaders",      std::string(LITSTREAM_SOURCE_DIR) + "/shaders",
+                                "--threads",      "2"};
+  // Defaults a test may replace with its own.
+  const auto given = [&](const char* option) {
+    return std::find(args.begin(), args.end(), option) != args.end();
+  };
+  if (!given("--encoders")) argv.insert(argv.end(), {"--encoders", "2"});
+  if (!given("--textures"))
+    argv.insert(argv.end(), {"--textures", std::string(LITSTREAM_SOURCE_DIR) + "/textures"});
   for (auto& a : args) argv.push_back(std::move(a));
   int fds[2];
   if (pipe(fds) != 0) throw std::runtime_error("pipe failed");

@@ -235,8 +235,12 @@ TEST(ServerStream, PausedAndUnchangedIsNotRerendered) {
 
 // On llvmpipe with two cores a second render thread draws beside the first
 // (render_service.cpp); rooms still get every frame in order, none dropped as stale.
+// One encoder: with two, a frame whose encode is slow can finish after the room's next one and
+// is then dropped as stale by design (seen once under TSan); with one, frames leave the
+// encoder in the order the render threads handed them over, so a stale drop could only come
+// from the render threads.
 TEST(ServerStream, RoomsDrawnByTwoRenderThreadsStreamInOrder) {
-  ServerProcess server;
+  ServerProcess server({"--encoders", "1"});
   const auto port = server.port();
   const auto gl = http(port, "GET", "/healthz").json().value("gl_renderer", "");
   const int want =
