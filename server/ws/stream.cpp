@@ -1,8 +1,10 @@
 #include "ws/stream.hpp"
 
+#include <boost/asio/compose.hpp>
 #include <boost/beast/core/flat_buffer.hpp>
 #include <boost/beast/core/tcp_stream.hpp>
 #include <boost/beast/websocket/stream.hpp>
+#include <memory>
 
 namespace litstream::ws {
 
@@ -11,10 +13,69 @@ namespace beast = boost::beast;
 namespace websocket = beast::websocket;
 using tcp = asio::ip::tcp;
 
+namespace {
+
+// Beast's TCP stream with a teardown (the end of a close, found by Beast through ADL) that
+// reads what the peer still sends until it closes its end. Beast 1.81's own teardown for a TCP
+// socket stops after one read of at most 2 KiB: when it refuses an oversized message, most of
+// that message is still unread, and a socket closed over unread bytes is reset by the kernel,
+// so the peer loses the close frame (1009) just sent to it and sees the connection drop.
+class TcpStream : public beast::tcp_stream {
+ public:
+  using beast::tcp_stream::tcp_stream;
+};
+
+// How long a peer may go on sending after our close frame before the socket is closed anyway.
+constexpr std::chrono::seconds kTeardownLimit{5};
+
+class Teardown {
+ public:
+  Teardown(TcpStream& stream, beast::role_type role) : stream_(stream), role_(role) {}
+
+  template <class Self>
+  void operator()(Self& self, beast::error_code ec = {}, std::size_t = 0) {
+    if (!started_) {
+      started_ = true;
+      // The server ends its side first (RFC 6455 7.1.1); a failure shows in the read below.
+      if (role_ == beast::role_type::server)
+        stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
+    } else if (ec) {
+      return finish(self, ec == asio::error::eof ? beast::error_code{} : ec);
+    }
+    stream_.expires_after(kTeardownLimit);
+    stream_.async_read_some(asio::buffer(discard_.get(), kDiscardBytes), std::move(self));
+  }
+
+ private:
+  template <class Self>
+  void finish(Self& self, beast::error_code ec) {
+    stream_.expires_never();
+    beast::error_code ignored;
+    if (role_ == beast::role_type::client)
+      stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+    stream_.socket().close(ignored);
+    self.complete(ec);
+  }
+
+  static constexpr std::size_t kDiscardBytes = 16384;
+  TcpStream& stream_;
+  beast::role_type role_;
+  bool started_ = false;
+  std::unique_ptr<char[]> discard_ = std::make_unique<char[]>(kDiscardBytes);
+};
+
+template <class Handler>
+void async_teardown(beast::role_type role, TcpStream& stream, Handler&& handler) {
+  asio::async_compose<std::decay_t<Handler>, void(beast::error_code)>(Teardown(stream, role),
+                                                                      handler, stream);
+}
+
+}  // namespace
+
 struct Stream::Impl {
   explicit Impl(tcp::socket&& socket) : ws(std::move(socket)) {}
   explicit Impl(asio::any_io_executor executor) : ws(std::move(executor)) {}
-  websocket::stream<beast::tcp_stream> ws;
+  websocket::stream<TcpStream> ws;
   beast::flat_buffer buffer;  // the last message read
 };
 

@@ -211,45 +211,96 @@ HttpResult http_raw(std::uint16_t port, const std::string& request,
       timeout);
 }
 
-std::vector<WsFrameHeader> ws_frame_headers(std::uint16_t port, const std::string& target,
-                                            int count, std::chrono::milliseconds timeout) {
-  asio::io_context ioc;
-  beast::tcp_stream stream(ioc);
-  stream.expires_after(timeout);
-  stream.connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port));
-  const std::string upgrade = "GET " + target +
-                              " HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\n"
-                              "Connection: Upgrade\r\nSec-WebSocket-Version: 13\r\n"
-                              "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n\r\n";
-  asio::write(stream, asio::buffer(upgrade));
-  std::string data;
-  beast::error_code ec;
-  const auto fill = [&](std::size_t at_least) {  // false on timeout or close
-    while (!ec && data.size() < at_least) {
-      char chunk[65536];
-      const std::size_t n = stream.read_some(asio::buffer(chunk), ec);
-      data.append(chunk, n);
-    }
-    return data.size() >= at_least;
-  };
-  while (data.find("\r\n\r\n") == std::string::npos)
-    if (!fill(data.size() + 1)) throw std::runtime_error("no WebSocket handshake answer");
-  if (data.rfind("HTTP/1.1 101", 0) != 0) throw std::runtime_error("handshake refused: " + data);
-  data.erase(0, data.find("\r\n\r\n") + 4);
+namespace {
 
-  std::vector<WsFrameHeader> headers;
-  while (int(headers.size()) < count && fill(2)) {
-    const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(data[i]); };
+// A WebSocket connection spoken byte by byte, to see and send frames as they are on the wire
+// (ws::Stream hides them). Every read is bounded by the deadline set at construction.
+class RawWebSocket {
+ public:
+  RawWebSocket(std::uint16_t port, const std::string& target, std::chrono::milliseconds timeout)
+      : stream_(ioc_) {
+    stream_.expires_after(timeout);
+    stream_.connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port));
+    const std::string upgrade = "GET " + target +
+                                " HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\n"
+                                "Connection: Upgrade\r\nSec-WebSocket-Version: 13\r\n"
+                                "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n\r\n";
+    asio::write(stream_, asio::buffer(upgrade));
+    while (data_.find("\r\n\r\n") == std::string::npos)
+      if (!fill(data_.size() + 1)) throw std::runtime_error("no WebSocket handshake answer");
+    if (data_.rfind("HTTP/1.1 101", 0) != 0)
+      throw std::runtime_error("handshake refused: " + data_);
+    data_.erase(0, data_.find("\r\n\r\n") + 4);
+  }
+
+  // The next frame from the server (never masked), nullopt once the connection ends or times out.
+  std::optional<std::pair<WsFrameHeader, std::string>> next_frame() {
+    if (!fill(2)) return std::nullopt;
+    const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(data_[i]); };
     WsFrameHeader h{(byte(0) & 0x80) != 0, byte(0) & 0x0f, std::uint64_t(byte(1) & 0x7f)};
     const std::size_t extra = h.length == 126 ? 2 : h.length == 127 ? 8 : 0;
-    if (!fill(2 + extra)) break;
+    if (!fill(2 + extra)) return std::nullopt;
     if (extra) h.length = 0;
     for (std::size_t i = 0; i < extra; ++i) h.length = (h.length << 8) | byte(2 + i);
-    if (!fill(2 + extra + h.length)) break;  // a server's frames are never masked
-    data.erase(0, 2 + extra + h.length);
-    headers.push_back(h);
+    if (!fill(2 + extra + h.length)) return std::nullopt;
+    std::string payload = data_.substr(2 + extra, h.length);
+    data_.erase(0, 2 + extra + h.length);
+    return std::pair{h, std::move(payload)};
   }
+
+  // One final, masked frame in a single write, as a browser sends a message of any size.
+  void send_frame(int opcode, const std::string& payload) {
+    std::string frame{static_cast<char>(0x80 | opcode)};
+    const std::uint64_t n = payload.size();
+    const int length_bytes = n < 126 ? 0 : n < 65536 ? 2 : 8;
+    frame += static_cast<char>(0x80 | (length_bytes == 0 ? n : length_bytes == 2 ? 126 : 127));
+    for (int i = length_bytes - 1; i >= 0; --i) frame += static_cast<char>((n >> (8 * i)) & 0xff);
+    const char mask[4] = {0x12, 0x34, 0x56, 0x78};
+    frame.append(mask, 4);
+    for (std::size_t i = 0; i < n; ++i) frame += static_cast<char>(payload[i] ^ mask[i % 4]);
+    asio::write(stream_, asio::buffer(frame));
+  }
+
+ private:
+  bool fill(std::size_t at_least) {  // false on timeout or close
+    while (!ec_ && data_.size() < at_least) {
+      char chunk[65536];
+      const std::size_t n = stream_.read_some(asio::buffer(chunk), ec_);
+      data_.append(chunk, n);
+    }
+    return data_.size() >= at_least;
+  }
+
+  asio::io_context ioc_;
+  beast::tcp_stream stream_;
+  std::string data_;
+  beast::error_code ec_;
+};
+
+}  // namespace
+
+std::vector<WsFrameHeader> ws_frame_headers(std::uint16_t port, const std::string& target,
+                                            int count, std::chrono::milliseconds timeout) {
+  RawWebSocket ws(port, target, timeout);
+  std::vector<WsFrameHeader> headers;
+  while (int(headers.size()) < count)
+    if (auto frame = ws.next_frame()) headers.push_back(frame->first);
+    else break;
   return headers;
+}
+
+int ws_close_code_after_one_frame(std::uint16_t port, const std::string& target, int opcode,
+                                  const std::string& payload, std::chrono::milliseconds timeout) {
+  RawWebSocket ws(port, target, timeout);
+  ws.send_frame(opcode, payload);
+  while (auto frame = ws.next_frame()) {
+    if (frame->first.opcode != 8) continue;
+    const auto& body = frame->second;
+    return body.size() < 2
+               ? 1005
+               : (static_cast<unsigned char>(body[0]) << 8) | static_cast<unsigned char>(body[1]);
+  }
+  return 0;
 }
 
 struct WsClient::Impl {

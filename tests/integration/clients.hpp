@@ -125,6 +125,12 @@ struct WsFrameHeader {
 std::vector<WsFrameHeader> ws_frame_headers(std::uint16_t port, const std::string& target,
                                             int count, std::chrono::milliseconds timeout);
 
+// Sends `payload` as one masked frame (a browser sends every message so, however large),
+// then reads until the server's close frame: its code, 1005 if it has none, 0 if the
+// connection ended (or `timeout` passed) without one.
+int ws_close_code_after_one_frame(std::uint16_t port, const std::string& target, int opcode,
+                                  const std::string& payload, std::chrono::milliseconds timeout);
+
 // GET of a multipart/x-mixed-replace stream; parts are read one at a time.
 class MjpegClient {
  public:

@@ -90,6 +90,19 @@ TEST(ServerWebSocket, OversizedMessageIsClosedWith1009) {
   EXPECT_EQ(http(server.port(), "GET", "/healthz").status, 200);
 }
 
+// A browser sends a message as one frame, so most of an oversized one is still unread when
+// the server refuses it: the server must read it away before closing, or the kernel resets the
+// connection and the browser loses the close frame (it would see 1006, not 1009).
+TEST(ServerWebSocket, OversizedMessageInOneFrameIsClosedWith1009) {
+  ServerProcess server;
+  const std::string big =
+      R"({"type":"params","patch":{"shading":")" + std::string(200 * 1024, 'x') + "\"}}";
+  for (int i = 0; i < 5; ++i)
+    EXPECT_EQ(ws_close_code_after_one_frame(server.port(), "/ws", 1, big, 10s), 1009)
+        << "try " << i;
+  EXPECT_EQ(http(server.port(), "GET", "/healthz").status, 200);
+}
+
 TEST(ServerWebSocket, ViewersOverTheLimitAreRefusedWith503) {
   ServerProcess server({"--max-viewers", "1"});
   WsClient first(server.port(), "/ws");
