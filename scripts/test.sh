@@ -4,7 +4,8 @@
 # first so that a failure shows early:
 #   1. the format check (scripts/check-format.sh, seconds);
 #   2. the plain build (build/, warnings are errors) and every ctest test of it but the
-#      container image: unit first, then integration, browser, manifests, install, bench;
+#      container image and the browser suites: unit first, then integration, manifests,
+#      install, bench (the browser suites too when the sanitizer stages are skipped);
 #   3. the fuzzers, each for a bounded time, from the ASan build (build-asan);
 #   4. the unit, integration and browser tests under ASan+UBSan, then under TSan
 #      (scripts/sanitize.sh; any sanitizer report fails);
@@ -163,8 +164,16 @@ else
              cd "$1" && exec ctest -V --timeout 3000 -L container' _ "$build_dir" "$image_after"
   plain_ctest -L unit
   stage_done "plain: unit"
-  plain_ctest -LE 'unit|container'
-  stage_done "plain: integration, e2e, ..."
+  if [ $sanitize = 1 ] && [ "${LITSTREAM_SANITIZE_E2E:-1}" = 1 ]; then
+    # The browser suites run against the ASan+UBSan and the TSan servers below, with the same
+    # assertions (only their waits scale), so they are not run against this one as well: a
+    # third run would check nothing more and cost about 300 core-s, most of it Chromium's.
+    plain_ctest -LE 'unit|container|e2e'
+    stage_done "plain: integration, ..."
+  else
+    plain_ctest -LE 'unit|container'
+    stage_done "plain: integration, e2e, ..."
+  fi
 fi
 
 # --- the fuzzers ------------------------------------------------------------------------------
