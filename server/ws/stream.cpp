@@ -25,7 +25,8 @@ class TcpStream : public beast::tcp_stream {
   using beast::tcp_stream::tcp_stream;
 };
 
-// How long a peer may go on sending after our close frame before the socket is closed anyway.
+// How long, in all, a peer may go on sending after the close frames before its socket is closed
+// anyway (tcp_stream's expiry: the read then fails with beast::error::timeout).
 constexpr std::chrono::seconds kTeardownLimit{5};
 
 class Teardown {
@@ -39,10 +40,10 @@ class Teardown {
       // The server ends its side first (RFC 6455 7.1.1); a failure shows in the read below.
       if (role_ == beast::role_type::server)
         stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
+      stream_.expires_after(kTeardownLimit);  // for all the reads: a limit in total
     } else if (ec) {
       return finish(self, ec == asio::error::eof ? beast::error_code{} : ec);
     }
-    stream_.expires_after(kTeardownLimit);
     stream_.async_read_some(asio::buffer(discard_.get(), kDiscardBytes), std::move(self));
   }
 

@@ -11,6 +11,7 @@
 #include <boost/beast/http.hpp>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "ws/stream.hpp"
 
@@ -250,15 +251,30 @@ class RawWebSocket {
 
   // One final, masked frame in a single write, as a browser sends a message of any size.
   void send_frame(int opcode, const std::string& payload) {
-    std::string frame{static_cast<char>(0x80 | opcode)};
-    const std::uint64_t n = payload.size();
-    const int length_bytes = n < 126 ? 0 : n < 65536 ? 2 : 8;
-    frame += static_cast<char>(0x80 | (length_bytes == 0 ? n : length_bytes == 2 ? 126 : 127));
-    for (int i = length_bytes - 1; i >= 0; --i) frame += static_cast<char>((n >> (8 * i)) & 0xff);
-    const char mask[4] = {0x12, 0x34, 0x56, 0x78};
-    frame.append(mask, 4);
-    for (std::size_t i = 0; i < n; ++i) frame += static_cast<char>(payload[i] ^ mask[i % 4]);
-    asio::write(stream_, asio::buffer(frame));
+    send_header(opcode, payload.size());
+    if (!send_payload(payload)) throw std::runtime_error("write: " + ec_.message());
+  }
+
+  // The header of one final, masked frame of `length` bytes; send_payload() sends them.
+  void send_header(int opcode, std::uint64_t length) {
+    std::string header{static_cast<char>(0x80 | opcode)};
+    const int length_bytes = length < 126 ? 0 : length < 65536 ? 2 : 8;
+    header += static_cast<char>(0x80 | (length_bytes == 0   ? length
+                                        : length_bytes == 2 ? 126
+                                                            : 127));
+    for (int i = length_bytes - 1; i >= 0; --i)
+      header += static_cast<char>((length >> (8 * i)) & 0xff);
+    header.append(kMask, 4);
+    asio::write(stream_, asio::buffer(header));
+    masked_ = 0;
+  }
+
+  // More of the frame's payload, masked; false once the connection is gone.
+  bool send_payload(const std::string& bytes) {
+    std::string masked(bytes);
+    for (char& c : masked) c = static_cast<char>(c ^ kMask[masked_++ % 4]);
+    asio::write(stream_, asio::buffer(masked), ec_);
+    return !ec_;
   }
 
  private:
@@ -271,10 +287,12 @@ class RawWebSocket {
     return data_.size() >= at_least;
   }
 
+  static constexpr char kMask[4] = {0x12, 0x34, 0x56, 0x78};
   asio::io_context ioc_;
   beast::tcp_stream stream_;
   std::string data_;
   beast::error_code ec_;
+  std::uint64_t masked_ = 0;  // payload bytes of the current frame sent so far
 };
 
 }  // namespace
@@ -301,6 +319,21 @@ int ws_close_code_after_one_frame(std::uint16_t port, const std::string& target,
                : (static_cast<unsigned char>(body[0]) << 8) | static_cast<unsigned char>(body[1]);
   }
   return 0;
+}
+
+std::optional<double> ws_seconds_sending_after_close(std::uint16_t port, const std::string& target,
+                                                     std::uint64_t declared,
+                                                     std::chrono::milliseconds timeout) {
+  RawWebSocket ws(port, target, timeout);
+  ws.send_header(1, declared);
+  const auto start = std::chrono::steady_clock::now();
+  const std::string piece(1024, 'x');
+  while (std::chrono::steady_clock::now() - start < timeout) {
+    if (!ws.send_payload(piece))
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::this_thread::sleep_for(50ms);
+  }
+  return std::nullopt;
 }
 
 struct WsClient::Impl {

@@ -130,6 +130,12 @@ std::vector<WsFrameHeader> ws_frame_headers(std::uint16_t port, const std::strin
 // connection ended (or `timeout` passed) without one.
 int ws_close_code_after_one_frame(std::uint16_t port, const std::string& target, int opcode,
                                   const std::string& payload, std::chrono::milliseconds timeout);
+// Sends the header of a masked text frame of `declared` bytes, then 1 KiB of it every 50 ms
+// until a write fails because the server has ended the connection: the seconds that took,
+// nullopt if it had not within `timeout`.
+std::optional<double> ws_seconds_sending_after_close(std::uint16_t port, const std::string& target,
+                                                     std::uint64_t declared,
+                                                     std::chrono::milliseconds timeout);
 
 // GET of a multipart/x-mixed-replace stream; parts are read one at a time.
 class MjpegClient {

@@ -103,6 +103,18 @@ TEST(ServerWebSocket, OversizedMessageInOneFrameIsClosedWith1009) {
   EXPECT_EQ(http(server.port(), "GET", "/healthz").status, 200);
 }
 
+// After its close frame the server reads what the peer still sends (above), but for 5 s at
+// most: a peer that goes on sending the rest of an oversized message (a piece every 50 ms,
+// never the end of it) is cut off then, not read forever, and not at once either.
+TEST(ServerWebSocket, APeerThatGoesOnSendingAfterTheCloseIsCutOffAfter5s) {
+  ServerProcess server;
+  const auto took = ws_seconds_sending_after_close(server.port(), "/ws", 1u << 20, scaled(20s));
+  ASSERT_TRUE(took) << "still connected after " << scaled(20s).count() << " ms";
+  EXPECT_GE(*took, 4.5);
+  EXPECT_LE(*took, 5.0 + 2.0 * slowdown());
+  EXPECT_EQ(http(server.port(), "GET", "/healthz").status, 200);
+}
+
 TEST(ServerWebSocket, ViewersOverTheLimitAreRefusedWith503) {
   ServerProcess server({"--max-viewers", "1"});
   WsClient first(server.port(), "/ws");
