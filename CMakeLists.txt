@@ -54,16 +54,28 @@ set(LITSTREAM_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_subdirectory(server)
 
-if(LITSTREAM_BUILD_TESTS OR LITSTREAM_FUZZERS)
+# The tests need GoogleTest, which scripts/install-deps.sh installs only for `test`: a machine
+# set up to serve (scripts/serve.sh) builds the server without them.
+set(litstream_tests OFF)
+if(LITSTREAM_BUILD_TESTS)
+  find_package(GTest QUIET)
+  if(GTest_FOUND)
+    set(litstream_tests ON)
+  else()
+    message(STATUS "GoogleTest not found (Debian: libgtest-dev): the tests are not built; "
+                   "scripts/test.sh installs it")
+  endif()
+endif()
+if(litstream_tests OR LITSTREAM_FUZZERS)
   enable_testing()
 endif()
-if(LITSTREAM_BUILD_TESTS)
+if(litstream_tests)
   add_subdirectory(tests)
 endif()
 if(LITSTREAM_FUZZERS)
   add_subdirectory(tests/fuzz)
 endif()
-if(LITSTREAM_BUILD_TESTS AND LITSTREAM_SANITIZE)
+if(litstream_tests AND LITSTREAM_SANITIZE)
   add_subdirectory(cmake/test-order)  # after tests/: which tests ctest -j starts first
 endif()
 

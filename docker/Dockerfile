@@ -16,13 +16,8 @@ FROM ${DEBIAN_IMAGE} AS build
 
 # The build packages, from the same list a developer's machine uses. This layer depends only on
 # the script, so it stays cached while the sources change.
-# Two packages a bare Debian lacks that install-deps.sh does not list yet (a no-op once it
-# does; developer machines happen to have both): libopengl-dev (FindOpenGL with COMPONENTS EGL
-# requires libOpenGL.so) and libjpeg62-turbo-dev (libturbojpeg0-dev's CMake config checks that
-# libjpeg.so.62 and libjpeg.a exist).
 COPY scripts/install-deps.sh /src/scripts/install-deps.sh
 RUN /src/scripts/install-deps.sh build \
- && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends libopengl-dev libjpeg62-turbo-dev \
  && rm -rf /var/lib/apt/lists/*
 
 # Only what the build reads: tests/ are off, so the test sources are not part of the image.
