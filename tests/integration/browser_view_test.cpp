@@ -83,8 +83,16 @@ TEST(ServerBrowserView, StatesReplaceJpegsAndTheRoomRendersNothing) {
   ASSERT_TRUE(reply);
   EXPECT_EQ(*reply,
             (nlohmann::json{{"type", "view"}, {"render", "browser"}, {"format", "binary"}}));
-  collect(ws, 300ms);  // what was on its way before the switch
-  const double before = rendered(server.port());
+  // A frame drawn or encoding when the switch arrived is still counted when it is done (on a
+  // loaded machine, or in a sanitizer build, later than any fixed wait): so the count must first
+  // hold still, what was on its way read off the socket meanwhile.
+  double before = rendered(server.port());
+  for (int i = 0; i < 20; ++i) {
+    collect(ws, scaled(300ms));
+    const double now = rendered(server.port());
+    if (now == before) break;
+    before = now;
+  }
   const Received r = collect(ws, scaled(2000ms));
   // 30 fps for 2 s on a loaded machine (longer in a sanitizer build): well over half of them,
   // and no JPEG.
