@@ -259,9 +259,14 @@ TEST(ServerStream, RoomsDrawnByTwoRenderThreadsStreamInOrder) {
     patch(port, room, R"({"stream":{"width":160,"height":120,"fps":60}})");
     viewers.push_back(std::make_unique<WsClient>(port, "/api/rooms/" + room + "/ws"));
   }
+  // At least 10 frames a room within 2 s (longer in a sanitizer build: one encoder under TSan
+  // made 6 a room in a loaded full run), up to 20 for the order check.
   std::vector<std::vector<std::uint64_t>> seqs(kRooms);
-  for (const auto until = std::chrono::steady_clock::now() + 2s;
-       std::chrono::steady_clock::now() < until;) {
+  const auto all_have = [&seqs](std::size_t n) {
+    return std::all_of(seqs.begin(), seqs.end(), [n](const auto& s) { return s.size() >= n; });
+  };
+  for (const auto until = std::chrono::steady_clock::now() + scaled(2s);
+       !all_have(20) && std::chrono::steady_clock::now() < until;) {
     for (int i = 0; i < kRooms; ++i) {
       const auto f = viewers[std::size_t(i)]->read_frame(scaled(2s));
       ASSERT_TRUE(f) << "room " << i << " stopped";
