@@ -215,7 +215,8 @@ HttpResult http_raw(std::uint16_t port, const std::string& request,
 namespace {
 
 // A WebSocket connection spoken byte by byte, to see and send frames as they are on the wire
-// (ws::Stream hides them). Every read is bounded by the deadline set at construction.
+// (ws::Stream hides them). Its reads and writes are synchronous, which tcp_stream's expiry
+// does not bound: a server that stops mid-frame is caught by ctest's timeout.
 class RawWebSocket {
  public:
   RawWebSocket(std::uint16_t port, const std::string& target, std::chrono::milliseconds timeout)
