@@ -35,8 +35,9 @@ labels='unit|integration'
 launcher=()
 if command -v ccache >/dev/null; then
   # Objects are shared between clones of the repository (CI's fresh clone included).
-  # The sloppiness lets ccache cache the compiles that use a precompiled header.
-  export CCACHE_BASEDIR=$root CCACHE_NOHASHDIR=1
+  # The sloppiness lets ccache cache the compiles that use a precompiled header. Depend mode:
+  # no preprocessor run before each compile (scripts/build.sh says why).
+  export CCACHE_BASEDIR=$root CCACHE_NOHASHDIR=1 CCACHE_DEPEND=1
   export CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 fi

@@ -63,16 +63,12 @@ cleanup() {
 trap cleanup EXIT
 
 # Building is CPU work that may wait for other work (LITSTREAM_CONTAINER_LOWPRIO); checking the
-# running container is not, since some of its checks are timed.
-# The build's RUN steps run in a cgroup of their own, which the scheduler shares the CPU with
-# as a whole whatever the priority of its processes: it gets the smallest CPU weight too (seen
-# without it: the image's compiles beside the sanitizer tests made those 2.5 times slower).
+# running container is not, since some of its checks are timed. The build's RUN steps are
+# podman's children (chroot isolation, below), so they inherit that priority.
 lowprio=()
-build_weight=()
 if [ -n "${LITSTREAM_CONTAINER_LOWPRIO:-}" ]; then
   lowprio=(nice -n 19)
   command -v chrt >/dev/null && lowprio=(chrt --idle 0 nice -n 19)
-  build_weight=(--cpu-shares 2)
 fi
 t_base=$(date +%s)
 "${lowprio[@]}" timeout 900 "$here/make-base-images.sh" || fail "could not make the base images"
@@ -83,9 +79,11 @@ cache=()
 [ -n "${LITSTREAM_CONTAINER_NO_CACHE:-}" ] && cache=(--no-cache)
 log "building $image from docker/Dockerfile${cache:+ (no cache)}"
 t0=$(date +%s.%N)
-# The build's RUN steps use the default bridge network (netavark), which reaches the mirror.
-if ! "${lowprio[@]}" timeout 2400 "${podman[@]}" build --format docker "${cache[@]}" "${ulimits[@]}" \
-       "${build_weight[@]}" -f "$root/docker/Dockerfile" -t "$image" "$root" >"$tmp/build.log" 2>&1; then
+# The RUN steps run with chroot isolation, in this host's network (which reaches the mirror):
+# the image is the same, and with runc as the isolation podman 4.3 polls the runtime about ten
+# times a second while a step runs (0.3 of a core; about 110 CPU-s of a whole image build here).
+if ! "${lowprio[@]}" timeout 2400 "${podman[@]}" build --isolation chroot --format docker "${cache[@]}" \
+       "${ulimits[@]}" -f "$root/docker/Dockerfile" -t "$image" "$root" >"$tmp/build.log" 2>&1; then
   tail -40 "$tmp/build.log" >&2
   fail "podman build failed (log above)"
 fi
