@@ -21,6 +21,7 @@ set(LITSTREAM_TEST_CXX_FLAGS "-O0" CACHE STRING
 set(LITSTREAM_UNFUZZED_CXX_FLAGS "" CACHE STRING
     "Extra compile flags for the bench and the connection code, which no fuzzer runs (sanitize.sh: -O0)")
 # A unity build is CMake's own switch: -DCMAKE_UNITY_BUILD=ON (see cmake/LitstreamBuildSpeed.cmake).
+option(LITSTREAM_SERVER_FILE_BY_FILE "In a unity build, still compile the server's sources one by one" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 

@@ -21,14 +21,17 @@
 #                       batches, so those headers are parsed and their templates instantiated
 #                       once per batch. The files listed in litstream_no_unity below are
 #                       compiled on their own.
+#  LITSTREAM_SERVER_FILE_BY_FILE=ON  the server's own sources (every target under server/)
+#                       are compiled file by file even in a unity build, the tests' in batches.
 #
-# Measured (CPU time of the ASan build of the server and the tests, 2 cores): a unity build
-# takes 74% of the plain one, precompiled headers alone 90%; a PCH adds little to a unity build
-# (most unity targets are a single batch, which a PCH cannot share). So scripts/sanitize.sh
-# uses the unity build; LITSTREAM_PCH is for incremental builds, where a unity batch recompiles
-# as a whole. Both hide a file that forgot an #include (it compiles with its neighbours'
-# headers), so the plain build (scripts/build.sh, what users build) uses neither and still
-# checks every file on its own.
+# Measured (CPU time, 2 cores, no ccache): the ASan build of the server and the tests takes 74%
+# in a unity build, 90% with precompiled headers alone; the plain build (g++ -O2 -g1) 400 CPU-s
+# in a unity build against 777 file by file. A PCH adds little to a unity build (most unity
+# targets are a single batch, which a PCH cannot share), so LITSTREAM_PCH is for incremental
+# builds, where a unity batch recompiles as a whole. Both hide a file that forgot an #include
+# (it compiles with its neighbours' headers): so scripts/build.sh (a new build folder) and the
+# ASan build are unity builds, and the TSan build (scripts/sanitize.sh thread) compiles the
+# server's sources file by file, which checks that each compiles on its own.
 
 # Files that cannot share a unity batch with the rest of their target (names in anonymous
 # namespaces or file-static names that collide with another file of the same target), as
@@ -39,7 +42,10 @@ set(litstream_no_unity
   # constexpr int kSize, also in render_pixels_test.cpp
   render_pixels_test:tests/unit/render/render_deform_test.cpp
   # const std::filesystem::path kSource, also in render_behaviour_test.cpp
-  render_behaviour_test:tests/unit/render/texture_failure_test.cpp)
+  render_behaviour_test:tests/unit/render/texture_failure_test.cpp
+  # Stream::Impl holds a type from this file's anonymous namespace: compiled through a unity
+  # file, g++ warns that a class of a header uses it (-Wsubobject-linkage). One file anyway.
+  litstream_ws:server/ws/stream.cpp)
 
 # litstream_net's files that hold connections (Beast's streams: most of the library's compile
 # time) and that no fuzzer runs (tests/fuzz: the request handling and message parsing).
@@ -70,7 +76,29 @@ function(litstream_precompile list)
   endforeach()
 endfunction()
 
+# litstream_targets_under(OUT dir): the targets defined in dir and its subfolders.
+function(litstream_targets_under out dir)
+  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  set(found "")
+  foreach(t IN LISTS targets)
+    get_target_property(type ${t} TYPE)
+    if(NOT type STREQUAL "INTERFACE_LIBRARY")  # nothing to compile
+      list(APPEND found ${t})
+    endif()
+  endforeach()
+  get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+  foreach(sub IN LISTS subdirs)
+    litstream_targets_under(more ${sub})
+    list(APPEND found ${more})
+  endforeach()
+  set(${out} ${found} PARENT_SCOPE)
+endfunction()
+
 function(litstream_apply_build_speed)
+  if(LITSTREAM_SERVER_FILE_BY_FILE)
+    litstream_targets_under(server_targets ${PROJECT_SOURCE_DIR}/server)
+    set_target_properties(${server_targets} PROPERTIES UNITY_BUILD OFF)
+  endif()
   foreach(entry IN LISTS litstream_no_unity)
     string(REPLACE ":" ";" parts "${entry}")
     list(GET parts 0 target)

@@ -17,6 +17,16 @@ if command -v ccache >/dev/null; then
   # Through env, so that a later `cmake --build` by hand hashes the same way.
   launcher=("-DCMAKE_CXX_COMPILER_LAUNCHER=env;CCACHE_BASEDIR=$PWD;CCACHE_NOHASHDIR=1;CCACHE_DEPEND=1;ccache")
 fi
+# A new build folder is a unity build (CMake's batches of 8 files): 400 CPU-s instead of 777 for
+# the server and the tests (g++ 12, 2 cores, no ccache). An existing folder keeps its setting;
+# LITSTREAM_UNITY=0 builds file by file, for quick rebuilds of one changed file. (That every
+# source compiles on its own is checked by the TSan build: scripts/sanitize.sh.)
+unity=()
+if [ -n "${LITSTREAM_UNITY:-}" ]; then
+  unity=(-DCMAKE_UNITY_BUILD=$([ "$LITSTREAM_UNITY" = 1 ] && echo ON || echo OFF))
+elif [ ! -f "$build_dir/CMakeCache.txt" ]; then
+  unity=(-DCMAKE_UNITY_BUILD=ON)
+fi
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE:-RelWithDebInfo} \
-      -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" "${launcher[@]}" "$@" >/dev/null
+      -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" "${unity[@]}" "${launcher[@]}" "$@" >/dev/null
 cmake --build "$build_dir" -j"$(nproc)"

@@ -10,7 +10,10 @@
 #
 # Build speed (a fresh CI machine has an empty ccache; cmake/LitstreamBuildSpeed.cmake): both
 # are unity builds (LITSTREAM_UNITY=0 turns that off; LITSTREAM_PCH=1 adds precompiled headers,
-# which save nothing more on top of it), and the code no fuzzer runs (the tests' own code, the
+# which save nothing more on top of it), except that the thread build compiles the server's
+# own sources file by file: the plain and address builds are unity builds, and this is where
+# each source is checked to compile on its own (an #include it forgot would otherwise be
+# hidden by its batch's neighbours). The code no fuzzer runs (the tests' own code, the
 # bench, the server's connection code) is compiled with -O0, the rest with -O1
 # (LITSTREAM_TEST_CXX_FLAGS, LITSTREAM_UNFUZZED_CXX_FLAGS in cmake/LitstreamBuildSpeed.cmake).
 # lld links. Warnings are errors. The address build compiles everything with
@@ -25,7 +28,7 @@ case "$kind" in
   address) dir=${LITSTREAM_ASAN_DIR:-build-asan}; flags=address,undefined; slow=${LITSTREAM_TEST_SLOWDOWN:-3}
            fuzzers=${LITSTREAM_SANITIZE_FUZZERS:-1} ;;
   thread)  dir=${LITSTREAM_TSAN_DIR:-build-tsan}; flags=thread; slow=${LITSTREAM_TEST_SLOWDOWN:-5}
-           fuzzers=0 ;;
+           fuzzers=0; file_by_file=ON ;;
   *) echo "usage: $0 address|thread [ctest args...]" >&2; exit 2 ;;
 esac
 jobs=${LITSTREAM_JOBS:-$(nproc)}
@@ -61,6 +64,7 @@ CC=${CC:-clang} CXX=${CXX:-clang++} cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelW
       -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
       -DLITSTREAM_SANITIZE="$flags" -DLITSTREAM_BUILD_TESTS=ON -DLITSTREAM_FUZZERS=$fuzz \
       -DLITSTREAM_WERROR=ON -DCMAKE_UNITY_BUILD=$([ "${LITSTREAM_UNITY:-1}" = 1 ] && echo ON || echo OFF) \
+      -DLITSTREAM_SERVER_FILE_BY_FILE=${file_by_file:-OFF} \
       -DLITSTREAM_PCH=$([ "${LITSTREAM_PCH:-0}" = 1 ] && echo ON || echo OFF) \
       -DLITSTREAM_TEST_CXX_FLAGS=-O0 -DLITSTREAM_UNFUZZED_CXX_FLAGS=-O0 \
       "${launcher[@]}" "${linker[@]}" >/dev/null
