@@ -13,8 +13,8 @@
 # Many tests spend part of their time waiting (on timers, on the server's frames), so the
 # other builds run beside them in the background, at the lowest CPU priority
 # (SCHED_IDLE: they get only the CPU that no test wants): from the end of the plain build, the
-# ASan build, then the TSan build and the container image test (its image build at that
-# priority, its checks of the running container not).
+# ASan build, then the TSan build, then the container image test (its base images from the
+# start; its image build at that priority, its checks of the running container not).
 # Every stage's time is printed, and a summary at the end; a background job's output is in its
 # log (build/*.log), shown when it fails.
 #
@@ -142,10 +142,13 @@ if [ $asan_build = 1 ]; then
     'LITSTREAM_SANITIZE_BUILD_ONLY=1 scripts/sanitize.sh address; s=$?; touch "$1"; exit $s' \
     _ "$asan_ended"
 fi
+tsan_ended=$logs/tsan-build.ended
+rm -f "$tsan_ended"
 if [ $sanitize = 1 ]; then
   start_job "the tsan build" "$logs/build-tsan.log" "${lowprio[@]}" bash -c \
     'while [ ! -e "$1" ]; do sleep 2; done
-     LITSTREAM_SANITIZE_BUILD_ONLY=1 exec scripts/sanitize.sh thread' _ "$asan_ended"
+     LITSTREAM_SANITIZE_BUILD_ONLY=1 scripts/sanitize.sh thread; s=$?; touch "$2"; exit $s' \
+    _ "$asan_ended" "$tsan_ended"
 fi
 
 # --- the plain suite --------------------------------------------------------------------------
@@ -154,13 +157,16 @@ if [ $# -gt 0 ]; then
   stage_done "plain: ctest $*"
 else
   # The image test through ctest, so that its summary counts (-V: its own lines, the build time
-  # and image size, go to the log, shown below); its image build at low priority. It starts
-  # when the ASan build has ended: that build is needed first, and beside the plain tests it
-  # gets the spare CPU alone.
+  # and image size, go to the log, shown below); its image build at low priority. Its base
+  # images (debootstrap: mostly downloading) are made from now on; the test itself starts when
+  # the last sanitizer build has ended, so that the builds the tests wait for get the spare CPU
+  # first, and its image builds beside the TSan tests, which leave about a core spare.
   image_after=
   [ $asan_build = 1 ] && image_after=$asan_ended
+  [ $sanitize = 1 ] && image_after=$tsan_ended
   start_job "the container image test" "$logs/container-image.log" env LITSTREAM_CONTAINER_LOWPRIO=1 \
-    bash -c 'while [ -n "$2" ] && [ ! -e "$2" ]; do sleep 2; done
+    bash -c 'tests/container/test_container.sh --base-images-only || true  # the test tries again
+             while [ -n "$2" ] && [ ! -e "$2" ]; do sleep 2; done
              cd "$1" && exec ctest -V --timeout 3000 -L container' _ "$build_dir" "$image_after"
   plain_ctest -L unit
   stage_done "plain: unit"

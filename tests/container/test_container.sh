@@ -10,6 +10,9 @@
 #   LITSTREAM_CONTAINER_LOWPRIO=1 ...  # base images and image built at the lowest CPU priority
 #                                      # (scripts/test.sh runs this beside the other tests);
 #                                      # the checks of the running container are not
+#   tests/container/test_container.sh --base-images-only   # installs what it needs and makes
+#                                      # the base images, then stops (scripts/test.sh does this
+#                                      # early: it is mostly downloading)
 #
 # On a fresh Debian 12 machine it installs podman, runc, netavark and debootstrap and makes
 # the base images debian:bookworm(-slim) with debootstrap (make-base-images.sh); both, and the
@@ -73,6 +76,7 @@ fi
 t_base=$(date +%s)
 "${lowprio[@]}" timeout 900 "$here/make-base-images.sh" || fail "could not make the base images"
 log "base images ready in $(($(date +%s) - t_base)) s"
+[ "${1:-}" = --base-images-only ] && exit 0
 
 # --- build ------------------------------------------------------------------------------------
 cache=()
