@@ -22,7 +22,8 @@
 #                       once per batch. The files listed in litstream_no_unity below are
 #                       compiled on their own.
 #  LITSTREAM_SERVER_FILE_BY_FILE=ON  the server's own sources (every target under server/)
-#                       are compiled file by file even in a unity build, the tests' in batches.
+#                       are compiled file by file even in a unity build, the tests' in batches
+#                       (server/CMakeLists.txt turns CMAKE_UNITY_BUILD off for its folder).
 #
 # Measured (CPU time, 2 cores, no ccache): the ASan build of the server and the tests takes 74%
 # in a unity build, 90% with precompiled headers alone; the plain build (g++ -O2 -g1) 400 CPU-s
@@ -76,29 +77,7 @@ function(litstream_precompile list)
   endforeach()
 endfunction()
 
-# litstream_targets_under(OUT dir): the targets defined in dir and its subfolders.
-function(litstream_targets_under out dir)
-  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
-  set(found "")
-  foreach(t IN LISTS targets)
-    get_target_property(type ${t} TYPE)
-    if(NOT type STREQUAL "INTERFACE_LIBRARY")  # nothing to compile
-      list(APPEND found ${t})
-    endif()
-  endforeach()
-  get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
-  foreach(sub IN LISTS subdirs)
-    litstream_targets_under(more ${sub})
-    list(APPEND found ${more})
-  endforeach()
-  set(${out} ${found} PARENT_SCOPE)
-endfunction()
-
 function(litstream_apply_build_speed)
-  if(LITSTREAM_SERVER_FILE_BY_FILE)
-    litstream_targets_under(server_targets ${PROJECT_SOURCE_DIR}/server)
-    set_target_properties(${server_targets} PROPERTIES UNITY_BUILD OFF)
-  endif()
   foreach(entry IN LISTS litstream_no_unity)
     string(REPLACE ":" ";" parts "${entry}")
     list(GET parts 0 target)

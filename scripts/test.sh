@@ -131,25 +131,25 @@ sanitize=1
 asan_dir=${LITSTREAM_ASAN_DIR:-build-asan}
 tsan_dir=${LITSTREAM_TSAN_DIR:-build-tsan}
 export LITSTREAM_SANITIZE_FUZZERS=$fuzz  # the same for the build and the tests of build-asan
-# The sanitizer builds, one after the other (the ASan one is needed first): the TSan build
-# starts when a marker file says the ASan one has ended (its result is wait_job's to report).
+# The sanitizer builds, one after the other (the ASan one is needed first), then the image
+# test: each starts when a marker file says the one before has ended (its result is
+# wait_job's to report).
+# sanitizer_build ID LOG KIND AFTER ENDED: scripts/sanitize.sh KIND's build, once the file AFTER
+# exists (if one is named); touches ENDED when it ends, whether it passed or not.
+sanitizer_build() {
+  start_job "$1" "$2" "${lowprio[@]}" bash -c \
+    'while [ -n "$1" ] && [ ! -e "$1" ]; do sleep 2; done
+     LITSTREAM_SANITIZE_BUILD_ONLY=1 scripts/sanitize.sh "$3"; s=$?; touch "$2"; exit $s' \
+    _ "$4" "$5" "$3"
+}
 asan_ended=$logs/asan-build.ended
-rm -f "$asan_ended"
+tsan_ended=$logs/tsan-build.ended
+rm -f "$asan_ended" "$tsan_ended"
 asan_build=0
 { [ $sanitize = 1 ] || [ $fuzz = 1 ]; } && asan_build=1
-if [ $asan_build = 1 ]; then
-  start_job "the asan build" "$logs/build-asan.log" "${lowprio[@]}" bash -c \
-    'LITSTREAM_SANITIZE_BUILD_ONLY=1 scripts/sanitize.sh address; s=$?; touch "$1"; exit $s' \
-    _ "$asan_ended"
-fi
-tsan_ended=$logs/tsan-build.ended
-rm -f "$tsan_ended"
-if [ $sanitize = 1 ]; then
-  start_job "the tsan build" "$logs/build-tsan.log" "${lowprio[@]}" bash -c \
-    'while [ ! -e "$1" ]; do sleep 2; done
-     LITSTREAM_SANITIZE_BUILD_ONLY=1 scripts/sanitize.sh thread; s=$?; touch "$2"; exit $s' \
-    _ "$asan_ended" "$tsan_ended"
-fi
+[ $asan_build = 1 ] && sanitizer_build "the asan build" "$logs/build-asan.log" address "" "$asan_ended"
+[ $sanitize = 1 ] && sanitizer_build "the tsan build" "$logs/build-tsan.log" thread "$asan_ended" \
+  "$tsan_ended"
 
 # --- the plain suite --------------------------------------------------------------------------
 if [ $# -gt 0 ]; then

@@ -12,6 +12,12 @@ function(litstream_expose target folder scope)
   target_include_directories(${target} ${scope} ${root})
 endfunction()
 
+# A unity build's switch is read as each target is made: off here, it is off for every target
+# under server/ (LITSTREAM_SERVER_FILE_BY_FILE, cmake/LitstreamBuildSpeed.cmake).
+if(LITSTREAM_SERVER_FILE_BY_FILE)
+  set(CMAKE_UNITY_BUILD OFF)
+endif()
+
 # Shared bits every part may use (every library links it PUBLIC): logging ("log.hpp") and
 # LITSTREAM_VERSION, the project's version.
 add_library(litstream_common STATIC log.cpp)
