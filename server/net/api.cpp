@@ -59,8 +59,8 @@ Response handle_params(ServerState& state, stream::Room& room, const Request& re
   try {
     const json doc = params::parse_json_text(req.body());
     const auto next = room.update([&](const params::Params& current) {
-      return patch ? params::apply_merge_patch(state.table, current, doc)
-                   : params::from_json(state.table, doc, params::Params{});
+      return patch ? params::apply_merge_patch(state.table(), current, doc)
+                   : params::from_json(state.table(), doc, params::Params{});
     });
     log::debug("api", "room " + room.name() + ": params version " + std::to_string(next->version));
     return params_response(req, *next);
@@ -72,19 +72,19 @@ Response handle_params(ServerState& state, stream::Room& room, const Request& re
 }
 
 Response handle_healthz(ServerState& state, const Request& req) {
-  const auto info = state.render.info();
-  const auto renderer = state.render.health();  // unhealthy: failing long enough to be restarted
-  const double uptime =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - state.started).count();
-  json body = {{"status", state.stopping       ? "stopping"
+  const auto info = state.renderer_info();
+  const auto renderer = state.renderer_health();  // unhealthy: failing long enough to be restarted
+  const double uptime = state.uptime_s();
+  json body = {{"status", state.stopping()     ? "stopping"
                           : renderer.unhealthy ? "renderer_failing"
                                                : "ok"},
                {"gl_renderer", info.gl_renderer},
                {"gl_version", info.gl_version},
                {"egl_path", info.egl_path},
                {"uptime_seconds", std::round(uptime * 1000.0) / 1000.0},
-               {"rooms", state.metrics.rooms.load()},
-               {"viewers", state.metrics.viewers_ws.load() + state.metrics.viewers_mjpeg.load()},
+               {"rooms", state.metrics().rooms.load()},
+               {"viewers",
+                state.metrics().viewers_ws.load() + state.metrics().viewers_mjpeg.load()},
                {"renderer",
                 {{"state", stream::state_name(renderer.state)},
                  {"failing_seconds", std::round(renderer.failing_seconds * 10.0) / 10.0},
@@ -92,10 +92,10 @@ Response handle_healthz(ServerState& state, const Request& req) {
                  {"rebuild_attempts", renderer.rebuild_attempts},
                  {"detects_resets", info.detects_resets},
                  {"render_threads", info.render_threads},
-                 {"rooms_failing", state.metrics.rooms_render_failing.load()}}}};
+                 {"rooms_failing", state.metrics().rooms_render_failing.load()}}}};
   return json_ok(req, body,
-                 state.stopping || renderer.unhealthy ? http::status::service_unavailable
-                                                      : http::status::ok);
+                 state.stopping() || renderer.unhealthy ? http::status::service_unavailable
+                                                        : http::status::ok);
 }
 
 // POST /api/rooms {"name": ..., "token": ...?}
@@ -132,14 +132,14 @@ Response create_room(ServerState& state, const Request& req, std::string_view cl
     token = stream::hash_token(t->get_ref<const std::string&>());
   }
   const std::string room_name = name->get<std::string>();
-  const auto made = state.rooms.create(room_name, std::move(token));
+  const auto made = state.create_room(room_name, std::move(token));
   using S = stream::RoomRegistry::Status;
   if (made.status == S::Exists)
     return error(req, http::status::conflict, "room '" + room_name + "' exists already", "/name");
   if (made.status == S::Full)
     return error(req, http::status::too_many_requests,
                  "no space for room '" + room_name + "': the server holds at most " +
-                     std::to_string(state.rooms.max_rooms()) + " rooms");
+                     std::to_string(state.max_rooms()) + " rooms");
   if (!made.room) return error(req, http::status::bad_request, "bad room name", "/name");
   log::info("api", "room " + room_name + " created" +
                        (made.room->is_protected() ? " (protected by a token)" : ""));
@@ -162,7 +162,7 @@ Response handle_room_item(ServerState& state, const Route& route, const Request&
                           std::string_view client) {
   if (req.method() != http::verb::get && req.method() != http::verb::delete_)
     return method_not_allowed(req, "GET, DELETE");
-  const auto room = state.rooms.find(route.room);
+  const auto room = state.find_room(route.room);
   if (req.method() == http::verb::get) {
     if (!room) return error(req, http::status::not_found, "no room '" + route.room + "'");
     return json_ok(req, room_json(*room));
@@ -177,13 +177,12 @@ Response handle_room_item(ServerState& state, const Route& route, const Request&
     return error(req, http::status::conflict,
                  "the room '" + std::string(stream::kDefaultRoom) +
                      "' always exists and cannot be deleted");
-  switch (state.rooms.remove(route.room)) {
+  switch (state.delete_room(route.room)) {
     case stream::RoomRegistry::Status::Ok: break;
     case stream::RoomRegistry::Status::NotFound:
       return error(req, http::status::not_found, "no room '" + route.room + "'");
     default: return error(req, http::status::bad_request, "bad room name");
   }
-  state.room_deleted(route.room);
   log::info("api", "room " + route.room + " deleted");
   return empty_response(reply_to(req), http::status::no_content);
 }
@@ -263,7 +262,7 @@ Response handle_texture(ServerState& state, const Route& route, const Request& r
   if (!percent_decode(std::string_view(route.path).substr(std::string_view("/textures/").size()),
                       name))
     return error(req, http::status::bad_request, "bad percent-encoding in the texture name");
-  const params::ParamDef* def = state.table.find("texture");
+  const params::ParamDef* def = state.table().find("texture");
   const auto& known = def->choices;
   if (std::find(known.begin(), known.end(), name) == known.end()) {
     std::string list;
@@ -271,7 +270,7 @@ Response handle_texture(ServerState& state, const Route& route, const Request& r
     return error(req, http::status::not_found, "no texture '" + name + "'; known: " + list);
   }
   try {
-    const stream::TextureFile file = stream::texture_file(state.config.texture_dir, name);
+    const stream::TextureFile file = stream::texture_file(state.config().texture_dir, name);
     return cacheable_response(req, file.media_type, file.bytes);
   } catch (const std::exception& e) {
     return error(req, http::status::service_unavailable,
@@ -290,7 +289,7 @@ Response handle_scene_glb(ServerState& state, stream::Room& room, const Route& r
   const stream::RenderJob job = room.snapshot_job(t);
   std::vector<std::uint8_t> glb;
   try {
-    glb = stream::scene_glb(job.state->params, job.time, state.config.texture_dir);
+    glb = stream::scene_glb(job.state->params, job.time, state.config().texture_dir);
   } catch (const std::exception& e) {
     return error(req, http::status::service_unavailable,
                  std::string("scene export failed: ") + e.what());
@@ -319,8 +318,8 @@ void handle_frame(ServerState& state, std::shared_ptr<stream::Room> room, const 
     set_frame_headers(res, frame->version, frame->time);
     send(std::move(res));
   };
-  if (!state.render.snapshot(std::move(room), t, std::move(done), encoding)) {
-    state.metrics.refuse(stream::Refusal::Busy);
+  if (!state.snapshot(std::move(room), t, std::move(done), encoding)) {
+    state.metrics().refuse(stream::Refusal::Busy);
     Response res = error(req, http::status::service_unavailable,
                          "too many frames requested at once; retry shortly");
     res.set(http::field::retry_after, "1");
@@ -337,7 +336,7 @@ std::shared_ptr<stream::Room> room_for(ServerState& state, const Route& route, c
                 "room names are " + std::string(stream::kRoomNameRule));
     return nullptr;
   }
-  const auto found = state.rooms.get_or_create(route.room);
+  const auto found = state.find_or_create_room(route.room);
   if (found.status == stream::RoomRegistry::Status::NotFound) {
     err = error(req, http::status::not_found,
                 "no room '" + route.room + "' (rooms are created with POST /api/rooms)");
@@ -346,7 +345,7 @@ std::shared_ptr<stream::Room> room_for(ServerState& state, const Route& route, c
   if (found.status == stream::RoomRegistry::Status::Full) {
     err = error(req, http::status::too_many_requests,
                 "no room '" + route.room + "' and no space for another: the server holds at most " +
-                    std::to_string(state.rooms.max_rooms()) + " rooms");
+                    std::to_string(state.max_rooms()) + " rooms");
     return nullptr;
   }
   if (!found.room) {
@@ -366,16 +365,17 @@ void handle_request(ServerState& state, const Route& route, Request&& req, Send 
       if (req.method() != http::verb::get) return send(method_not_allowed(req, "GET"));
       return send(body_response(reply_to(req), http::status::ok,
                                 "text/plain; version=0.0.4; charset=utf-8",
-                                state.metrics.prometheus()));
+                                state.metrics().prometheus()));
     }
     case Resource::RoomList: return send(handle_rooms(state, route, req, client));
     case Resource::RoomItem: return send(handle_room_item(state, route, req, client));
     case Resource::RoomLock: return send(handle_room_lock(state, route, req, client));
     case Resource::Class: return send(handle_class(state, route, req, client));
-    case Resource::Static: return send(handle_file(state.config.web_root, route.path, route, req));
+    case Resource::Static:
+      return send(handle_file(state.config().web_root, route.path, route, req));
     case Resource::Shader:
       return send(handle_file(
-          state.config.shader_dir,
+          state.config().shader_dir,
           std::string_view(route.path).substr(std::string_view("/shaders").size()), route, req));
     case Resource::Texture: return send(handle_texture(state, route, req));
     case Resource::NotFound:
@@ -400,7 +400,7 @@ void handle_request(ServerState& state, const Route& route, Request&& req, Send 
   if (route.resource == Resource::Schema) {
     if (req.method() != http::verb::get) return send(method_not_allowed(req, "GET"));
     return send(body_response(reply_to(req), http::status::ok, "application/json",
-                              state.schema_text, "no-cache"));
+                              state.schema_text(), "no-cache"));
   }
   if (route.resource == Resource::Params) return send(handle_params(state, *room, req, client));
   if (route.resource == Resource::SceneGlb) return send(handle_scene_glb(state, *room, route, req));

@@ -56,7 +56,7 @@ std::vector<std::string> target_rooms(ServerState& state, const json& doc,
   std::vector<std::string> names;
   if (it != doc.end() && it->is_string() && *it == "*") {
     std::vector<std::shared_ptr<stream::Room>> all;
-    state.rooms.list(all);
+    state.list_rooms(all);
     for (const auto& r : all)
       if (in_class(r->name(), klass)) names.push_back(r->name());
     return names;
@@ -89,7 +89,7 @@ Response class_patch(ServerState& state, const Request& req, const std::string& 
                      "give either \"patch\" (a JSON merge patch) or \"reset\": true", ""};
   if (!resetting) {  // a patch that no room could take is refused before any room is touched
     try {
-      params::apply_merge_patch(state.table, params::Params{}, *patch);
+      params::apply_merge_patch(state.table(), params::Params{}, *patch);
     } catch (const params::ParamError& e) {
       throw BadRequest{http::status::bad_request, e.what(), "/patch" + e.path()};
     }
@@ -98,7 +98,7 @@ Response class_patch(ServerState& state, const Request& req, const std::string& 
   json results = json::array();
   int applied = 0;
   for (const auto& name : names) {
-    const auto room = state.rooms.find(name);
+    const auto room = state.find_room(name);
     if (!room || !in_class(name, klass)) {
       results.push_back({{"room", name},
                          {"ok", false},
@@ -109,8 +109,8 @@ Response class_patch(ServerState& state, const Request& req, const std::string& 
     }
     try {
       const auto next = room->update([&](const params::Params& current) {
-        return resetting ? params::from_json(state.table, json::object(), params::Params{})
-                         : params::apply_merge_patch(state.table, current, *patch);
+        return resetting ? params::from_json(state.table(), json::object(), params::Params{})
+                         : params::apply_merge_patch(state.table(), current, *patch);
       });
       results.push_back({{"room", name}, {"ok", true}, {"version", next->version}});
       ++applied;
@@ -131,7 +131,7 @@ Response class_patch(ServerState& state, const Request& req, const std::string& 
 Response class_spotlight(ServerState& state, const Request& req, const std::string& klass) {
   const json class_field = klass.empty() ? json(nullptr) : json(klass);
   if (req.method() == http::verb::delete_) {
-    const bool had = state.spotlights.of_class(klass).has_value();
+    const bool had = state.spotlight_of(klass).has_value();
     state.spotlight(klass, std::nullopt);
     if (had) log::info("class", "spotlight ended" + (klass.empty() ? "" : " for class " + klass));
     return json_response(reply_to(req), http::status::ok,
@@ -144,7 +144,7 @@ Response class_spotlight(ServerState& state, const Request& req, const std::stri
     throw BadRequest{http::status::bad_request,
                      "\"room\" is a room name: " + std::string(stream::kRoomNameRule), "/room"};
   const std::string name = room->get<std::string>();
-  if (!state.rooms.find(name))
+  if (!state.find_room(name))
     throw BadRequest{http::status::not_found, "no room '" + name + "'", "/room"};
   state.spotlight(klass, name);
   log::info("class", "spotlight on room " + name + (klass.empty() ? "" : " for class " + klass));
@@ -189,7 +189,7 @@ Response class_rooms(ServerState& state, const Request& req, const std::string& 
   }
   std::string conflict;
   using S = stream::RoomRegistry::Status;
-  switch (state.rooms.create_all(rooms, &conflict)) {
+  switch (state.create_rooms(rooms, &conflict)) {
     case S::Ok: break;
     case S::Exists:
       throw BadRequest{http::status::conflict,
@@ -198,7 +198,7 @@ Response class_rooms(ServerState& state, const Request& req, const std::string& 
       throw BadRequest{
           http::status::conflict,
           "a class of " + std::to_string(n) + " does not fit: the server holds at most " +
-              std::to_string(state.rooms.max_rooms()) + " rooms (--max-rooms); no room was created",
+              std::to_string(state.max_rooms()) + " rooms (--max-rooms); no room was created",
           "/count"};
     default: throw BadRequest{http::status::bad_request, "bad room name", "/prefix"};
   }
@@ -216,7 +216,7 @@ Response handle_room_lock(ServerState& state, const Route& route, const Request&
   if (auto refused =
           check_teacher(state, req, client, lock ? "locking a room" : "unlocking a room"))
     return std::move(*refused);
-  const auto room = state.rooms.find(route.room);
+  const auto room = state.find_room(route.room);
   if (!room)
     return json_error(reply_to(req), http::status::not_found, "no room '" + route.room + "'");
   if (room->set_locked(lock))

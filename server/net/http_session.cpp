@@ -17,13 +17,13 @@ constexpr ReplyTo kUnreadRequest{11, false};
 
 HttpSession::HttpSession(tcp::socket&& socket, ServerState& state)
     : stream_(std::move(socket)), strand_(stream_.get_executor()), state_(state),
-      limiter_(state.config.patch_rate, state.config.patch_rate) {
+      limiter_(state.config().patch_rate, state.config().patch_rate) {
   beast::error_code ec;
   const auto ep = stream_.socket().remote_endpoint(ec);
   if (!ec) client_ = ep.address().to_string();
 }
 
-HttpSession::~HttpSession() { state_.sessions.remove(this); }
+HttpSession::~HttpSession() { state_.remove_session(this); }
 
 void HttpSession::run() {
   asio::dispatch(strand_, [self = shared_from_this()] { self->do_read(); });
@@ -39,11 +39,11 @@ void HttpSession::shutdown() {
 }
 
 void HttpSession::do_read() {
-  if (state_.stopping) return linger_close();
+  if (state_.stopping()) return linger_close();
   parser_.emplace();
-  parser_->header_limit(static_cast<std::uint32_t>(state_.config.header_limit));
-  parser_->body_limit(state_.config.body_limit);
-  stream_.expires_after(std::chrono::seconds(state_.config.http_idle_timeout_s));
+  parser_->header_limit(static_cast<std::uint32_t>(state_.config().header_limit));
+  parser_->body_limit(state_.config().body_limit);
+  stream_.expires_after(std::chrono::seconds(state_.config().http_idle_timeout_s));
   http::async_read(stream_, buffer_, *parser_,
                    beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
 }
@@ -54,11 +54,12 @@ void HttpSession::on_read(beast::error_code ec, std::size_t) {
     std::optional<Response> res;
     if (ec == http::error::header_limit)
       res = json_error(kUnreadRequest, http::status::request_header_fields_too_large,
-                       "request headers over " + std::to_string(state_.config.header_limit) +
+                       "request headers over " + std::to_string(state_.config().header_limit) +
                            " bytes");
     else if (ec == http::error::body_limit)
-      res = json_error(kUnreadRequest, http::status::payload_too_large,
-                       "request body over " + std::to_string(state_.config.body_limit) + " bytes");
+      res =
+          json_error(kUnreadRequest, http::status::payload_too_large,
+                     "request body over " + std::to_string(state_.config().body_limit) + " bytes");
     else if (ec.category() == http::make_error_code(http::error::bad_target).category())
       res = json_error(kUnreadRequest, http::status::bad_request,
                        "malformed HTTP request: " + ec.message());
@@ -71,7 +72,7 @@ void HttpSession::on_read(beast::error_code ec, std::size_t) {
     log::debug("http", "refused a request: " + ec.message());
     return write(std::make_shared<Response>(std::move(*res)));
   }
-  state_.metrics.http_requests.fetch_add(1, std::memory_order_relaxed);
+  state_.metrics().http_requests.fetch_add(1, std::memory_order_relaxed);
   dispatch(parser_->release());
 }
 
@@ -95,7 +96,7 @@ void HttpSession::dispatch(Request&& req) {
   std::optional<Response> err;
   auto room = room_for(state_, r, req, err);
   if (!room) return write(std::make_shared<Response>(std::move(*err)));
-  if (state_.stopping) {
+  if (state_.stopping()) {
     return write(std::make_shared<Response>(json_error(
         ReplyTo{req.version(), false}, http::status::service_unavailable, "shutting down")));
   }
@@ -104,9 +105,9 @@ void HttpSession::dispatch(Request&& req) {
     Response res =
         json_error(reply_to(req), http::status::service_unavailable,
                    room_full ? "room '" + room->name() + "' has its maximum of " +
-                                   std::to_string(state_.config.max_viewers_per_room) + " viewers"
+                                   std::to_string(state_.config().max_viewers_per_room) + " viewers"
                              : "the server has its maximum of " +
-                                   std::to_string(state_.config.max_viewers) + " viewers");
+                                   std::to_string(state_.config().max_viewers) + " viewers");
     res.set(http::field::retry_after, "5");
     return write(std::make_shared<Response>(std::move(res)));
   }
@@ -114,11 +115,11 @@ void HttpSession::dispatch(Request&& req) {
   stream_.expires_never();
   if (r.resource == Resource::WebSocket) {
     auto ws = std::make_shared<WebsocketSession>(stream_.release_socket(), state_, std::move(room));
-    state_.sessions.add(ws);
+    state_.add_session(ws);
     ws->run(std::move(req));
   } else {
     auto mj = std::make_shared<MjpegSession>(std::move(stream_), state_, std::move(room));
-    state_.sessions.add(mj);
+    state_.add_session(mj);
     mj->run(req);
   }
 }
@@ -133,14 +134,14 @@ void HttpSession::open_teacher(Request&& req, const Route& r) {
     refused = json_error(reply_to(req), http::status::forbidden,
                          "the teacher's grid needs admin mode: start the server with "
                          "LITSTREAM_ADMIN_TOKEN set (or --admin-token)");
-  else if (state_.stopping)
+  else if (state_.stopping())
     refused = json_error(ReplyTo{req.version(), false}, http::status::service_unavailable,
                          "shutting down");
   if (refused) return write(std::make_shared<Response>(std::move(*refused)));
   detached_ = true;
   stream_.expires_never();
   auto teacher = std::make_shared<TeacherSession>(stream_.release_socket(), state_, *klass);
-  state_.sessions.add(teacher);
+  state_.add_session(teacher);
   teacher->run(std::move(req));
 }
 

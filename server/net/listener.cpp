@@ -35,7 +35,7 @@ void Listener::on_accept(beast::error_code ec, tcp::socket socket) {
     beast::error_code ignored;
     socket.set_option(tcp::no_delay(true), ignored);
     auto session = std::make_shared<HttpSession>(std::move(socket), state_);
-    state_.sessions.add(session);
+    state_.add_session(session);
     session->run();
   }
   do_accept();

@@ -23,9 +23,9 @@ MjpegSession::MjpegSession(beast::tcp_stream&& stream, ServerState& state,
 }
 
 MjpegSession::~MjpegSession() {
-  if (counted_) state_.metrics.viewers_mjpeg.fetch_sub(1);
+  if (counted_) state_.metrics().viewers_mjpeg.fetch_sub(1);
   state_.remove_viewer(*room_);
-  state_.sessions.remove(this);
+  state_.remove_session(this);
 }
 
 void MjpegSession::run(const Request& req) {
@@ -48,7 +48,7 @@ void MjpegSession::run(const Request& req) {
 void MjpegSession::on_header(beast::error_code ec, std::size_t) {
   if (ec || finished_) return finish();  // finished: the server stopped during the header's write
   counted_ = true;
-  state_.metrics.viewers_mjpeg.fetch_add(1);
+  state_.metrics().viewers_mjpeg.fetch_add(1);
   log::info("mjpeg", "viewer " + peer_ + " joined room " + room_->name());
   watch_peer();
   room_->subscribe(shared_from_this());
@@ -71,7 +71,7 @@ void MjpegSession::watch_peer() {
 
 void MjpegSession::on_frame(stream::FramePtr frame) {
   const auto put = outbox_.put(Lane::Frame, std::move(frame));
-  if (put.superseded) state_.metrics.drop(stream::DropReason::Superseded);
+  if (put.superseded) state_.metrics().drop(stream::DropReason::Superseded);
   if (put.pump) asio::post(strand_, [self = shared_from_this()] { self->pump(); });
 }
 
@@ -98,8 +98,8 @@ void MjpegSession::on_write(beast::error_code ec, std::size_t) {
     sending_.reset();
     return finish();
   }
-  state_.metrics.frames_sent_mjpeg.fetch_add(1, std::memory_order_relaxed);
-  state_.metrics.bytes_sent.fetch_add(sending_->image.size(), std::memory_order_relaxed);
+  state_.metrics().frames_sent_mjpeg.fetch_add(1, std::memory_order_relaxed);
+  state_.metrics().bytes_sent.fetch_add(sending_->image.size(), std::memory_order_relaxed);
   sending_.reset();
   pump();
 }

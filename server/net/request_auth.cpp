@@ -23,17 +23,17 @@ std::optional<Response> refusal(ServerState& state, const Request& req,
   switch (check.access) {
     case A::Ok: return std::nullopt;
     case A::NoToken: {
-      state.metrics.refuse(stream::Refusal::Unauthorized);
+      state.metrics().refuse(stream::Refusal::Unauthorized);
       Response res =
           json_error(to, http::status::unauthorized, what + " needs Authorization: Bearer <token>");
       res.set(http::field::www_authenticate, "Bearer realm=\"litstream\"");
       return res;
     }
     case A::WrongToken:
-      state.metrics.refuse(stream::Refusal::Forbidden);
+      state.metrics().refuse(stream::Refusal::Forbidden);
       return json_error(to, http::status::forbidden, "the token does not allow " + what);
     case A::Locked:
-      state.metrics.refuse(stream::Refusal::Locked);
+      state.metrics().refuse(stream::Refusal::Locked);
       return json_error(to, http::status::locked,
                         what + " is refused: the room is locked by the teacher");
     case A::Throttled: {
@@ -64,7 +64,7 @@ std::optional<Response> check_admin(ServerState& state, const Request& req, std:
 std::optional<Response> check_teacher(ServerState& state, const Request& req,
                                       std::string_view client, const std::string& what) {
   if (!state.admin_mode()) {
-    state.metrics.refuse(stream::Refusal::Forbidden);
+    state.metrics().refuse(stream::Refusal::Forbidden);
     return json_error(reply_to(req), http::status::forbidden,
                       what +
                           " needs admin mode: start the server with LITSTREAM_ADMIN_TOKEN "

@@ -63,7 +63,7 @@ GuardResult guard_request(ServerState& state, const Route& route, const Request&
   GuardResult g;
   const auto origin = header(req, http::field::origin);
   const auto verdict =
-      state.config.origins.check(origin, header(req, http::field::host).value_or(""));
+      state.config().origins.check(origin, header(req, http::field::host).value_or(""));
   if (verdict == OriginPolicy::Verdict::Allowed) g.cors_origin = std::string(*origin);
 
   const bool preflight = req.method() == http::verb::options && origin &&
@@ -73,7 +73,7 @@ GuardResult guard_request(ServerState& state, const Route& route, const Request&
     return g;
   }
   if (verdict == OriginPolicy::Verdict::Refused && (preflight || changes_state(req, route))) {
-    state.metrics.refuse(stream::Refusal::CrossOrigin);
+    state.metrics().refuse(stream::Refusal::CrossOrigin);
     log::debug("http", "refused " + std::string(req.method_string()) + " " + route.path +
                            " from a page of another origin: " + std::string(*origin));
     g.answer = cross_origin_refusal(req, *origin);
@@ -82,10 +82,10 @@ GuardResult guard_request(ServerState& state, const Route& route, const Request&
   const bool limited_request = changes_state(req, route) && route.resource != Resource::WebSocket &&
                                route.resource != Resource::ClassStream;
   if (limited_request && !limiter.try_take(RateLimiter::Clock::now())) {
-    state.metrics.refuse(stream::Refusal::RateLimited);
+    state.metrics().refuse(stream::Refusal::RateLimited);
     const auto wait = limiter.retry_after(RateLimiter::Clock::now());
     Response res = json_error(reply_to(req), http::status::too_many_requests,
-                              rate_limit_message(state.config.patch_rate, "changes"));
+                              rate_limit_message(state.config().patch_rate, "changes"));
     const auto seconds = std::max<long long>(1, (wait.count() + 999) / 1000);
     res.set(http::field::retry_after, std::to_string(seconds));
     add_cors_headers(res, g.cors_origin);

@@ -33,15 +33,15 @@ json room_json(const stream::Room& r) {
 
 json room_listing(ServerState& state, const std::string& klass) {
   std::vector<std::shared_ptr<stream::Room>> rooms;
-  state.rooms.list(rooms);
+  state.list_rooms(rooms);
   json list = json::array();
   for (const auto& r : rooms)
     if (klass.empty() || stream::class_of(r->name()) == klass) list.push_back(room_json(*r));
-  const auto spot = state.spotlights.of_class(klass);
+  const auto spot = state.spotlight_of(klass);
   return {{"rooms", list},
-          {"max_rooms", state.rooms.max_rooms()},
+          {"max_rooms", state.max_rooms()},
           {"admin_mode", state.admin_mode()},
-          {"frame_budget", state.rooms.frame_budget()},
+          {"frame_budget", state.frame_budget()},
           {"spotlight", spot ? json(*spot) : json(nullptr)}};
 }
 

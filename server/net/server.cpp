@@ -23,7 +23,7 @@ int serve(const ServeConfig& config) {
   std::function<void(const std::string&)> stop_serving;
   std::atomic<bool> renderer_gave_up{false};
   try {
-    state.render.start(state.rooms, [&](const std::string&) {
+    state.start_rendering([&](const std::string&) {
       renderer_gave_up = true;
       asio::post(ioc, [&] { stop_serving("the renderer cannot be rebuilt"); });
     });
@@ -40,7 +40,7 @@ int serve(const ServeConfig& config) {
   } catch (const std::exception& e) {
     log::error("serve", "cannot listen on " + config.host + ":" + std::to_string(config.port) +
                             ": " + e.what());
-    state.render.stop();
+    state.stop_rendering();
     return 1;
   }
   const auto bound = listener->local_endpoint();
@@ -53,7 +53,7 @@ int serve(const ServeConfig& config) {
   // After a signal: poll until every session has gone, for at most a second.
   std::chrono::steady_clock::time_point give_up;
   std::function<void()> drain = [&] {
-    if (state.sessions.size() == 0 || std::chrono::steady_clock::now() >= give_up) {
+    if (state.open_sessions() == 0 || std::chrono::steady_clock::now() >= give_up) {
       ioc.stop();
       return;
     }
@@ -61,10 +61,10 @@ int serve(const ServeConfig& config) {
     deadline.async_wait([&](beast::error_code) { drain(); });
   };
   stop_serving = [&](const std::string& why) {
-    if (state.stopping.exchange(true)) return;
+    if (!state.begin_stopping()) return;
     log::info("serve", why + ": closing viewers and stopping");
     listener->stop();
-    state.sessions.shutdown_all();
+    state.close_sessions();
     // Closing handshakes get a moment; a viewer that does not answer does not hold us up.
     give_up = std::chrono::steady_clock::now() + std::chrono::milliseconds(1000);
     drain();
@@ -83,7 +83,7 @@ int serve(const ServeConfig& config) {
   for (int i = 1; i < threads; ++i) pool.emplace_back([&ioc] { ioc.run(); });
   ioc.run();
   for (auto& t : pool) t.join();
-  state.render.stop();
+  state.stop_rendering();
   if (renderer_gave_up) {
     log::error("serve", "stopped: exiting with status " +
                             std::to_string(stream::kExitRendererGaveUp) +

@@ -72,17 +72,35 @@ stream::RegistryOptions registry_options(const ServeConfig& cfg, stream::RoomSto
 }  // namespace
 
 ServerState::ServerState(ServeConfig cfg)
-    : config(std::move(cfg)), table(table_options(config)),
-      schema_text(params::json_schema(table).dump()),
-      render(render_options(config, table), metrics), store(config.state_dir),
-      rooms(
-          table, metrics, config.max_rooms, [this] { render.wake(); },
-          registry_options(config, store, spotlights)) {
-  const stream::StoredState saved_state = store.load();
+    : config_(std::move(cfg)), table_(table_options(config_)),
+      schema_text_(params::json_schema(table_).dump()),
+      render_(render_options(config_, table_), metrics_), store_(config_.state_dir),
+      rooms_(
+          table_, metrics_, config_.max_rooms, [this] { render_.wake(); },
+          registry_options(config_, store_, spotlights_)) {
+  restore_saved();
+  store_.start([this] {
+    std::vector<std::shared_ptr<stream::Room>> list;
+    rooms_.list(list);
+    stream::StoredState out;
+    out.rooms.reserve(list.size());
+    for (const auto& r : list) {
+      const auto st = r->state();
+      out.rooms.push_back({r->name(), st->json, st->version, r->token_hash(), r->locked()});
+    }
+    out.spotlights = spotlights_.all();
+    return out;
+  });
+}
+
+ServerState::~ServerState() { store_.stop(); }
+
+void ServerState::restore_saved() {
+  const stream::StoredState saved_state = store_.load();
   for (const auto& saved : saved_state.rooms) {
     params::Params p;
     try {
-      p = params::from_json(table, params::parse_json_text(saved.params_json), params::Params{});
+      p = params::from_json(table_, params::parse_json_text(saved.params_json), params::Params{});
     } catch (const std::exception& e) {
       log::warn("store", "room '" + saved.name + "': saved parameters no longer valid (" +
                              e.what() + "); it starts with the defaults");
@@ -95,38 +113,24 @@ ServerState::ServerState(ServeConfig cfg)
     init.version = saved.version;
     init.token = saved.token;
     init.locked = saved.locked;
-    rooms.restore(saved.name, p, std::move(init));
+    rooms_.restore(saved.name, p, std::move(init));
   }
-  spotlights.restore(saved_state.spotlights);
-  for (const auto& [klass, room] : spotlights.all())  // a spotlight on a room that is gone ends
-    if (!rooms.find(room)) spotlights.clear(klass);
+  spotlights_.restore(saved_state.spotlights);
+  for (const auto& [klass, room] : spotlights_.all())  // a spotlight on a room that is gone ends
+    if (!rooms_.find(room)) spotlights_.clear(klass);
   apply_spotlights();
-  store.start([this] {
-    std::vector<std::shared_ptr<stream::Room>> list;
-    rooms.list(list);
-    stream::StoredState out;
-    out.rooms.reserve(list.size());
-    for (const auto& r : list) {
-      const auto st = r->state();
-      out.rooms.push_back({r->name(), st->json, st->version, r->token_hash(), r->locked()});
-    }
-    out.spotlights = spotlights.all();
-    return out;
-  });
 }
 
-ServerState::~ServerState() { store.stop(); }
-
 ServerState::Admit ServerState::try_add_viewer(stream::Room& room) {
-  if (!room.try_take_slot(config.max_viewers_per_room)) {
-    metrics.refuse(stream::Refusal::MaxViewersPerRoom);
+  if (!room.try_take_slot(config_.max_viewers_per_room)) {
+    metrics_.refuse(stream::Refusal::MaxViewersPerRoom);
     return Admit::RoomFull;
   }
   std::size_t n = viewers_.load();
   do {
-    if (n >= config.max_viewers) {
+    if (n >= config_.max_viewers) {
       room.release_slot();
-      metrics.refuse(stream::Refusal::MaxViewers);
+      metrics_.refuse(stream::Refusal::MaxViewers);
       return Admit::ServerFull;
     }
   } while (!viewers_.compare_exchange_weak(n, n + 1));
@@ -139,15 +143,15 @@ void ServerState::remove_viewer(stream::Room& room) {
 }
 
 bool ServerState::is_admin(std::string_view token) const {
-  return config.admin_token && stream::token_matches(*config.admin_token, token);
+  return config_.admin_token && stream::token_matches(*config_.admin_token, token);
 }
 
 ServerState::AccessCheck ServerState::throttled(std::string_view client, bool ok, bool admin) {
   if (ok) {
-    auth_throttle.succeeded(client);
+    auth_throttle_.succeeded(client);
     return {Access::Ok, admin};
   }
-  if (auth_throttle.failed(client))  // once per burst, never with the token
+  if (auth_throttle_.failed(client))  // once per burst, never with the token
     log::warn("auth", "client " + std::string(client) + ": " +
                           std::to_string(AuthThrottle::kFreeFailures + 1) +
                           " wrong tokens in a row; its further attempts are slowed down");
@@ -155,9 +159,9 @@ ServerState::AccessCheck ServerState::throttled(std::string_view client, bool ok
 }
 
 std::optional<ServerState::AccessCheck> ServerState::too_soon(std::string_view client) {
-  const auto wait = auth_throttle.wait(client);
+  const auto wait = auth_throttle_.wait(client);
   if (wait.count() == 0) return std::nullopt;
-  metrics.refuse(stream::Refusal::AuthSlowdown);
+  metrics_.refuse(stream::Refusal::AuthSlowdown);
   return AccessCheck{Access::Throttled, false, wait};
 }
 
@@ -191,21 +195,73 @@ ServerState::AccessCheck ServerState::admin_access(const std::optional<std::stri
 
 void ServerState::apply_spotlights() {
   std::vector<std::shared_ptr<stream::Room>> list;
-  rooms.list(list);
-  for (const auto& r : list) r->set_spotlight(spotlights.for_room(r->name()));
+  rooms_.list(list);
+  for (const auto& r : list) r->set_spotlight(spotlights_.for_room(r->name()));
 }
 
 void ServerState::spotlight(std::string_view klass, std::optional<std::string_view> room) {
-  if (room) spotlights.set(klass, *room);
-  else spotlights.clear(klass);
+  if (room) spotlights_.set(klass, *room);
+  else spotlights_.clear(klass);
   apply_spotlights();
-  store.schedule();
+  store_.schedule();
 }
 
-void ServerState::room_deleted(std::string_view room) {
-  if (!spotlights.clear_room(room)) return;
-  apply_spotlights();
-  store.schedule();
+double ServerState::uptime_s() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
 }
+
+std::shared_ptr<stream::Room> ServerState::find_room(std::string_view name) const {
+  return rooms_.find(name);
+}
+
+stream::RoomRegistry::Lookup ServerState::find_or_create_room(std::string_view name) {
+  return rooms_.get_or_create(name);
+}
+
+stream::RoomRegistry::Lookup ServerState::create_room(std::string_view name,
+                                                      std::optional<stream::TokenHash> token) {
+  return rooms_.create(name, std::move(token));
+}
+
+stream::RoomRegistry::Status ServerState::create_rooms(
+    const std::vector<stream::RoomRegistry::NewRoom>& rooms, std::string* conflict) {
+  return rooms_.create_all(rooms, conflict);
+}
+
+stream::RoomRegistry::Status ServerState::delete_room(std::string_view name) {
+  const auto status = rooms_.remove(name);
+  if (status == stream::RoomRegistry::Status::Ok && spotlights_.clear_room(name)) {
+    apply_spotlights();
+    store_.schedule();
+  }
+  return status;
+}
+
+void ServerState::list_rooms(std::vector<std::shared_ptr<stream::Room>>& out) const {
+  rooms_.list(out);
+}
+
+std::size_t ServerState::max_rooms() const { return rooms_.max_rooms(); }
+double ServerState::frame_budget() const { return rooms_.frame_budget(); }
+
+std::optional<std::string> ServerState::spotlight_of(std::string_view klass) const {
+  return spotlights_.of_class(klass);
+}
+
+stream::RendererInfo ServerState::renderer_info() const { return render_.info(); }
+stream::RendererHealth ServerState::renderer_health() const { return render_.health(); }
+
+bool ServerState::snapshot(std::shared_ptr<stream::Room> room, std::optional<double> t,
+                           stream::SnapshotDone done, stream::ImageEncoding encoding) {
+  return render_.snapshot(std::move(room), t, std::move(done), encoding);
+}
+
+void ServerState::start_rendering(stream::GiveUp give_up) {
+  render_.start(rooms_, std::move(give_up));
+}
+
+void ServerState::stop_rendering() { render_.stop(); }
+
+bool ServerState::begin_stopping() { return !stopping_.exchange(true); }
 
 }  // namespace litstream::net

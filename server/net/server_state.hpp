@@ -68,9 +68,43 @@ class SessionSet {
   std::vector<std::weak_ptr<Closable>> sessions_;
 };
 
-struct ServerState {
+// What the sessions and handlers of one server may do with what they share: read the
+// configuration and the parameter table, count, find and change rooms, admit viewers, check
+// tokens, set spotlights, ask for pictures, and register to be closed at shutdown. Thread safe.
+// The parts themselves are private; serve() (server.cpp), the owner, also starts and stops them.
+class ServerState {
+ public:
   explicit ServerState(ServeConfig cfg);
   ~ServerState();  // flushes the room store
+  ServerState(const ServerState&) = delete;
+  ServerState& operator=(const ServerState&) = delete;
+
+  // Fixed for the server's life.
+  const ServeConfig& config() const { return config_; }
+  const params::ParamTable& table() const { return table_; }
+  const std::string& schema_text() const { return schema_text_; }  // GET /api/schema's body
+  bool admin_mode() const { return config_.admin_token.has_value(); }
+  double uptime_s() const;
+  // Shutdown has begun: new requests and viewers are refused.
+  bool stopping() const { return stopping_.load(); }
+
+  // The server's counters (GET /metrics); sessions and handlers add to them.
+  stream::Metrics& metrics() { return metrics_; }
+
+  // Rooms (see RoomRegistry for the statuses).
+  std::shared_ptr<stream::Room> find_room(std::string_view name) const;
+  // The room; created when it does not exist yet, rooms are made on first use and there is space.
+  stream::RoomRegistry::Lookup find_or_create_room(std::string_view name);
+  stream::RoomRegistry::Lookup create_room(std::string_view name,
+                                           std::optional<stream::TokenHash> token);
+  // Several new rooms, all or none (a class).
+  stream::RoomRegistry::Status create_rooms(const std::vector<stream::RoomRegistry::NewRoom>& rooms,
+                                            std::string* conflict = nullptr);
+  // Deletes a room (its viewers are told) and ends the spotlights on it.
+  stream::RoomRegistry::Status delete_room(std::string_view name);
+  void list_rooms(std::vector<std::shared_ptr<stream::Room>>& out) const;  // in name order
+  std::size_t max_rooms() const;
+  double frame_budget() const;  // rendered fps, all rooms together; 0: none
 
   enum class Admit { Ok, ServerFull, RoomFull };
   // A viewer slot in `room` and in the server; every Ok is undone by one remove_viewer(room).
@@ -95,35 +129,54 @@ struct ServerState {
                            std::string_view client);
   // Is `token` (nullopt: none given) the admin's? NoToken outside admin mode too.
   AccessCheck admin_access(const std::optional<std::string>& token, std::string_view client);
-  bool admin_mode() const { return config.admin_token.has_value(); }
 
   // Sets or ends a spotlight (class "" : the whole server) and tells every room it changes.
   void spotlight(std::string_view klass, std::optional<std::string_view> room);
-  // A deleted room: the spotlights on it end.
-  void room_deleted(std::string_view room);
+  std::optional<std::string> spotlight_of(std::string_view klass) const;
 
-  const ServeConfig config;
-  const params::ParamTable table;
-  const std::string schema_text;
-  const std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
-  stream::Metrics metrics;
-  stream::RenderService render;
-  stream::RoomStore store;        // before rooms: the registry's change callback schedules saves
-  stream::Spotlights spotlights;  // before rooms: a new room asks for its spotlight
-  AuthThrottle auth_throttle;
-  stream::RoomRegistry rooms;
-  SessionSet sessions;
-  std::atomic<bool> stopping{false};
+  // The renderer, as GET /api/health and /api/renderer report it.
+  stream::RendererInfo renderer_info() const;
+  stream::RendererHealth renderer_health() const;
+  // One frame of `room` at animation time `t` (now when nullopt); false when too many are
+  // queued (`done` is then never called). See RenderService::snapshot.
+  bool snapshot(std::shared_ptr<stream::Room> room, std::optional<double> t,
+                stream::SnapshotDone done,
+                stream::ImageEncoding encoding = stream::ImageEncoding::Jpeg);
+
+  // Sessions to be closed at shutdown: every add is undone by a remove in the destructor.
+  void add_session(const std::shared_ptr<Closable>& session) { sessions_.add(session); }
+  void remove_session(const Closable* session) { sessions_.remove(session); }
 
  private:
+  // The owner: starts and stops rendering, begins the shutdown and waits for the sessions.
+  friend int serve(const ServeConfig& config);
+  void start_rendering(stream::GiveUp give_up);
+  void stop_rendering();
+  bool begin_stopping();  // true for the first call only
+  void close_sessions() { sessions_.shutdown_all(); }
+  std::size_t open_sessions() const { return sessions_.size(); }
+
   bool is_admin(std::string_view token) const;
   // Throttled when `client` must still wait (its token is then not looked at); else the try
   // is under way and its outcome goes to throttled().
   std::optional<AccessCheck> too_soon(std::string_view client);
   // The throttle's part of a token check: Throttled, or the verdict (`ok`) counted.
   AccessCheck throttled(std::string_view client, bool ok, bool admin);
-  void apply_spotlights();  // every room's spotlight from `spotlights`
+  void apply_spotlights();  // every room's spotlight from `spotlights_`
+  void restore_saved();     // the rooms and spotlights of --state-dir, at start
 
+  const ServeConfig config_;
+  const params::ParamTable table_;
+  const std::string schema_text_;
+  const std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+  stream::Metrics metrics_;
+  stream::RenderService render_;
+  stream::RoomStore store_;        // before rooms_: the registry's change callback schedules saves
+  stream::Spotlights spotlights_;  // before rooms_: a new room asks for its spotlight
+  AuthThrottle auth_throttle_;
+  stream::RoomRegistry rooms_;
+  SessionSet sessions_;
+  std::atomic<bool> stopping_{false};
   std::atomic<std::size_t> viewers_{0};
 };
 

@@ -24,10 +24,10 @@ TeacherSession::TeacherSession(tcp::socket&& socket, ServerState& state, std::st
   if (!ec) client_ = ep.address().to_string();
 }
 
-TeacherSession::~TeacherSession() { state_.sessions.remove(this); }
+TeacherSession::~TeacherSession() { state_.remove_session(this); }
 
 void TeacherSession::run(Request req) {
-  ws_.accept(req, state_.config.ws_message_limit, set_common_headers,
+  ws_.accept(req, state_.config().ws_message_limit, set_common_headers,
              beast::bind_front_handler(&TeacherSession::on_accept, shared_from_this()));
 }
 
@@ -79,11 +79,15 @@ void TeacherSession::handle_text(const std::string& text) {
   protocol::AuthReply reply{check.access == ServerState::Access::Ok, std::nullopt};
   if (check.access == ServerState::Access::Throttled)
     reply.retry_after_ms = check.retry_after.count();
-  else if (!reply.ok) state_.metrics.refuse(stream::Refusal::Forbidden);
+  else if (!reply.ok) state_.metrics().refuse(stream::Refusal::Forbidden);
   queue_text(protocol::wire_text(reply));
   if (!reply.ok) return;
   std::weak_ptr<TeacherSession> weak = shared_from_this();
-  feed_.emplace(state_.render, [weak, strand = strand_](stream::TileFeed::Tile tile) {
+  auto take_snapshot = [&state = state_](std::shared_ptr<stream::Room> room,
+                                         stream::SnapshotDone done) {
+    return state.snapshot(std::move(room), std::nullopt, std::move(done));
+  };
+  feed_.emplace(take_snapshot, [weak, strand = strand_](stream::TileFeed::Tile tile) {
     asio::post(strand, [weak, tile = std::move(tile)]() mutable {
       if (const auto self = weak.lock()) self->on_tile(std::move(tile));
     });
@@ -94,7 +98,7 @@ void TeacherSession::handle_text(const std::string& text) {
 void TeacherSession::tick() {
   if (finished_) return;
   std::vector<std::shared_ptr<stream::Room>> all, rooms;
-  state_.rooms.list(all);
+  state_.list_rooms(all);
   for (auto& r : all)
     if (klass_.empty() || stream::class_of(r->name()) == klass_) rooms.push_back(std::move(r));
   feed_->poll(rooms);
@@ -140,7 +144,7 @@ void TeacherSession::on_write(beast::error_code ec, std::size_t bytes) {
               beast::bind_front_handler(&TeacherSession::on_write, shared_from_this()));
     return;
   }
-  state_.metrics.bytes_sent.fetch_add(bytes, std::memory_order_relaxed);
+  state_.metrics().bytes_sent.fetch_add(bytes, std::memory_order_relaxed);
   sending_jpeg_.reset();
   pump();
 }

@@ -14,7 +14,7 @@ namespace litstream::net {
 WebsocketSession::WebsocketSession(tcp::socket&& socket, ServerState& state,
                                    std::shared_ptr<stream::Room> room)
     : ws_(std::move(socket)), strand_(ws_.get_executor()), state_(state), room_(std::move(room)),
-      stats_timer_(strand_), limiter_(state.config.patch_rate, state.config.patch_rate) {
+      stats_timer_(strand_), limiter_(state.config().patch_rate, state.config().patch_rate) {
   beast::error_code ec;
   const auto ep = ws_.socket().remote_endpoint(ec);
   if (!ec) {
@@ -24,14 +24,14 @@ WebsocketSession::WebsocketSession(tcp::socket&& socket, ServerState& state,
 }
 
 WebsocketSession::~WebsocketSession() {
-  if (counted_) state_.metrics.viewers_ws.fetch_sub(1);
+  if (counted_) state_.metrics().viewers_ws.fetch_sub(1);
   state_.remove_viewer(*room_);
-  state_.sessions.remove(this);
+  state_.remove_session(this);
 }
 
 void WebsocketSession::run(Request req) {
   // The HTTP session already ran on this strand; the handshake continues here.
-  ws_.accept(req, state_.config.ws_message_limit, set_common_headers,
+  ws_.accept(req, state_.config().ws_message_limit, set_common_headers,
              beast::bind_front_handler(&WebsocketSession::on_accept, shared_from_this()));
 }
 
@@ -41,7 +41,7 @@ void WebsocketSession::on_accept(beast::error_code ec) {
     return finish();
   }
   counted_ = true;
-  state_.metrics.viewers_ws.fetch_add(1);
+  state_.metrics().viewers_ws.fetch_add(1);
   // The handshake's write held the outbox's chain: its end takes the next step, as every write's.
   auto first = outbox_.take();
   if (first.step == Step::Close) {  // the server stopped during the handshake
@@ -65,7 +65,8 @@ void WebsocketSession::on_read(beast::error_code ec, std::size_t) {
   if (ec) {
     if (ec == websocket::error::message_too_big)
       log::info("ws", "viewer " + peer_ + " sent a message over " +
-                          std::to_string(state_.config.ws_message_limit) + " bytes: closed (1009)");
+                          std::to_string(state_.config().ws_message_limit) +
+                          " bytes: closed (1009)");
     else if (ec != websocket::error::closed && ec != asio::error::operation_aborted)
       log::debug("ws", "viewer " + peer_ + ": " + ec.message());
     return finish();
@@ -94,10 +95,10 @@ void WebsocketSession::handle_text(const std::string& text) {
     };
   const bool could_write = auth_.may_write;
   ClientView view;
-  auto err = handle_client_text(state_.table, *room_, text, &auth_, &view);
+  auto err = handle_client_text(state_.table(), *room_, text, &auth_, &view);
   if (view.requested) apply_view(*view.requested);
   if (!auth_.reply.empty()) {
-    if (!auth_.may_write && !auth_.retry_after) state_.metrics.refuse(stream::Refusal::Forbidden);
+    if (!auth_.may_write && !auth_.retry_after) state_.metrics().refuse(stream::Refusal::Forbidden);
     if (auth_.may_write != could_write || !auth_.may_write)
       log::info("ws", "viewer " + peer_ + " in room " + room_->name() +
                           (auth_.may_write ? ": auth accepted" : ": auth refused"));
@@ -125,11 +126,11 @@ void WebsocketSession::apply_view(stream::ViewMode mode) {
 bool WebsocketSession::admit_message() {
   const auto now = RateLimiter::Clock::now();
   if (limiter_.try_take(now)) return true;
-  state_.metrics.refuse(stream::Refusal::RateLimited);
+  state_.metrics().refuse(stream::Refusal::RateLimited);
   if (now >= next_rate_notice_) {
     next_rate_notice_ = now + std::chrono::seconds(1);
     log::debug("ws", "viewer " + peer_ + " is over the message rate limit");
-    send_error(rate_limit_message(state_.config.patch_rate, "messages") +
+    send_error(rate_limit_message(state_.config().patch_rate, "messages") +
                    "; this one and the next until then are dropped",
                "", limiter_.retry_after(now));
   }
@@ -162,7 +163,7 @@ void WebsocketSession::on_frame_state(stream::FrameStatePtr state) {
 void WebsocketSession::queue_picture(Lane lane, Message picture) {
   const auto put = outbox_.put(lane, std::move(picture));
   if (put.superseded) {
-    state_.metrics.drop(stream::DropReason::Superseded);
+    state_.metrics().drop(stream::DropReason::Superseded);
     frames_dropped_.fetch_add(1, std::memory_order_relaxed);
   }
   start_writing(put);
@@ -233,16 +234,16 @@ void WebsocketSession::on_write(beast::error_code ec, std::size_t bytes) {
     return;
   }
   if (sending_ == Sending::Jpeg)
-    count_frame_sent(state_.metrics.frames_sent_ws,
+    count_frame_sent(state_.metrics().frames_sent_ws,
                      std::get<stream::FramePtr>(sending_message_)->image.size());
-  if (sending_ == Sending::State) count_frame_sent(state_.metrics.frame_states_sent, bytes);
+  if (sending_ == Sending::State) count_frame_sent(state_.metrics().frame_states_sent, bytes);
   sending_message_.emplace<std::string>();
   pump();
 }
 
 void WebsocketSession::count_frame_sent(std::atomic<std::uint64_t>& counter, std::size_t bytes) {
   counter.fetch_add(1, std::memory_order_relaxed);
-  state_.metrics.bytes_sent.fetch_add(bytes, std::memory_order_relaxed);
+  state_.metrics().bytes_sent.fetch_add(bytes, std::memory_order_relaxed);
   ++frames_window_;
   ++frames_sent_;
   bytes_window_ += bytes;

@@ -5,7 +5,6 @@
 
 #include "encode/jpeg_thumbnail.hpp"
 #include "log.hpp"
-#include "stream/render_service.hpp"
 #include "stream/room.hpp"
 
 namespace litstream::stream {
@@ -58,8 +57,8 @@ struct TileFeed::Inner {
   const Ready ready;
 };
 
-TileFeed::TileFeed(RenderService& render, Ready ready)
-    : inner_(std::make_shared<Inner>(std::move(ready))), render_(render) {}
+TileFeed::TileFeed(TakeSnapshot take_snapshot, Ready ready)
+    : inner_(std::make_shared<Inner>(std::move(ready))), take_snapshot_(std::move(take_snapshot)) {}
 
 TileFeed::~TileFeed() {
   std::lock_guard lock(inner_->mutex);
@@ -98,22 +97,21 @@ void TileFeed::poll(const std::vector<std::shared_ptr<Room>>& rooms, Clock::time
     if (!ask) continue;
     std::weak_ptr<Inner> weak = inner_;
     const std::string name = room->name();
-    const bool queued =
-        render_.snapshot(room, std::nullopt, [weak, name](FramePtr frame, const std::string&) {
-          const auto inner = weak.lock();
-          if (!inner) return;
-          {
-            std::lock_guard lock(inner->mutex);
-            Inner::Seen& s = inner->seen[name];
-            s.asking = false;
-            if (frame) {
-              s.made = true;
-              s.made_at = Clock::now();
-              s.version = frame->version;
-            }
-          }
-          if (frame) inner->make(name, *frame);
-        });
+    const bool queued = take_snapshot_(room, [weak, name](FramePtr frame, const std::string&) {
+      const auto inner = weak.lock();
+      if (!inner) return;
+      {
+        std::lock_guard lock(inner->mutex);
+        Inner::Seen& s = inner->seen[name];
+        s.asking = false;
+        if (frame) {
+          s.made = true;
+          s.made_at = Clock::now();
+          s.version = frame->version;
+        }
+      }
+      if (frame) inner->make(name, *frame);
+    });
     if (!queued) {  // the render queue is full: try again on a later poll
       std::lock_guard lock(inner_->mutex);
       inner_->seen[name].asking = false;

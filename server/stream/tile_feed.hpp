@@ -14,9 +14,10 @@
 #include <string>
 #include <vector>
 
+#include "stream/render_types.hpp"
+
 namespace litstream::stream {
 
-class RenderService;
 class Room;
 
 class TileFeed {
@@ -36,7 +37,10 @@ class TileFeed {
   static constexpr int kMaxWidth = 160;
   static constexpr std::chrono::seconds kSnapshotInterval{1};
 
-  TileFeed(RenderService& render, Ready ready);
+  // Asks for a frame of the room now (RenderService::snapshot); false when it cannot be queued.
+  using TakeSnapshot = std::function<bool(std::shared_ptr<Room> room, SnapshotDone done)>;
+
+  TileFeed(TakeSnapshot take_snapshot, Ready ready);
   ~TileFeed();
   TileFeed(const TileFeed&) = delete;
   TileFeed& operator=(const TileFeed&) = delete;
@@ -47,7 +51,7 @@ class TileFeed {
  private:
   struct Inner;  // shared with the snapshot answers, which may outlive the feed
   std::shared_ptr<Inner> inner_;
-  RenderService& render_;
+  const TakeSnapshot take_snapshot_;
 };
 
 }  // namespace litstream::stream

@@ -66,7 +66,7 @@ int refusal_status(beast::error_code ec) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   asio::const_buffer in(data, size);
-  const ServeConfig& limits = open_server().config;           // the same in both
+  const ServeConfig& limits = open_server().config();         // the same in both
   RateLimiter limiter(limits.patch_rate, limits.patch_rate);  // one connection
   for (int n = 0; n < 4 && in.size() > 0; ++n) {              // up to four pipelined requests
     http::request_parser<http::string_body> parser;
@@ -91,7 +91,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const Route r = route(std::string_view(req.target().data(), req.target().size()));
     ServerState& state = server_for(r, req);
     std::uint64_t version_before = 0;
-    if (auto room = state.rooms.find(r.room)) version_before = room->state()->version;
+    if (auto room = state.find_room(r.room)) version_before = room->state()->version;
     const bool has_room = version_before != 0;
     auto out = std::make_shared<std::optional<Response>>();
     GuardResult guard = guard_request(state, r, req, limiter);
@@ -117,7 +117,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     wire << res;
     if (wire.str().empty()) __builtin_trap();
     if (res.result_int() >= 400 && has_room) {
-      auto room = state.rooms.find(r.room);
+      auto room = state.find_room(r.room);
       if (!room || room->state()->version != version_before) __builtin_trap();  // half-applied
     }
   }
