@@ -1,5 +1,5 @@
 // A room: one scene with versioned parameters, an animation clock, its viewers and its latest
-// frame. Thread safe. Also holds the render schedule the RenderService reads (at most
+// frame. Thread safe. Also holds the render schedule the RenderScheduler reads (at most
 // stream.fps per room, at once on a change, nothing while paused and unchanged).
 #pragma once
 
