@@ -78,6 +78,7 @@ struct Stream::Impl {
   explicit Impl(asio::any_io_executor executor) : ws(std::move(executor)) {}
   websocket::stream<TcpStream> ws;
   beast::flat_buffer buffer;  // the last message read
+  bool caller_pings = false;  // watch_pongs(): no idle pings of Beast's
 };
 
 Stream::Stream(tcp::socket&& socket) : impl_(std::make_unique<Impl>(std::move(socket))) {}
@@ -94,7 +95,12 @@ tcp::socket& Stream::socket() { return beast::get_lowest_layer(impl_->ws).socket
 void Stream::accept(const UpgradeRequest& req, std::size_t read_limit,
                     std::function<void(beast::http::fields&)> decorate, Done done) {
   auto& ws = impl_->ws;
-  ws.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+  auto timeout = websocket::stream_base::timeout::suggested(beast::role_type::server);
+  if (impl_->caller_pings) {  // the caller closes a viewer that stops answering
+    timeout.idle_timeout = websocket::stream_base::none();
+    timeout.keep_alive_pings = false;
+  }
+  ws.set_option(timeout);
   ws.set_option(websocket::stream_base::decorator(
       [decorate = std::move(decorate)](websocket::response_type& res) { decorate(res); }));
   ws.read_message_max(read_limit);
@@ -103,6 +109,18 @@ void Stream::accept(const UpgradeRequest& req, std::size_t read_limit,
   // server frame (never masked) goes out as header + payload in one gathered write.
   ws.auto_fragment(false);
   ws.async_accept(req, std::move(done));
+}
+
+void Stream::watch_pongs(std::function<void(std::string_view payload)> on_pong) {
+  impl_->caller_pings = true;
+  impl_->ws.control_callback(
+      [on_pong = std::move(on_pong)](websocket::frame_type kind, beast::string_view payload) {
+        if (kind == websocket::frame_type::pong) on_pong({payload.data(), payload.size()});
+      });
+}
+
+void Stream::ping(const std::string& payload, Done done) {
+  impl_->ws.async_ping(websocket::ping_data(payload.data(), payload.size()), std::move(done));
 }
 
 void Stream::connect(const tcp::endpoint& server, std::chrono::milliseconds timeout, Done done) {

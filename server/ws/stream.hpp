@@ -53,6 +53,13 @@ class Stream {
   // written as one WebSocket frame (see stream.cpp).
   void accept(const UpgradeRequest& req, std::size_t read_limit,
               std::function<void(boost::beast::http::fields&)> decorate, Done done);
+  // Server, before accept(): the caller keeps the connection alive itself (ping(), a
+  // PingTracker) instead of Beast's idle pings; `on_pong` gets each pong's payload, from
+  // within a read, so a read must be pending for pongs to be seen.
+  void watch_pongs(std::function<void(std::string_view payload)> on_pong);
+  // A ping with `payload` (at most 125 bytes). One at a time: the next only after `done`.
+  // It waits for a message being written to finish.
+  void ping(const std::string& payload, Done done);
 
   // Client: connects (TCP_NODELAY on), failing after `timeout` (0: no limit of its own).
   void connect(const boost::asio::ip::tcp::endpoint& server, std::chrono::milliseconds timeout,
