@@ -117,8 +117,13 @@ std::string Metrics::prometheus() const {
         "1 while the renderer fails every frame or is being rebuilt.", get(renderer_failing));
   gauge(out, "litstream_rooms_render_failing", "Rooms whose latest frame failed to render.",
         get(rooms_render_failing));
+  counter(out, "litstream_viewers_unresponsive_total",
+          "WebSocket viewers closed because they missed 3 pongs in a row.",
+          get(viewers_unresponsive));
   render_seconds.write(out, "litstream_render_seconds", "Render and readback time per frame.");
   encode_seconds.write(out, "litstream_encode_seconds", "JPEG encode time per frame.");
+  viewer_rtt_seconds.write(out, "litstream_viewer_rtt_seconds",
+                           "Round trip of a WebSocket viewer's ping to its pong.");
   return out;
 }
 

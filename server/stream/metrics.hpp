@@ -63,8 +63,10 @@ struct Metrics {
   std::atomic<std::uint64_t> render_recreate_failures{0};  // rebuilds that failed
   std::atomic<std::int64_t> renderer_failing{0};           // 1 while no frame renders
   std::atomic<std::int64_t> rooms_render_failing{0};       // rooms whose latest frame failed
+  std::atomic<std::uint64_t> viewers_unresponsive{0};      // WebSockets closed for missed pongs
   Histogram render_seconds;
   Histogram encode_seconds;
+  Histogram viewer_rtt_seconds;  // WebSocket ping to pong, every viewer
 
   void drop(DropReason r) { dropped[static_cast<int>(r)].fetch_add(1, std::memory_order_relaxed); }
   void refuse(Refusal r) { refused[static_cast<int>(r)].fetch_add(1, std::memory_order_relaxed); }

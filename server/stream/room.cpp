@@ -222,6 +222,18 @@ std::size_t Room::viewers() const {
       std::count_if(viewers_.begin(), viewers_.end(), [](const auto& w) { return !w.expired(); }));
 }
 
+std::vector<ViewerReport> Room::viewer_reports() const {
+  std::vector<std::shared_ptr<Subscriber>> viewers;
+  {
+    std::lock_guard lock(mutex_);
+    live_viewers_locked(viewers);
+  }
+  std::vector<ViewerReport> reports;
+  for (const auto& v : viewers)
+    if (auto r = v->report()) reports.push_back(std::move(*r));
+  return reports;
+}
+
 double Room::animation_time(Clock::time_point now) const {
   std::lock_guard lock(mutex_);
   return clock_.time(now);

@@ -95,6 +95,9 @@ class Room {
   void subscribe(const std::shared_ptr<Subscriber>& viewer);
   void unsubscribe(const Subscriber* viewer);
   std::size_t viewers() const;
+  // What each viewer reports of its link (Subscriber::report), in the order they joined:
+  // the list is copied under the lock and asked outside it.
+  std::vector<ViewerReport> viewer_reports() const;
 
   double animation_time(Clock::time_point now = Clock::now()) const;
   double fps() const;  // frames published in the last full second

@@ -4,11 +4,13 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "params/params.hpp"
 #include "stream/frame.hpp"
 #include "stream/frame_state.hpp"
+#include "stream/viewer_report.hpp"
 
 namespace litstream::stream {
 
@@ -20,10 +22,6 @@ struct ParamsState {
   std::string message;  // the "params" message of it (protocol::ParamsMessage), built once
 };
 using ParamsStatePtr = std::shared_ptr<const ParamsState>;
-
-// What a viewer wants per frame: the JPEG (the default), or a frame state to draw itself
-// (docs/browser-rendering.md), binary or as JSON.
-enum class ViewMode { Server, Browser, BrowserJson };
 
 // How the teacher holds a room (docs/classroom.md): locked (only the admin may change its
 // parameters) and the room whose scene its students are shown now (empty: their own).
@@ -49,6 +47,9 @@ class Subscriber {
   // The room was locked or unlocked, or a spotlight began or ended; told to a viewer joining
   // while either holds.
   virtual void on_class_state(const ClassState& /*state*/) {}
+  // Its link as measured now (stream/viewer_report.hpp); nullopt for a viewer that measures
+  // none. Called from request threads: thread safe, never waiting for the socket.
+  virtual std::optional<ViewerReport> report() const { return std::nullopt; }
 };
 
 }  // namespace litstream::stream
