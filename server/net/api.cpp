@@ -13,6 +13,7 @@
 #include "net/responses.hpp"
 #include "net/room_listing.hpp"
 #include "net/static_files.hpp"
+#include "net/viewer_list.hpp"
 #include "params/param_json.hpp"
 #include "stream/scene_export.hpp"
 
@@ -370,6 +371,7 @@ void handle_request(ServerState& state, const Route& route, Request&& req, Send 
     case Resource::RoomList: return send(handle_rooms(state, route, req, client));
     case Resource::RoomItem: return send(handle_room_item(state, route, req, client));
     case Resource::RoomLock: return send(handle_room_lock(state, route, req, client));
+    case Resource::RoomViewers: return send(handle_room_viewers(state, route, req, client));
     case Resource::Class: return send(handle_class(state, route, req, client));
     case Resource::Static:
       return send(handle_file(state.config().web_root, route.path, route, req));

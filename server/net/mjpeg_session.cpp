@@ -19,7 +19,10 @@ MjpegSession::MjpegSession(beast::tcp_stream&& stream, ServerState& state,
       room_(std::move(room)) {
   beast::error_code ec;
   const auto ep = stream_.socket().remote_endpoint(ec);
-  if (!ec) peer_ = ep.address().to_string() + ":" + std::to_string(ep.port());
+  if (!ec) {
+    client_ = ep.address().to_string();
+    peer_ = client_ + ":" + std::to_string(ep.port());
+  }
 }
 
 MjpegSession::~MjpegSession() {
@@ -71,7 +74,10 @@ void MjpegSession::watch_peer() {
 
 void MjpegSession::on_frame(stream::FramePtr frame) {
   const auto put = outbox_.put(Lane::Frame, std::move(frame));
-  if (put.superseded) state_.metrics().drop(stream::DropReason::Superseded);
+  if (put.superseded) {
+    state_.metrics().drop(stream::DropReason::Superseded);
+    meter_.dropped();
+  }
   if (put.pump) asio::post(strand_, [self = shared_from_this()] { self->pump(); });
 }
 
@@ -100,6 +106,7 @@ void MjpegSession::on_write(beast::error_code ec, std::size_t) {
   }
   state_.metrics().frames_sent_mjpeg.fetch_add(1, std::memory_order_relaxed);
   state_.metrics().bytes_sent.fetch_add(sending_->image.size(), std::memory_order_relaxed);
+  meter_.sent(sending_->image.size());
   sending_.reset();
   pump();
 }
@@ -112,6 +119,12 @@ void MjpegSession::shutdown() {
     self->stream_.socket().close(ignored);
     self->finish();
   });
+}
+
+std::optional<stream::ViewerReport> MjpegSession::report() const {
+  auto r = meter_.report(stream::ViewerKind::Mjpeg);
+  r.client = client_;
+  return r;
 }
 
 void MjpegSession::on_room_closed() {

@@ -10,6 +10,7 @@
 #include "net/http_types.hpp"
 #include "net/outbox.hpp"
 #include "net/server_state.hpp"
+#include "stream/link_meter.hpp"
 #include "stream/subscriber.hpp"
 
 namespace litstream::net {
@@ -26,6 +27,7 @@ class MjpegSession : public std::enable_shared_from_this<MjpegSession>,
   void on_params(stream::ParamsStatePtr) override {}
   void on_room_closed() override;  // the room was deleted: end the stream
   void shutdown() override;
+  std::optional<stream::ViewerReport> report() const override;  // no round trip: no pings
 
  private:
   void on_header(beast::error_code ec, std::size_t);
@@ -43,6 +45,8 @@ class MjpegSession : public std::enable_shared_from_this<MjpegSession>,
   std::string part_header_;
   std::array<char, 512> discard_{};
   std::string peer_;
+  std::string client_;       // address, for the viewer list
+  stream::LinkMeter meter_;  // frames written and dropped, read anywhere
 
   enum class Lane { Frame };
   using FrameOutbox = Outbox<stream::FramePtr, Lane>;

@@ -15,6 +15,7 @@ Resource room_resource(std::string_view rest) {
   if (rest == "ws") return Resource::WebSocket;
   if (rest == "schema") return Resource::Schema;
   if (rest == "lock") return Resource::RoomLock;
+  if (rest == "viewers") return Resource::RoomViewers;
   return Resource::NotFound;
 }
 

@@ -29,7 +29,8 @@ enum class Resource {
   Class,        // /api/class/{patch,spotlight,rooms} (the teacher; the action in `path`)
   ClassStream,  // /api/class/ws: the teacher's grid (WebSocket)
   Shader,       // /shaders/{file}: the GLSL sources the renderer compiles, as they are
-  Texture       // /textures/{name}: a texture's exact texels (PNG, or the JPEG file)
+  Texture,      // /textures/{name}: a texture's exact texels (PNG, or the JPEG file)
+  RoomViewers,  // /api/rooms/{room}/viewers: each viewer's link (the teacher)
 };
 
 struct Route {

@@ -6,6 +6,7 @@
 #include "net/client_message.hpp"
 #include "net/responses.hpp"
 #include "net/room_listing.hpp"
+#include "net/viewer_list.hpp"
 #include "protocol/messages.hpp"
 #include "stream/room.hpp"
 #include "stream/room_name.hpp"
@@ -102,8 +103,11 @@ void TeacherSession::tick() {
   for (auto& r : all)
     if (klass_.empty() || stream::class_of(r->name()) == klass_) rooms.push_back(std::move(r));
   feed_->poll(rooms);
-  if (ticks_++ % kTileFps == 0)
-    queue_text(protocol::wire_text(protocol::RoomsMessage{room_listing(state_, klass_)}));
+  if (ticks_++ % kTileFps == 0) {
+    auto listing = room_listing(state_, klass_);
+    add_links(listing, rooms);  // each room's worst viewer, for the teacher only
+    queue_text(protocol::wire_text(protocol::RoomsMessage{std::move(listing)}));
+  }
   timer_.expires_after(std::chrono::milliseconds(1000 / kTileFps));
   timer_.async_wait([self = shared_from_this()](beast::error_code ec) {
     if (!ec) self->tick();

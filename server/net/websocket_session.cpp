@@ -14,7 +14,8 @@ namespace litstream::net {
 WebsocketSession::WebsocketSession(tcp::socket&& socket, ServerState& state,
                                    std::shared_ptr<stream::Room> room)
     : ws_(std::move(socket)), strand_(ws_.get_executor()), state_(state), room_(std::move(room)),
-      stats_timer_(strand_), limiter_(state.config().patch_rate, state.config().patch_rate) {
+      stats_timer_(strand_), ping_timer_(strand_),
+      limiter_(state.config().patch_rate, state.config().patch_rate) {
   beast::error_code ec;
   const auto ep = ws_.socket().remote_endpoint(ec);
   if (!ec) {
@@ -30,6 +31,8 @@ WebsocketSession::~WebsocketSession() {
 }
 
 void WebsocketSession::run(Request req) {
+  // Pongs arrive within reads, which hold the session: `this` outlives every call.
+  ws_.watch_pongs([this](std::string_view payload) { on_pong(payload); });
   // The HTTP session already ran on this strand; the handshake continues here.
   ws_.accept(req, state_.config().ws_message_limit, set_common_headers,
              beast::bind_front_handler(&WebsocketSession::on_accept, shared_from_this()));
@@ -48,11 +51,11 @@ void WebsocketSession::on_accept(beast::error_code ec) {
     do_close();
     return do_read();
   }
-  window_start_ = std::chrono::steady_clock::now();
   room_->subscribe(shared_from_this());
   log::info("ws", "viewer " + peer_ + " joined room " + room_->name() + " (" +
                       std::to_string(room_->viewers()) + " viewers)");
   start_stats();
+  heartbeat();
   do_read();
   write_next(std::move(first));
 }
@@ -164,7 +167,7 @@ void WebsocketSession::queue_picture(Lane lane, Message picture) {
   const auto put = outbox_.put(lane, std::move(picture));
   if (put.superseded) {
     state_.metrics().drop(stream::DropReason::Superseded);
-    frames_dropped_.fetch_add(1, std::memory_order_relaxed);
+    meter_.dropped();
   }
   start_writing(put);
 }
@@ -244,33 +247,66 @@ void WebsocketSession::on_write(beast::error_code ec, std::size_t bytes) {
 void WebsocketSession::count_frame_sent(std::atomic<std::uint64_t>& counter, std::size_t bytes) {
   counter.fetch_add(1, std::memory_order_relaxed);
   state_.metrics().bytes_sent.fetch_add(bytes, std::memory_order_relaxed);
-  ++frames_window_;
-  ++frames_sent_;
-  bytes_window_ += bytes;
+  meter_.sent(bytes);
 }
 
 void WebsocketSession::start_stats() {
   stats_timer_.expires_after(std::chrono::seconds(1));
   stats_timer_.async_wait([self = shared_from_this()](beast::error_code ec) {
     if (ec || self->finished_) return;
-    const auto now = std::chrono::steady_clock::now();
-    const double dt =
-        std::max(1e-3, std::chrono::duration<double>(now - self->window_start_).count());
-    const double fps = static_cast<double>(self->frames_window_) / dt;
-    const double bps = static_cast<double>(self->bytes_window_) / dt;
-    self->frames_window_ = 0;
-    self->bytes_window_ = 0;
-    self->window_start_ = now;
-    const protocol::StatsMessage stats{fps,
-                                       std::llround(bps),
+    const auto rates = self->meter_.rates();
+    const protocol::StatsMessage stats{rates.fps,
+                                       std::llround(rates.bytes_per_second),
                                        self->room_->viewers(),
                                        self->room_->name(),
                                        self->room_->fps(),
-                                       self->frames_sent_,
-                                       self->frames_dropped_.load(std::memory_order_relaxed)};
+                                       rates.frames,
+                                       self->meter_.dropped_count()};
     self->start_writing(self->outbox_.put(Lane::Stats, protocol::wire_text(stats)));
     self->start_stats();
   });
+}
+
+void WebsocketSession::heartbeat() {
+  if (finished_ || close_sent_) return;
+  const auto tick = pings_.tick(std::chrono::steady_clock::now());
+  if (tick.action == ws::PingTracker::Action::Close) return close_unresponsive();
+  if (tick.action == ws::PingTracker::Action::Ping)
+    ws_.ping(tick.payload,
+             [self = shared_from_this()](beast::error_code) { self->pings_.ping_written(); });
+  ping_timer_.expires_after(ws::PingTracker::kInterval);
+  ping_timer_.async_wait([self = shared_from_this()](beast::error_code ec) {
+    if (!ec) self->heartbeat();
+  });
+}
+
+void WebsocketSession::on_pong(std::string_view payload) {
+  const auto rtt = pings_.pong(payload, std::chrono::steady_clock::now());
+  if (!rtt) return;
+  const double seconds = std::chrono::duration<double>(*rtt).count();
+  rtt_seconds_.store(seconds, std::memory_order_relaxed);
+  state_.metrics().viewer_rtt_seconds.observe(seconds);
+}
+
+// A close frame would wait behind the write in flight, which may never end (a socket nobody
+// reads): the socket is closed at once, and the pending read and write end with errors.
+void WebsocketSession::close_unresponsive() {
+  state_.metrics().viewers_unresponsive.fetch_add(1, std::memory_order_relaxed);
+  log::info("ws", "viewer " + peer_ + " in room " + room_->name() + " missed " +
+                      std::to_string(ws::PingTracker::kMaxMissed) + " pongs in a row: closed");
+  beast::error_code ignored;
+  ws_.socket().shutdown(tcp::socket::shutdown_both, ignored);
+  ws_.socket().close(ignored);
+  finish();
+}
+
+std::optional<stream::ViewerReport> WebsocketSession::report() const {
+  auto r = meter_.report(stream::ViewerKind::WebSocket);
+  r.client = client_;
+  r.mode = view_mode();
+  if (const double rtt = rtt_seconds_.load(std::memory_order_relaxed); rtt >= 0.0)
+    r.rtt_seconds = rtt;
+  return r;
 }
 
 void WebsocketSession::shutdown() {
@@ -278,6 +314,7 @@ void WebsocketSession::shutdown() {
     // No write in flight (nor the handshake): the close frame goes now, else after that write.
     const bool idle = self->outbox_.close();
     self->stats_timer_.cancel();
+    self->ping_timer_.cancel();
     if (idle && !self->finished_) self->do_close();
   });
 }
@@ -302,10 +339,11 @@ void WebsocketSession::finish() {
   finished_ = true;
   outbox_.close();
   stats_timer_.cancel();
+  ping_timer_.cancel();
   room_->unsubscribe(this);
   if (counted_)
     log::info("ws", "viewer " + peer_ + " left room " + room_->name() + " (sent " +
-                        std::to_string(frames_sent_) + " frames)");
+                        std::to_string(meter_.rates().frames) + " frames)");
 }
 
 }  // namespace litstream::net

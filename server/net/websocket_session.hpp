@@ -5,6 +5,8 @@
 // latest params and stats, and at most a few control messages (errors, answers), so a slow or
 // stalled client costs no more than that.
 // Messages beyond --patch-rate a second are dropped, answered by one "rate limited" error.
+// A ping every 2 s measures the round trip; a viewer that misses 3 pongs in a row is closed
+// outright (ws/ping_tracker.hpp), even while a write to it is stalled.
 #pragma once
 
 #include <atomic>
@@ -18,7 +20,9 @@
 #include "net/outbox.hpp"
 #include "net/rate_limiter.hpp"
 #include "net/server_state.hpp"
+#include "stream/link_meter.hpp"
 #include "stream/subscriber.hpp"
+#include "ws/ping_tracker.hpp"
 #include "ws/stream.hpp"
 
 namespace litstream::net {
@@ -39,6 +43,7 @@ class WebsocketSession : public std::enable_shared_from_this<WebsocketSession>,
   void on_room_closed() override;  // the room was deleted: close (1001, "room deleted")
   void on_render_error(const std::string& message) override;     // one "error" message, path ""
   void on_class_state(const stream::ClassState& held) override;  // one "class" message
+  std::optional<stream::ViewerReport> report() const override;
 
  private:
   // The outbox's keys, sent in this order after the control messages.
@@ -68,6 +73,11 @@ class WebsocketSession : public std::enable_shared_from_this<WebsocketSession>,
   void write(std::string_view data, bool text);
   void on_write(beast::error_code ec, std::size_t bytes);
   void start_stats();
+  // The heartbeat, on the strand: a tick every PingTracker::kInterval, a pong (seen within a
+  // read), and the close after missed pongs, which closes the socket outright.
+  void heartbeat();
+  void on_pong(std::string_view payload);
+  void close_unresponsive();
   void finish();    // strand: leave the room, once
   void do_close();  // strand: send the close frame
   // A frame (JPEG) or frame state of `bytes` went out: `counter` and this viewer's stats.
@@ -78,6 +88,7 @@ class WebsocketSession : public std::enable_shared_from_this<WebsocketSession>,
   ServerState& state_;
   std::shared_ptr<stream::Room> room_;
   asio::steady_timer stats_timer_;
+  asio::steady_timer ping_timer_;
   std::string peer_;    // address:port, for the log
   std::string client_;  // address, for the auth throttle
 
@@ -99,12 +110,11 @@ class WebsocketSession : public std::enable_shared_from_this<WebsocketSession>,
   // refill tick to read still gets one error, not one per refilled token (strand only).
   RateLimiter::Clock::time_point next_rate_notice_{};
 
-  // per-second stats (strand only)
-  std::uint64_t frames_window_ = 0;
-  std::uint64_t bytes_window_ = 0;
-  std::chrono::steady_clock::time_point window_start_;
-  std::uint64_t frames_sent_ = 0;
-  std::atomic<std::uint64_t> frames_dropped_{0};  // any thread
+  // what this viewer was sent and dropped, and its latest round trip (-1: none yet): for the
+  // per-second stats, and report() on any thread
+  stream::LinkMeter meter_;
+  std::atomic<double> rtt_seconds_{-1.0};  // written on the strand
+  ws::PingTracker pings_;                  // strand only
   bool counted_ = false;
 };
 

@@ -9,6 +9,7 @@
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -219,8 +220,14 @@ namespace {
 // does not bound: a server that stops mid-frame is caught by ctest's timeout.
 class RawWebSocket {
  public:
-  RawWebSocket(std::uint16_t port, const std::string& target, std::chrono::milliseconds timeout)
+  // `receive_buffer`: SO_RCVBUF bytes, set before connecting (0: the system default).
+  RawWebSocket(std::uint16_t port, const std::string& target, std::chrono::milliseconds timeout,
+               int receive_buffer = 0)
       : stream_(ioc_) {
+    if (receive_buffer > 0) {
+      stream_.socket().open(tcp::v4());
+      stream_.socket().set_option(asio::socket_base::receive_buffer_size(receive_buffer));
+    }
     stream_.expires_after(timeout);
     stream_.connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port));
     const std::string upgrade = "GET " + target +
@@ -234,6 +241,8 @@ class RawWebSocket {
       throw std::runtime_error("handshake refused: " + data_);
     data_.erase(0, data_.find("\r\n\r\n") + 4);
   }
+
+  bool ended() const { return ec_ == asio::error::eof || ec_ == asio::error::connection_reset; }
 
   // The next frame from the server (never masked), nullopt once the connection ends or times out.
   std::optional<std::pair<WsFrameHeader, std::string>> next_frame() {
@@ -336,6 +345,26 @@ std::optional<double> ws_seconds_sending_after_close(std::uint16_t port, const s
   }
   return std::nullopt;
 }
+
+// RawWebSocket is this file's own (an unnamed namespace): Impl holds it behind a function.
+struct SilentWsClient::Impl {
+  std::function<Drained()> drain;
+};
+
+SilentWsClient::SilentWsClient(std::uint16_t port, const std::string& target, int receive_buffer)
+    : impl_(std::make_unique<Impl>()) {
+  auto ws = std::make_shared<RawWebSocket>(port, target, 10s, receive_buffer);
+  impl_->drain = [ws] {
+    Drained d;
+    while (auto frame = ws->next_frame()) d.frames.push_back(frame->first);
+    d.ended = ws->ended();
+    return d;
+  };
+}
+
+SilentWsClient::~SilentWsClient() = default;
+
+SilentWsClient::Drained SilentWsClient::drain() { return impl_->drain(); }
 
 struct WsClient::Impl {
   asio::io_context ioc;

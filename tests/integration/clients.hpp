@@ -137,6 +137,27 @@ std::optional<double> ws_seconds_sending_after_close(std::uint16_t port, const s
                                                      std::uint64_t declared,
                                                      std::chrono::milliseconds timeout);
 
+// A WebSocket viewer that does the handshake and then neither reads nor writes, so it never
+// answers a ping, until drain() reads the frames the server sent it up to the end of the
+// connection. Call drain() only once the server has closed it: its reads have no time limit
+// but ctest's (see RawWebSocket in clients.cpp). `receive_buffer` as for WsClient.
+class SilentWsClient {
+ public:
+  SilentWsClient(std::uint16_t port, const std::string& target, int receive_buffer = 0);
+  ~SilentWsClient();
+  SilentWsClient(const SilentWsClient&) = delete;
+  SilentWsClient& operator=(const SilentWsClient&) = delete;
+  struct Drained {
+    std::vector<WsFrameHeader> frames;
+    bool ended = false;  // the connection ended (end of stream or reset), no other error
+  };
+  Drained drain();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 // GET of a multipart/x-mixed-replace stream; parts are read one at a time.
 class MjpegClient {
  public:

@@ -24,6 +24,8 @@ TEST(Routes, ApiPathsAndRooms) {
   EXPECT_EQ(route("/api/rooms/x/stream.mjpg").resource, Resource::Mjpeg);
   EXPECT_EQ(route("/api/rooms/BAD/params").resource, Resource::BadRoom);
   EXPECT_EQ(route("/api/rooms/x/other").resource, Resource::NotFound);
+  EXPECT_EQ(route("/api/rooms/x/viewers").resource, Resource::RoomViewers);
+  EXPECT_EQ(route("/api/rooms/BAD/viewers").resource, Resource::BadRoom);
   EXPECT_EQ(route("/api/rooms").resource, Resource::RoomList);
   EXPECT_EQ(route("/api/unknown").resource, Resource::NotFound);
   EXPECT_EQ(route("/js/app.js").resource, Resource::Static);
