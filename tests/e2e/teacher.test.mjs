@@ -1,5 +1,5 @@
 // The teacher's page and a student's page in two browser contexts (docs/classroom.md): the grid
-// shows every room of the class and its pictures move; a lecture step applied to all rooms
+// shows every room of the class and its pictures move, and the watched room's worst viewer; a lecture step applied to all rooms
 // reaches the student's page; a lock from the page disables the student's controls; the
 // spotlight switches the student's view and ending it switches back.
 
@@ -48,6 +48,12 @@ test('the teacher’s page: every room at a glance, and the class in hand', { ti
     await until(async () => (await frames()) >= 2, 'the watched room’s picture to arrive');
     const before = await frames();
     await until(async () => (await frames()) > before + 2, 'the picture to move');
+    // the watched room's tile names its worst viewer's link: the student's browser answers pings
+    const linkLine = (room) => teacher.locator(`#grid .room-tile[data-room="${room}"] .room-tile-link`);
+    await until(async () => /RTT [\d.]+ ms/.test(await linkLine('k-02').textContent()), 'the student’s round trip on the tile');
+    assert.notEqual(await teacher.locator('#grid .room-tile[data-room="k-02"]').getAttribute('data-link'), 'none');
+    assert.equal(await teacher.locator('#grid .room-tile[data-room="k-03"]').getAttribute('data-link'), 'none');
+    assert.equal(await linkLine('k-03').isVisible(), false, 'nobody watches k-03: no line');
     await until(() => teacher.locator('#grid .room-tile[data-room="k-03"]').evaluate((e) => Number(e.dataset.frames ?? 0) >= 1),
       'a picture of a room nobody watches');
     // naturalWidth is 0 while the next picture decodes: wait for a decoded one

@@ -539,3 +539,17 @@ test('teacher link: a second sign-in replaces the class WebSocket, never adds on
   assert.equal(sockets.length, 2);
   link.stop();
 });
+
+test("teacher tile: the room's worst viewer, in ja and en", async () => {
+  const { linkLine } = await load('teacher/link-line.js');
+  assert.equal(linkLine(null, 'en'), null, 'no viewers: no line');
+  assert.equal(linkLine({ viewers: 0, behind: 0, fps: 0, rtt_ms: null }, 'en'), null);
+  const bad = { viewers: 2, behind: 1, fps: 6.2, rtt_ms: 180.4 };
+  assert.deepEqual(linkLine(bad, 'en'), { text: '1 of 2 viewers at 6 fps, RTT 180 ms', behind: true });
+  assert.deepEqual(linkLine(bad, 'ja'), { text: '視聴者 2 人中 1 人が遅れています (6 fps, RTT 180 ms)', behind: true });
+  assert.equal(linkLine(bad, 'both').text, '視聴者 2 人中 1 人が遅れています (6 fps, RTT 180 ms) / 1 of 2 viewers at 6 fps, RTT 180 ms');
+  assert.deepEqual(linkLine({ viewers: 3, behind: 0, fps: 29.7, rtt_ms: 0.42 }, 'en'),
+    { text: 'every viewer keeps up: slowest 30 fps, RTT 0.4 ms', behind: false });
+  assert.equal(linkLine({ viewers: 1, behind: 1, fps: 3, rtt_ms: null }, 'en').text, '1 of 1 viewers at 3 fps',
+    'MJPEG (or no pong yet): no RTT');
+});

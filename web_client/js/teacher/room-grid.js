@@ -1,9 +1,10 @@
 // The grid of rooms on the teacher's page: one tile per room with its moving picture, name,
 // viewers, fps, params version, time since its last change, and whether it is protected,
-// locked or in the spotlight; a checkbox selects it for the class actions, a button puts it in
+// locked or in the spotlight, and a line on its worst viewer's link; a checkbox selects it for the class actions, a button puts it in
 // the spotlight, and the picture opens the room large in a new tab.
 
 import { text } from '../i18n.js';
+import { linkLine } from './link-line.js';
 
 export class RoomGrid {
   /**
@@ -72,9 +73,11 @@ export class RoomGrid {
     head.append(check, title, spot);
     const info = document.createElement('p');
     info.className = 'room-tile-info';
-    li.append(link, head, info);
+    const viewers = document.createElement('p');
+    viewers.className = 'room-tile-link';
+    li.append(link, head, info, viewers);
     this.list.append(li);
-    const tile = { li, img, info, check, spot };
+    const tile = { li, img, info, check, spot, viewers };
     this.tiles.set(name, tile);
     return tile;
   }
@@ -89,6 +92,14 @@ export class RoomGrid {
     }
   }
 
+  /** The room's worst viewer (link-line.js); empty while nobody watches. */
+  describeLink(tile, link, lang) {
+    const line = linkLine(link, lang);
+    tile.viewers.textContent = line?.text ?? '';
+    tile.viewers.hidden = !line;
+    tile.li.dataset.link = line ? (line.behind ? 'behind' : 'ok') : 'none';
+  }
+
   describe(tile, room, spotlight) {
     const lang = this.lang();
     const ago = room.changed_seconds_ago;
@@ -101,6 +112,7 @@ export class RoomGrid {
     if (room.protected) parts.push(text('teacher.protected', lang));
     if (room.locked) parts.push(text('teacher.locked', lang));
     tile.info.textContent = parts.join(' · ');
+    this.describeLink(tile, room.link, lang);
     tile.li.dataset.locked = String(room.locked === true);
     tile.li.dataset.spotlight = String(spotlight === room.name);
     tile.spot.textContent = text('teacher.spot', lang);
