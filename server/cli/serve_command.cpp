@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <boost/program_options.hpp>
 #include <cctype>
+#include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
@@ -165,6 +167,7 @@ int run_serve(int argc, char** argv) {
   std::string web_root, shaders, textures, state_dir;
   std::vector<std::string> allow_origin;
   int port = 8080;
+  double ping_interval_s = 2.0;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   po::options_description desc(
       "litstream serve: stream the lit, animated scene over HTTP and WebSocket.\n"
@@ -208,9 +211,17 @@ int run_serve(int argc, char** argv) {
       "for file:// pages, '*' for any page")(
       "patch-rate", po::value(&cfg.patch_rate)->default_value(cfg.patch_rate),
       "WebSocket messages, or REST changes, one connection may send a second (bursts up to as "
-      "many); beyond it they are refused (0: no limit)");
+      "many); beyond it they are refused (0: no limit)")(
+      "ping-interval", po::value(&ping_interval_s)->default_value(2.0),
+      "seconds between pings to a WebSocket viewer (its round-trip time); one that misses 3 "
+      "pongs in a row is closed");
   if (auto exit_code = parse_options(desc, argc, argv, cfg.admin_token)) return *exit_code;
   if (auto exit_code = out_of_range(cfg, port)) return *exit_code;
+  if (!(ping_interval_s >= 0.1 && ping_interval_s <= 3600.0)) {
+    std::cerr << "litstream serve: --ping-interval must be 0.1 to 3600 seconds\n";
+    return 2;
+  }
+  cfg.ping_interval = std::chrono::milliseconds(std::llround(ping_interval_s * 1000.0));
   try {
     cfg.origins = net::OriginPolicy(split_list(allow_origin));
   } catch (const std::invalid_argument& e) {

@@ -21,6 +21,7 @@
 #include "stream/room_store.hpp"
 #include "stream/spotlights.hpp"
 #include "stream/token.hpp"
+#include "ws/ping_tracker.hpp"
 
 namespace litstream::net {
 
@@ -47,6 +48,8 @@ struct ServeConfig {
   OriginPolicy origins;  // pages of other origins allowed to change state (--allow-origin)
   double patch_rate =
       100;  // per connection: WebSocket messages, or REST changes, a second (0: none)
+  // between pings to a WebSocket viewer; 3 missed pongs in a row close it (ws/ping_tracker.hpp)
+  std::chrono::milliseconds ping_interval = ws::PingTracker::kInterval;
 };
 
 // A session that can be told to end (server shutdown).

@@ -274,7 +274,7 @@ void WebsocketSession::heartbeat() {
   if (tick.action == ws::PingTracker::Action::Ping)
     ws_.ping(tick.payload,
              [self = shared_from_this()](beast::error_code) { self->pings_.ping_written(); });
-  ping_timer_.expires_after(ws::PingTracker::kInterval);
+  ping_timer_.expires_after(state_.config().ping_interval);
   ping_timer_.async_wait([self = shared_from_this()](beast::error_code ec) {
     if (!ec) self->heartbeat();
   });

@@ -5,8 +5,8 @@
 // latest params and stats, and at most a few control messages (errors, answers), so a slow or
 // stalled client costs no more than that.
 // Messages beyond --patch-rate a second are dropped, answered by one "rate limited" error.
-// A ping every 2 s measures the round trip; a viewer that misses 3 pongs in a row is closed
-// outright (ws/ping_tracker.hpp), even while a write to it is stalled.
+// A ping every 2 s (--ping-interval) measures the round trip; a viewer that misses 3 pongs in a
+// row is closed outright (ws/ping_tracker.hpp), even while a write to it is stalled.
 #pragma once
 
 #include <atomic>
@@ -73,8 +73,8 @@ class WebsocketSession : public std::enable_shared_from_this<WebsocketSession>,
   void write(std::string_view data, bool text);
   void on_write(beast::error_code ec, std::size_t bytes);
   void start_stats();
-  // The heartbeat, on the strand: a tick every PingTracker::kInterval, a pong (seen within a
-  // read), and the close after missed pongs, which closes the socket outright.
+  // The heartbeat, on the strand: a tick every --ping-interval, a pong (seen within a read),
+  // and the close after missed pongs, which closes the socket outright.
   void heartbeat();
   void on_pong(std::string_view payload);
   void close_unresponsive();

@@ -1,6 +1,7 @@
 // The heartbeat of one WebSocket viewer, without the socket: when to ping, which pong answers
 // which ping (its round-trip time), and when a viewer has missed so many pongs that it is
-// closed. Pure and single-threaded: the session calls it on its strand, with the time.
+// closed. Pure and single-threaded: the session calls tick() on its strand every interval
+// (kInterval unless --ping-interval says otherwise), with the time.
 #pragma once
 
 #include <array>
@@ -15,7 +16,7 @@ namespace litstream::ws {
 class PingTracker {
  public:
   using Clock = std::chrono::steady_clock;
-  static constexpr std::chrono::seconds kInterval{2};  // between ticks
+  static constexpr std::chrono::seconds kInterval{2};  // between ticks, by default
   static constexpr int kMaxMissed = 3;                 // ticks in a row without a pong
 
   enum class Action {
@@ -28,7 +29,7 @@ class PingTracker {
     std::string payload;
   };
 
-  // Every kInterval, from the first at once: an unanswered ping counts as one missed pong.
+  // Every interval, from the first at once: an unanswered ping counts as one missed pong.
   Tick tick(Clock::time_point now);
   void ping_written();
   // A pong came: the round trip of the ping it answers, nullopt when it answers none of

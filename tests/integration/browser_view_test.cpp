@@ -205,8 +205,10 @@ TEST(ServerBrowserView, ABadViewMessageIsAnErrorAndChangesNothing) {
 // The healthy viewer's pace is measured against a control: a healthy viewer of a second
 // server, the same room, read in the same window (a loaded machine slows both alike).
 TEST(ServerBrowserView, AStalledViewerHoldsOnePendingStateAndDoesNotSlowAHealthyOne) {
-  ServerProcess server;
-  ServerProcess control;
+  // A ping a minute: the stalled viewer, which answers none, stays for the whole check (at the
+  // default 2 s it is closed after 6; viewers_test.cpp checks that).
+  ServerProcess server({"--ping-interval", "60"});
+  ServerProcess control({"--ping-interval", "60"});
   const int fps = 30;
   for (const auto port : {server.port(), control.port()}) {
     const auto patched = http(port, "PATCH", "/api/rooms/stall/params", R"({"stream":{"fps":30}})",

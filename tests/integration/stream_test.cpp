@@ -295,8 +295,10 @@ TEST(ServerStream, RoomsDrawnByTwoRenderThreadsStreamInOrder) {
 // machine, so a loaded machine slows both alike, while a stall that held up the room, its
 // render loop or its encoders would slow only the first.
 TEST(ServerStream, StalledViewerDoesNotSlowAHealthyOne) {
-  ServerProcess server;
-  ServerProcess control;
+  // A ping a minute: the stalled viewer, which answers none, stays for the whole check (at the
+  // default 2 s it is closed after 6; viewers_test.cpp checks that).
+  ServerProcess server({"--ping-interval", "60"});
+  ServerProcess control({"--ping-interval", "60"});
   const int fps = 20;
   const std::string room = R"({"stream":{"width":640,"height":480,"fps":20,"quality":95}})";
   patch(server.port(), "mixed", room);

@@ -1,7 +1,7 @@
 // The web client's DOM-free modules, in Node: colour conversion, sliders, merge patches, the
 // patch coalescer, the numbers, the backoff, the room paths, the presets, the room token, the
 // REST calls, the params store, the server link (WebSocket ↔ MJPEG fallback), the status
-// texts, the keys and the snapshot's name.
+// texts, the keys, the snapshot's name and the teacher tile's line on a room's worst viewer.
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';

@@ -44,6 +44,14 @@ TEST(CommandLine, RenderThreadsOutOfRangeAreRefused) {
   }
 }
 
+TEST(CommandLine, PingIntervalOutOfRangeIsRefused) {
+  for (const char* n : {"0", "-2", "3601", "nan"}) {
+    const auto [status, out] =
+        run_command({LITSTREAM_BINARY, "serve", "--port", "0", "--ping-interval", n});
+    EXPECT_EQ(status, 2) << n << ": " << out;
+  }
+}
+
 TEST(ServeAdminToken, CommandLineTokenWinsAndLeavesNoCopyInCmdlineOrEnviron) {
   const std::string cli = "cli-Token-7f3a9c-0123456789abcdef";
   const std::string env = "env-Token-51b2e8-fedcba9876543210";
