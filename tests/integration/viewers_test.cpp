@@ -37,6 +37,13 @@ json viewers_of(std::uint16_t port, const std::string& room) {
   return r.status == 200 ? r.json() : json::object();
 }
 
+double server_metric(std::uint16_t port, const std::string& name_and_labels) {
+  return metric(http(port, "GET", "/metrics").body, name_and_labels);
+}
+
+const char kWsViewers[] = "litstream_viewers{transport=\"ws\"}";
+const char kUnresponsive[] = "litstream_viewers_unresponsive_total";
+
 const json* of_kind(const json& list, const std::string& kind) {
   for (const auto& v : list["viewers"])
     if (v["kind"] == kind) return &v;
@@ -102,7 +109,7 @@ TEST(Viewers, EachViewerIsListedWithItsLink) {
   EXPECT_NE(metrics.find("# TYPE litstream_viewer_rtt_seconds histogram"), std::string::npos);
   EXPECT_GE(metric(metrics, "litstream_viewer_rtt_seconds_count"), 1.0);
   EXPECT_GE(metric(metrics, "litstream_viewer_rtt_seconds_bucket{le=\"+Inf\"}"), 1.0);
-  EXPECT_EQ(metric(metrics, "litstream_viewers_unresponsive_total"), 0.0);
+  EXPECT_EQ(metric(metrics, kUnresponsive), 0.0);
 }
 
 TEST(Viewers, TheListIsTheTeachersOnly) {
@@ -137,9 +144,7 @@ TEST(Viewers, AViewerThatMissesThreePongsIsClosedAndCounted) {
   SilentWsClient silent(port, "/api/rooms/quiet/ws");
   WsClient healthy(port, "/api/rooms/quiet/ws");
   ASSERT_TRUE(healthy.read_frame(scaled(10s)));
-  const auto unresponsive = [&] {
-    return metric(http(port, "GET", "/metrics").body, "litstream_viewers_unresponsive_total");
-  };
+  const auto unresponsive = [&] { return server_metric(port, kUnresponsive); };
   const bool closed = wait_until(
       [&] {
         healthy.read(200ms);  // the healthy viewer answers its pings meanwhile
@@ -147,6 +152,8 @@ TEST(Viewers, AViewerThatMissesThreePongsIsClosedAndCounted) {
       },
       scaled(60s), 0ms);
   ASSERT_TRUE(closed) << "the silent viewer was never closed";
+  ASSERT_TRUE(wait_until(  // its session has ended: only the healthy viewer's is left
+      [&] { return server_metric(port, kWsViewers) == 1.0; }, scaled(30s)));
   const auto drained = silent.drain();
   EXPECT_TRUE(drained.ended);
   int pings = 0, closes = 0;
@@ -181,14 +188,13 @@ TEST(Viewers, AStalledViewerIsClosedThoughAWriteToItNeverEnds) {
       },
       scaled(30s));
   ASSERT_TRUE(stuck) << "its frames were never replaced for a busy socket: " << list.dump();
-  const bool closed = wait_until(
-      [&] {
-        return metric(http(port, "GET", "/metrics").body, "litstream_viewers_unresponsive_total") >=
-               1.0;
-      },
-      scaled(60s));
-  ASSERT_TRUE(closed) << "a viewer stuck in a write was never closed";
+  const bool closed =
+      wait_until([&] { return server_metric(port, kUnresponsive) >= 1.0; }, scaled(60s));
+  ASSERT_TRUE(closed) << "a viewer stuck in a write was never counted as closed";
   EXPECT_EQ(viewers_of(port, "busy")["viewers"], json::array());
+  // The session ends (and its gauge drops) only once its stuck write has ended too.
+  ASSERT_TRUE(wait_until([&] { return server_metric(port, kWsViewers) == 0.0; }, scaled(30s)))
+      << "the connection of a viewer stuck in a write stayed open";
   EXPECT_TRUE(stalled.drain().ended) << "the server ended the connection";
 }
 
