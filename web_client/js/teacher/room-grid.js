@@ -5,6 +5,31 @@
 
 import { text } from '../i18n.js';
 
+// What of a long name's end stays in sight: a class's room number ("-07"), else 4 letters.
+const nameEnd = (name) => /-\d+$/.exec(name)?.[0] ?? name.slice(-4);
+
+/**
+ * A room's name on one line: where the tile is too narrow teacher.css cuts it in the middle
+ * with an ellipsis, so that its end (the number of a class's room) stays in sight. The title
+ * (on hover) and a screen reader have it in full: the two cut pieces are hidden from screen
+ * readers, which would read them as two words.
+ */
+function nameElement(name) {
+  const el = Object.assign(document.createElement('strong'), { className: 'room-tile-name', title: name });
+  const cut = name.length - nameEnd(name).length;
+  const piece = (className, textContent) => {
+    const span = Object.assign(document.createElement('span'), { className, textContent });
+    span.setAttribute('aria-hidden', 'true');
+    return span;
+  };
+  el.append(
+    Object.assign(document.createElement('span'), { className: 'visually-hidden', textContent: name }),
+    piece('room-tile-name-start', name.slice(0, cut)),
+    piece('room-tile-name-end', name.slice(cut)),
+  );
+  return el;
+}
+
 export class RoomGrid {
   /**
    * @param {HTMLElement} list  the <ul>
@@ -66,7 +91,7 @@ export class RoomGrid {
     head.className = 'room-tile-head';
     const check = Object.assign(document.createElement('input'), { type: 'checkbox' });
     check.setAttribute('aria-label', name);
-    const title = Object.assign(document.createElement('strong'), { textContent: name });
+    const title = nameElement(name);
     const spot = Object.assign(document.createElement('button'), { type: 'button', className: 'tool spot' });
     spot.addEventListener('click', () => this.onSpotlight(name));
     head.append(check, title, spot);
