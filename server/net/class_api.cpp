@@ -1,5 +1,6 @@
 #include "net/class_api.hpp"
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -49,6 +50,19 @@ bool in_class(std::string_view room, const std::string& klass) {
   return klass.empty() || stream::class_of(room) == klass;
 }
 
+// The room `name` of the class; else nullptr, and its 404 result added to `results`.
+std::shared_ptr<stream::Room> class_room(ServerState& state, const std::string& name,
+                                         const std::string& klass, json& results) {
+  auto room = state.find_room(name);
+  if (room && in_class(name, klass)) return room;
+  results.push_back({{"room", name},
+                     {"ok", false},
+                     {"status", 404},
+                     {"error", room ? "room '" + name + "' is not in class '" + klass + "'"
+                                    : "no room '" + name + "'"}});
+  return nullptr;
+}
+
 // The rooms of "rooms": "*" (every room of the class, or of the server) or a list of names.
 std::vector<std::string> target_rooms(ServerState& state, const json& doc,
                                       const std::string& klass) {
@@ -76,6 +90,35 @@ std::vector<std::string> target_rooms(ServerState& state, const json& doc,
   return names;
 }
 
+// `act` done to each room of doc's "rooms" in the class: the answer has every room's result
+// (`act`'s fields, or an error of its own) and how many took it; the log says `what`.
+Response each_room(ServerState& state, const Request& req, const json& doc,
+                   const std::string& klass, const std::string& what,
+                   const std::function<json(stream::Room&)>& act) {
+  const auto names = target_rooms(state, doc, klass);
+  json results = json::array();
+  int applied = 0;
+  for (const auto& name : names) {
+    const auto room = class_room(state, name, klass, results);
+    if (!room) continue;
+    try {
+      json result{{"room", name}, {"ok", true}};
+      result.update(act(*room));
+      results.push_back(std::move(result));
+      ++applied;
+    } catch (const std::exception& e) {
+      results.push_back({{"room", name}, {"ok", false}, {"status", 400}, {"error", e.what()}});
+    }
+  }
+  log::info("class", what + " applied to " + std::to_string(applied) + " of " +
+                         std::to_string(names.size()) + " rooms" +
+                         (klass.empty() ? "" : " of class " + klass));
+  return json_response(reply_to(req), http::status::ok,
+                       json{{"results", results},
+                            {"applied", applied},
+                            {"refused", static_cast<int>(names.size()) - applied}});
+}
+
 // POST /api/class/patch: the same change to each room, atomic and versioned per room.
 Response class_patch(ServerState& state, const Request& req, const std::string& klass) {
   constexpr std::string_view kShape =
@@ -94,37 +137,27 @@ Response class_patch(ServerState& state, const Request& req, const std::string& 
       throw BadRequest{http::status::bad_request, e.what(), "/patch" + e.path()};
     }
   }
-  const auto names = target_rooms(state, doc, klass);
-  json results = json::array();
-  int applied = 0;
-  for (const auto& name : names) {
-    const auto room = state.find_room(name);
-    if (!room || !in_class(name, klass)) {
-      results.push_back({{"room", name},
-                         {"ok", false},
-                         {"status", 404},
-                         {"error", room ? "room '" + name + "' is not in class '" + klass + "'"
-                                        : "no room '" + name + "'"}});
-      continue;
-    }
-    try {
-      const auto next = room->update([&](const params::Params& current) {
-        return resetting ? params::from_json(state.table(), json::object(), params::Params{})
-                         : params::apply_merge_patch(state.table(), current, *patch);
-      });
-      results.push_back({{"room", name}, {"ok", true}, {"version", next->version}});
-      ++applied;
-    } catch (const std::exception& e) {
-      results.push_back({{"room", name}, {"ok", false}, {"status", 400}, {"error", e.what()}});
-    }
-  }
-  log::info("class", std::string(resetting ? "reset" : "patch") + " applied to " +
-                         std::to_string(applied) + " of " + std::to_string(names.size()) +
-                         " rooms" + (klass.empty() ? "" : " of class " + klass));
-  return json_response(reply_to(req), http::status::ok,
-                       json{{"results", results},
-                            {"applied", applied},
-                            {"refused", static_cast<int>(names.size()) - applied}});
+  return each_room(state, req, doc, klass, resetting ? "reset" : "patch", [&](stream::Room& room) {
+    const auto next = room.update([&](const params::Params& current) {
+      return resetting ? params::from_json(state.table(), json::object(), params::Params{})
+                       : params::apply_merge_patch(state.table(), current, *patch);
+    });
+    return json{{"version", next->version}};
+  });
+}
+
+// POST|DELETE /api/class/lock: every room of the class locked (or unlocked) in one request, or
+// those of an optional body {"rooms": [...]}.
+Response class_lock(ServerState& state, const Request& req, const std::string& klass) {
+  const bool lock = req.method() == http::verb::post;
+  const json doc =
+      req.body().empty()
+          ? json{{"rooms", "*"}}
+          : object_body(req, {"rooms"}, "{\"rooms\": \"*\" or [names]}, or no body: every room");
+  return each_room(state, req, doc, klass, lock ? "lock" : "unlock", [&](stream::Room& room) {
+    const bool changed = room.set_locked(lock);
+    return json{{"locked", lock}, {"changed", changed}};
+  });
 }
 
 // POST|DELETE /api/class/spotlight
@@ -228,9 +261,10 @@ Response handle_room_lock(ServerState& state, const Route& route, const Request&
 Response handle_class(ServerState& state, const Route& route, const Request& req,
                       std::string_view client) {
   const bool spotlight = route.path == "/api/class/spotlight";
+  const bool lock = route.path == "/api/class/lock";
   const bool post = req.method() == http::verb::post;
-  if (!post && !(spotlight && req.method() == http::verb::delete_))
-    return method_not_allowed(req, spotlight ? "POST, DELETE" : "POST");
+  if (!post && !((spotlight || lock) && req.method() == http::verb::delete_))
+    return method_not_allowed(req, spotlight || lock ? "POST, DELETE" : "POST");
   if (auto refused = check_teacher(state, req, client, "a class action"))
     return std::move(*refused);
   try {
@@ -238,6 +272,7 @@ Response handle_class(ServerState& state, const Route& route, const Request& req
     if (!query) throw BadRequest{http::status::bad_request, class_rule(), ""};
     const std::string& klass = *query;
     if (spotlight) return class_spotlight(state, req, klass);
+    if (lock) return class_lock(state, req, klass);
     if (route.path == "/api/class/patch") return class_patch(state, req, klass);
     return class_rooms(state, req, klass);
   } catch (const BadRequest& e) {

@@ -2,6 +2,7 @@
 //   POST|DELETE /api/rooms/{room}/lock          lock or unlock a room
 //   POST /api/class/patch     {"rooms":[...]|"*", "patch":{...}} or {"rooms":..., "reset":true}
 //   POST|DELETE /api/class/spotlight {"room":...}  show one room's scene to the class
+//   POST|DELETE /api/class/lock [{"rooms":[...]|"*"}]  lock or unlock every room of the class
 //   POST /api/class/rooms     {"prefix":"NAME","count":N}  rooms NAME-01 ... with a token each
 // ?class=NAME names the class (rooms NAME-NN) the action is for: "*" then means its rooms, and
 // a proxy can route by it. Without it the action is for the whole server.

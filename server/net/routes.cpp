@@ -54,7 +54,8 @@ Route route(std::string_view target) {
     }
   } else if (p == "/api/class/ws") {
     r.resource = Resource::ClassStream;
-  } else if (p == "/api/class/patch" || p == "/api/class/spotlight" || p == "/api/class/rooms") {
+  } else if (p == "/api/class/patch" || p == "/api/class/spotlight" || p == "/api/class/rooms" ||
+             p == "/api/class/lock") {
     r.resource = Resource::Class;
   } else if (p.starts_with("/shaders/")) {
     r.resource = Resource::Shader;

@@ -26,7 +26,7 @@ enum class Resource {
   BadRoom,
   RoomItem,     // /api/rooms/{room}: GET, DELETE
   RoomLock,     // /api/rooms/{room}/lock: POST, DELETE (the teacher)
-  Class,        // /api/class/{patch,spotlight,rooms} (the teacher; the action in `path`)
+  Class,        // /api/class/{patch,spotlight,rooms,lock} (the teacher; the action in `path`)
   ClassStream,  // /api/class/ws: the teacher's grid (WebSocket)
   Shader,       // /shaders/{file}: the GLSL sources the renderer compiles, as they are
   Texture       // /textures/{name}: a texture's exact texels (PNG, or the JPEG file)

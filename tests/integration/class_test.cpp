@@ -202,6 +202,127 @@ TEST(Class, ALockedRoomStreamsButRefusesEveryoneButTheAdmin) {
   EXPECT_GE(metric(m, R"(litstream_refused_total{limit="locked"})"), 2.0);
 }
 
+// POST|DELETE /api/class/lock, as the teacher sends it: an optional body, else none.
+HttpResult class_lock(std::uint16_t port, const std::string& method, const std::string& target,
+                      const std::string& body = "", const Headers& headers = as(kAdmin, {})) {
+  return http(port, method, target, body, headers);
+}
+
+std::vector<bool> locks(std::uint16_t port, std::initializer_list<const char*> rooms) {
+  std::vector<bool> out;
+  for (const char* room : rooms) out.push_back(room_entry(port, room)["locked"] == true);
+  return out;
+}
+
+TEST(Class, OneRequestLocksEveryRoomOfTheClassAndNoOther) {
+  ServerProcess server({}, {{"LITSTREAM_ADMIN_TOKEN", kAdmin}});
+  const auto port = server.port();
+  const auto m = make_class(port, "m", 3);
+  const auto n = make_class(port, "n", 2);
+  ASSERT_EQ(m.size(), 3u);
+  WsClient ws(port, "/api/rooms/m-03/ws");
+  ASSERT_TRUE(ws.read_type("params", 5s));
+
+  // no body: every room of ?class=m, each with its own result
+  const auto locked = class_lock(port, "POST", "/api/class/lock?class=m");
+  ASSERT_EQ(locked.status, 200) << locked.body;
+  const json doc = locked.json();
+  EXPECT_EQ(doc["applied"], 3);
+  EXPECT_EQ(doc["refused"], 0);
+  ASSERT_EQ(doc["results"].size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(doc["results"][i]["room"], "m-0" + std::to_string(i + 1));
+    EXPECT_EQ(doc["results"][i]["ok"], true);
+    EXPECT_EQ(doc["results"][i]["locked"], true);
+    EXPECT_EQ(doc["results"][i]["changed"], true);
+  }
+  EXPECT_EQ(locks(port, {"m-01", "m-02", "m-03", "n-01", "n-02", "default"}),
+            (std::vector<bool>{true, true, true, false, false, false}));
+  const auto told = ws.read_type("class", 5s);
+  ASSERT_TRUE(told) << "the student's page is told";
+  EXPECT_EQ((*told)["locked"], true);
+
+  // the students' changes are refused (423), with their token or without; the other class's not
+  const std::string patch = R"({"material":{"shininess":9}})";
+  EXPECT_EQ(patch_room(port, "m-01", patch, as(m.at("m-01"))).status, 423);
+  EXPECT_EQ(patch_room(port, "m-03", patch).status, 423);
+  EXPECT_EQ(patch_room(port, "n-01", patch, as(n.at("n-01"))).status, 200);
+  EXPECT_EQ(patch_room(port, "m-02", patch, as(kAdmin)).status, 200) << "the admin still may";
+
+  // again: nothing changes, and each result says so
+  const auto again = class_lock(port, "POST", "/api/class/lock?class=m").json();
+  EXPECT_EQ(again["applied"], 3);
+  for (const auto& r : again["results"]) EXPECT_EQ(r["changed"], false) << r.dump();
+
+  // a list: unknown and out-of-class rooms get their own 404, the rest are unlocked
+  const auto mixed = class_lock(port, "DELETE", "/api/class/lock?class=m",
+                                R"({"rooms":["m-01","n-01","nobody","m-01"]})", as(kAdmin));
+  ASSERT_EQ(mixed.status, 200) << mixed.body;
+  const json results = mixed.json()["results"];
+  ASSERT_EQ(results.size(), 3u) << "a name given twice is done once";
+  EXPECT_EQ(results[0]["ok"], true);
+  EXPECT_EQ(results[0]["locked"], false);
+  EXPECT_EQ(results[1]["status"], 404);
+  EXPECT_NE(results[1]["error"].get<std::string>().find("not in class"), std::string::npos);
+  EXPECT_EQ(results[2]["status"], 404);
+  EXPECT_EQ(mixed.json()["applied"], 1);
+  EXPECT_EQ(mixed.json()["refused"], 2);
+  EXPECT_EQ(locks(port, {"m-01", "m-02", "m-03", "n-01"}),
+            (std::vector<bool>{false, true, true, false}));
+
+  // unlock every room of the class: the students write again
+  const auto unlocked = class_lock(port, "DELETE", "/api/class/lock?class=m");
+  ASSERT_EQ(unlocked.status, 200) << unlocked.body;
+  EXPECT_EQ(unlocked.json()["applied"], 3);
+  const auto told_off = ws.read_type("class", 5s);
+  ASSERT_TRUE(told_off);
+  EXPECT_EQ((*told_off)["locked"], false);
+  EXPECT_EQ(patch_room(port, "m-03", patch, as(m.at("m-03"))).status, 200);
+
+  // without ?class=: every room of the server
+  EXPECT_EQ(class_lock(port, "POST", "/api/class/lock").json()["applied"], 6);
+  EXPECT_EQ(locks(port, {"default", "m-01", "n-02"}), (std::vector<bool>{true, true, true}));
+  EXPECT_EQ(class_lock(port, "DELETE", "/api/class/lock").json()["applied"], 6);
+}
+
+TEST(Class, TheClassLockIsTheAdminsAloneAndRefusesBadInputWhole) {
+  ServerProcess server({}, {{"LITSTREAM_ADMIN_TOKEN", kAdmin}});
+  const auto port = server.port();
+  const auto m = make_class(port, "m", 2);
+  ASSERT_EQ(m.size(), 2u);
+  for (const char* method : {"POST", "DELETE"}) {
+    EXPECT_EQ(class_lock(port, method, "/api/class/lock?class=m", "", {}).status, 401) << method;
+    EXPECT_EQ(class_lock(port, method, "/api/class/lock?class=m", "", as(m.at("m-01"), {})).status,
+              403)
+        << method << ": a student's token";
+    EXPECT_EQ(class_lock(port, method, "/api/class/lock", "", as("wrong", {})).status, 403);
+  }
+  const auto get = http(port, "GET", "/api/class/lock?class=m");
+  EXPECT_EQ(get.status, 405);
+  EXPECT_EQ(get.header("allow"), "POST, DELETE");
+  EXPECT_EQ(class_lock(port, "PUT", "/api/class/lock?class=m").status, 405);
+  // ?class= is a class name
+  for (const std::string bad : {std::string("M"), std::string("m_1"), std::string(),
+                                std::string(40, 'm'), std::string("%00")})
+    EXPECT_EQ(class_lock(port, "POST", "/api/class/lock?class=" + bad).status, 400) << bad;
+  // a body is {"rooms": "*" or [names]}, as JSON
+  for (const std::string bad :
+       {R"({)", R"([])", R"({"rooms":"m-01"})", R"({"rooms":[]})", R"({"rooms":["M-01"]})",
+        R"({"rooms":[1]})", R"({"room":"m-01"})", R"({"rooms":"*","locked":true})", R"(null)"})
+    EXPECT_EQ(class_lock(port, "POST", "/api/class/lock?class=m", bad, as(kAdmin)).status, 400)
+        << bad;
+  EXPECT_EQ(class_lock(port, "POST", "/api/class/lock?class=m", R"({"rooms":"*"})", as(kAdmin, {}))
+                .status,
+            415)
+      << "a body without Content-Type application/json";
+  EXPECT_EQ(locks(port, {"m-01", "m-02", "default"}), (std::vector<bool>{false, false, false}))
+      << "nothing half-applied";
+  const auto r =
+      class_lock(port, "POST", "/api/class/lock?class=m", R"({"rooms":"*"})", as(kAdmin));
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(r.json()["applied"], 2);
+}
+
 TEST(Class, OnePatchOrResetReachesEveryRoomAtomicallyPerRoom) {
   ServerProcess server({}, {{"LITSTREAM_ADMIN_TOKEN", kAdmin}});
   const auto port = server.port();

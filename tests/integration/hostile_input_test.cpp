@@ -321,6 +321,26 @@ const std::vector<Row>& teacher_rows() {
        teacher_request("POST", "/api/class/spotlight", R"({"room":["default"]})"), 400},
       {"SpotlightWrongMethod", Kind::Http,
        teacher_request("PUT", "/api/class/spotlight", R"({"room":"default"})"), 405},
+      {"ClassLockNoToken", Kind::Http, teacher_request("POST", "/api/class/lock", "", ""), 401},
+      {"ClassLockGuessedToken", Kind::Http,
+       teacher_request("POST", "/api/class/lock?class=p", "", "guess"), 403},
+      {"ClassUnlockGuessedToken", Kind::Http,
+       teacher_request("DELETE", "/api/class/lock", "", "guess"), 403},
+      {"ClassLockBadClass", Kind::Http, teacher_request("POST", "/api/class/lock?class=%2e%2e", ""),
+       400},
+      {"ClassLockNotJson", Kind::Http, teacher_request("POST", "/api/class/lock", "{rooms"), 400},
+      {"ClassLockNotJsonType", Kind::Http,
+       teacher_request("POST", "/api/class/lock", R"({"rooms":"*"})", kHostileAdmin, "text/plain"),
+       415},
+      {"ClassLockRoomsNotAList", Kind::Http,
+       teacher_request("DELETE", "/api/class/lock", R"({"rooms":"all"})"), 400},
+      {"ClassLockBadRoomName", Kind::Http,
+       teacher_request("POST", "/api/class/lock", R"({"rooms":["default","../etc"]})"), 400},
+      {"ClassLockUnknownField", Kind::Http,
+       teacher_request("POST", "/api/class/lock", R"({"rooms":"*","locked":false})"), 400},
+      {"ClassLockDeepNesting", Kind::Http,
+       teacher_request("POST", "/api/class/lock", R"({"rooms":)" + nested(1000) + "}"), 400},
+      {"ClassLockWrongMethod", Kind::Http, teacher_request("PATCH", "/api/class/lock", ""), 405},
       {"LockUnknownRoom", Kind::Http, teacher_request("POST", "/api/rooms/nobody/lock", ""), 404},
       {"LockBadRoomName", Kind::Http, teacher_request("POST", "/api/rooms/No_Good/lock", ""), 400},
       {"LockWrongMethod", Kind::Http, teacher_request("PATCH", "/api/rooms/default/lock", "{}"),
@@ -382,6 +402,9 @@ void check_row(std::uint16_t port, const Row& row) {
   ASSERT_EQ(after.status, 200);
   EXPECT_EQ(after.header("x-litstream-version"), version) << row.name << " changed the parameters";
   EXPECT_EQ(after.body, before.body);
+  EXPECT_NE(http(port, "GET", "/api/rooms/default").body.find(R"("locked":false)"),
+            std::string::npos)
+      << row.name << " locked the room";
   const HttpResult health = http(port, "GET", "/healthz");
   EXPECT_EQ(health.status, 200) << "the server stopped serving after " << row.name;
 }
