@@ -86,6 +86,17 @@ test('the teacher’s page: every room at a glance, and the class in hand', { ti
       'the tile to show the lock');
     await teacher.locator('#act-unlock').click();
     await until(async () => !(await editAreaOff(student)), 'the student’s controls back');
+    // the whole class in one click, nothing ticked: one request (POST /api/class/lock)
+    const lockRequests = [];
+    teacher.on('request', (r) => { if (/\/lock\b/.test(r.url())) lockRequests.push(`${r.method()} ${new URL(r.url()).pathname}`); });
+    await teacher.locator('#select-all').uncheck();
+    await teacher.locator('#act-lock-all').click();
+    await until(() => editAreaOff(student), 'the student’s controls disabled by “Lock all”');
+    await until(async () => (await tiles.evaluateAll((els) => els.map((e) => e.dataset.locked))).every((l) => l === 'true'),
+      'every tile to show the lock');
+    assert.deepEqual(lockRequests, ['POST /api/class/lock'], 'one request for the class');
+    await teacher.locator('#act-unlock-all').click();
+    await until(async () => !(await editAreaOff(student)), 'the student’s controls back after “Unlock all”');
 
     // the spotlight on k-01: the student sees it; ending it gives the student their room back
     await teacher.locator('#grid .room-tile[data-room="k-01"] button.spot').click();

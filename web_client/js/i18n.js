@@ -34,6 +34,8 @@ export const STRINGS = {
   'teacher.reset': { ja: '既定値に戻す', en: 'Reset' },
   'teacher.lock': { ja: 'ロック', en: 'Lock' },
   'teacher.unlock': { ja: 'ロック解除', en: 'Unlock' },
+  'teacher.lock-all': { ja: '全員をロック', en: 'Lock all' },
+  'teacher.unlock-all': { ja: '全員のロック解除', en: 'Unlock all' },
   'teacher.unspot': { ja: '全員への表示をやめる', en: 'End the spotlight' },
   'teacher.spot': { ja: '全員に表示', en: 'Spotlight' },
   'teacher.rooms': { ja: 'ルーム', en: 'Rooms' },

@@ -40,7 +40,8 @@ export class ClassApi {
 
   patch(rooms, patch) { return this.call('POST', 'api/class/patch', { rooms, patch }); }
   reset(rooms) { return this.call('POST', 'api/class/patch', { rooms, reset: true }); }
-  lock(room, on) { return this.call(on ? 'POST' : 'DELETE', `api/rooms/${encodeURIComponent(room)}/lock`); }
+  /** Locks (on) or unlocks the rooms in one request; rooms "*": every room of the class. */
+  lock(rooms, on) { return this.call(on ? 'POST' : 'DELETE', 'api/class/lock', { rooms }); }
   spotlight(room) { return this.call('POST', 'api/class/spotlight', { room }); }
   endSpotlight() { return this.call('DELETE', 'api/class/spotlight'); }
   makeClass(prefix, count) { return this.call('POST', 'api/class/rooms', { prefix, count }); }

@@ -107,14 +107,12 @@ $('#act-reset').addEventListener('click', () => {
 for (const [id, on] of [['#act-lock', true], ['#act-unlock', false]]) {
   $(id).addEventListener('click', () => {
     const rooms = chosen();
-    if (!rooms.length) return;
-    act(async () => {
-      const answers = await Promise.all(rooms.map((r) => api.lock(r, on)));
-      const results = rooms.map((room, i) => ({ room, ok: answers[i].status < 400, error: answers[i].body?.error }));
-      const applied = results.filter((r) => r.ok).length;
-      return { status: 200, body: { results, applied, refused: results.length - applied } };
-    }, appliedText);
+    if (rooms.length) act(() => api.lock(rooms, on), appliedText);
   });
+}
+// The whole class in one click, whatever is ticked.
+for (const [id, on] of [['#act-lock-all', true], ['#act-unlock-all', false]]) {
+  $(id).addEventListener('click', () => act(() => api.lock('*', on), appliedText));
 }
 $('#act-unspot').addEventListener('click', () => act(() => api.endSpotlight()));
 
