@@ -162,7 +162,7 @@ std::optional<int> out_of_range(const net::ServeConfig& cfg, int port) {
 int run_serve(int argc, char** argv) {
   const auto data = default_data_dir();
   net::ServeConfig cfg;
-  std::string web_root, shaders, textures, state_dir;
+  std::string web_root, shaders, textures, state_dir, default_render;
   std::vector<std::string> allow_origin;
   int port = 8080;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -194,6 +194,10 @@ int run_serve(int argc, char** argv) {
       "viewers of one room (0: only --max-viewers)")(
       "frame-budget", po::value(&cfg.frame_budget)->default_value(0.0),
       "rendered frames per second, all rooms together, shared fairly (0: no limit)")(
+      "default-render", po::value(&default_render)->default_value("server"),
+      "who draws a class until its teacher switches it (POST /api/class/render): server "
+      "(JPEG frames, as before), browser (the pages draw with WebGL 2) or auto (the browser "
+      "where the page can, the server otherwise)")(
       "admin-token", po::value<std::string>(),
       "admin mode: creating/deleting rooms needs Authorization: Bearer TOKEN, unknown rooms are "
       "404; the admin may change every room (prefer LITSTREAM_ADMIN_TOKEN: a command line is "
@@ -215,6 +219,13 @@ int run_serve(int argc, char** argv) {
     cfg.origins = net::OriginPolicy(split_list(allow_origin));
   } catch (const std::invalid_argument& e) {
     std::cerr << "litstream serve: " << e.what() << "\n";
+    return 2;
+  }
+  if (const auto render = stream::parse_render_choice(default_render)) {
+    cfg.default_render = *render;
+  } else {
+    std::cerr << "litstream serve: --default-render must be server, browser or auto, got '"
+              << default_render << "'\n";
     return 2;
   }
   cfg.state_dir = state_dir;

@@ -3,6 +3,7 @@ add_library(litstream_net STATIC routes.cpp static_files.cpp origin_policy.cpp r
             responses.cpp etag.cpp client_message.cpp server_state.cpp api.cpp http_session.cpp
             websocket_session.cpp mjpeg_session.cpp listener.cpp server.cpp stream_probe.cpp
             auth_throttle.cpp request_auth.cpp class_api.cpp room_listing.cpp
+            process_cpu.cpp server_load.cpp
             teacher_session.cpp)
 litstream_expose(litstream_net net PUBLIC)
 target_compile_definitions(litstream_net PUBLIC BOOST_ASIO_NO_DEPRECATED)

@@ -7,6 +7,7 @@
 #include "net/request_auth.hpp"
 #include "net/responses.hpp"
 #include "net/room_listing.hpp"
+#include "net/server_load.hpp"
 #include "params/param_json.hpp"
 #include "stream/room_name.hpp"
 
@@ -207,6 +208,27 @@ Response class_rooms(ServerState& state, const Request& req, const std::string& 
                        json{{"class", name}, {"rooms", sheet}});
 }
 
+// GET|POST /api/class/render {"render": "server"|"browser"|"auto"}: who draws the class.
+Response class_render(ServerState& state, const Request& req, const std::string& klass) {
+  const json class_field = klass.empty() ? json(nullptr) : json(klass);
+  if (req.method() == http::verb::post) {
+    const json doc = object_body(req, {"render"}, R"({"render": "server"|"browser"|"auto"})");
+    const auto render = doc.find("render");
+    const auto choice = render != doc.end() && render->is_string()
+                            ? stream::parse_render_choice(render->get_ref<const std::string&>())
+                            : std::nullopt;
+    if (!choice)
+      throw BadRequest{http::status::bad_request,
+                       "\"render\" is \"server\", \"browser\" or \"auto\"", "/render"};
+    state.set_render(klass, *choice);
+    log::info("class", "drawn by " + std::string(stream::render_choice_name(*choice)) +
+                           (klass.empty() ? " for the whole server" : " for class " + klass));
+  }
+  return json_response(reply_to(req), http::status::ok,
+                       json{{"class", class_field},
+                            {"render", stream::render_choice_name(state.render_of(klass))}});
+}
+
 }  // namespace
 
 Response handle_room_lock(ServerState& state, const Route& route, const Request& req,
@@ -227,9 +249,13 @@ Response handle_room_lock(ServerState& state, const Route& route, const Request&
 
 Response handle_class(ServerState& state, const Route& route, const Request& req,
                       std::string_view client) {
+  const bool load = route.path == "/api/class/load";
+  const bool settings = load || route.path == "/api/class/render";  // these answer GET too
   const bool spotlight = route.path == "/api/class/spotlight";
   const bool post = req.method() == http::verb::post;
-  if (!post && !(spotlight && req.method() == http::verb::delete_))
+  if (settings && req.method() != http::verb::get && (load || !post))
+    return method_not_allowed(req, load ? "GET" : "GET, POST");
+  if (!settings && !post && !(spotlight && req.method() == http::verb::delete_))
     return method_not_allowed(req, spotlight ? "POST, DELETE" : "POST");
   if (auto refused = check_teacher(state, req, client, "a class action"))
     return std::move(*refused);
@@ -237,6 +263,8 @@ Response handle_class(ServerState& state, const Route& route, const Request& req
     const auto query = class_query(route);
     if (!query) throw BadRequest{http::status::bad_request, class_rule(), ""};
     const std::string& klass = *query;
+    if (load) return json_response(reply_to(req), http::status::ok, server_load(state, klass));
+    if (settings) return class_render(state, req, klass);
     if (spotlight) return class_spotlight(state, req, klass);
     if (route.path == "/api/class/patch") return class_patch(state, req, klass);
     return class_rooms(state, req, klass);

@@ -3,6 +3,8 @@
 //   POST /api/class/patch     {"rooms":[...]|"*", "patch":{...}} or {"rooms":..., "reset":true}
 //   POST|DELETE /api/class/spotlight {"room":...}  show one room's scene to the class
 //   POST /api/class/rooms     {"prefix":"NAME","count":N}  rooms NAME-01 ... with a token each
+//   GET|POST /api/class/render {"render":"server"|"browser"|"auto"}  who draws the class
+//   GET /api/class/load       the cores busy and each room's fps against its target
 // ?class=NAME names the class (rooms NAME-NN) the action is for: "*" then means its rooms, and
 // a proxy can route by it. Without it the action is for the whole server.
 #pragma once

@@ -54,6 +54,8 @@ Route route(std::string_view target) {
     }
   } else if (p == "/api/class/ws") {
     r.resource = Resource::ClassStream;
+  } else if (p == "/api/class/render" || p == "/api/class/load") {
+    r.resource = Resource::Class;
   } else if (p == "/api/class/patch" || p == "/api/class/spotlight" || p == "/api/class/rooms") {
     r.resource = Resource::Class;
   } else if (p.starts_with("/shaders/")) {

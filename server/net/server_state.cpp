@@ -60,12 +60,14 @@ stream::RenderServiceOptions render_options(const ServeConfig& cfg,
 }
 
 stream::RegistryOptions registry_options(const ServeConfig& cfg, stream::RoomStore& store,
-                                         const stream::Spotlights& spotlights) {
+                                         const stream::Spotlights& spotlights,
+                                         const stream::ClassRenders& renders) {
   stream::RegistryOptions o;
   o.auto_create = !cfg.admin_token;
   o.frame_budget = cfg.frame_budget;
   o.on_change = [&store] { store.schedule(); };
   o.spotlight_for = [&spotlights](std::string_view room) { return spotlights.for_room(room); };
+  o.render_for = [&renders](std::string_view room) { return renders.for_room(room); };
   return o;
 }
 
@@ -75,9 +77,10 @@ ServerState::ServerState(ServeConfig cfg)
     : config_(std::move(cfg)), table_(table_options(config_)),
       schema_text_(params::json_schema(table_).dump()),
       render_(render_options(config_, table_), metrics_), store_(config_.state_dir),
+      renders_(config_.default_render),
       rooms_(
           table_, metrics_, config_.max_rooms, [this] { render_.wake(); },
-          registry_options(config_, store_, spotlights_)) {
+          registry_options(config_, store_, spotlights_, renders_)) {
   restore_saved();
   store_.start([this] {
     std::vector<std::shared_ptr<stream::Room>> list;
@@ -89,6 +92,7 @@ ServerState::ServerState(ServeConfig cfg)
       out.rooms.push_back({r->name(), st->json, st->version, r->token_hash(), r->locked()});
     }
     out.spotlights = spotlights_.all();
+    out.renders = renders_.all();
     return out;
   });
 }
@@ -119,6 +123,8 @@ void ServerState::restore_saved() {
   for (const auto& [klass, room] : spotlights_.all())  // a spotlight on a room that is gone ends
     if (!rooms_.find(room)) spotlights_.clear(klass);
   apply_spotlights();
+  renders_.restore(saved_state.renders);
+  apply_renders();
 }
 
 ServerState::Admit ServerState::try_add_viewer(stream::Room& room) {
@@ -204,6 +210,22 @@ void ServerState::spotlight(std::string_view klass, std::optional<std::string_vi
   else spotlights_.clear(klass);
   apply_spotlights();
   store_.schedule();
+}
+
+void ServerState::apply_renders() {
+  std::vector<std::shared_ptr<stream::Room>> list;
+  rooms_.list(list);
+  for (const auto& r : list) r->set_render(renders_.for_room(r->name()));
+}
+
+void ServerState::set_render(std::string_view klass, stream::RenderChoice choice) {
+  renders_.set(klass, choice);
+  apply_renders();
+  store_.schedule();
+}
+
+stream::RenderChoice ServerState::render_of(std::string_view klass) const {
+  return renders_.for_class(klass);
 }
 
 double ServerState::uptime_s() const {

@@ -14,7 +14,9 @@
 
 #include "net/auth_throttle.hpp"
 #include "net/origin_policy.hpp"
+#include "net/process_cpu.hpp"
 #include "params/param_table.hpp"
+#include "stream/class_renders.hpp"
 #include "stream/metrics.hpp"
 #include "stream/render_service.hpp"
 #include "stream/room_registry.hpp"
@@ -38,6 +40,7 @@ struct ServeConfig {
   int max_fps = params::TableOptions{}.max_fps;  // top of the stream.fps range (bench raises it)
   std::size_t max_viewers_per_room = 0;          // 0: only the total applies
   double frame_budget = 0.0;                     // rendered fps, all rooms together; 0: none
+  stream::RenderChoice default_render = stream::RenderChoice::Server;  // --default-render
   std::optional<stream::TokenHash> admin_token;  // set: admin mode (hash only, never the token)
   std::filesystem::path state_dir;               // empty: no persistence
   int http_idle_timeout_s = 30;
@@ -133,6 +136,12 @@ class ServerState {
   // Sets or ends a spotlight (class "" : the whole server) and tells every room it changes.
   void spotlight(std::string_view klass, std::optional<std::string_view> room);
   std::optional<std::string> spotlight_of(std::string_view klass) const;
+  // The render setting of class `klass` ("" : the whole server), saved; every room it changes
+  // tells its viewers. render_of: what the class's rooms follow (see ClassRenders).
+  void set_render(std::string_view klass, stream::RenderChoice choice);
+  stream::RenderChoice render_of(std::string_view klass) const;
+  // The cores this process kept busy lately (GET /api/class/load).
+  ProcessCpu::Sample cpu_busy() { return cpu_.sample(); }
 
   // The renderer, as GET /api/health and /api/renderer report it.
   stream::RendererInfo renderer_info() const;
@@ -163,7 +172,8 @@ class ServerState {
   // The throttle's part of a token check: Throttled, or the verdict (`ok`) counted.
   AccessCheck throttled(std::string_view client, bool ok, bool admin);
   void apply_spotlights();  // every room's spotlight from `spotlights_`
-  void restore_saved();     // the rooms and spotlights of --state-dir, at start
+  void apply_renders();     // every room's render setting from `renders_`
+  void restore_saved();     // the rooms, spotlights and render settings of --state-dir
 
   const ServeConfig config_;
   const params::ParamTable table_;
@@ -173,6 +183,8 @@ class ServerState {
   stream::RenderService render_;
   stream::RoomStore store_;        // before rooms_: the registry's change callback schedules saves
   stream::Spotlights spotlights_;  // before rooms_: a new room asks for its spotlight
+  stream::ClassRenders renders_;   // before rooms_: a new room asks for its render setting
+  ProcessCpu cpu_;
   AuthThrottle auth_throttle_;
   stream::RoomRegistry rooms_;
   SessionSet sessions_;

@@ -149,7 +149,8 @@ void WebsocketSession::queue_text(std::string text) {
 }
 
 void WebsocketSession::on_class_state(const stream::ClassState& held) {
-  queue_text(protocol::wire_text(protocol::ClassMessage{held.locked, held.spotlight}));
+  queue_text(protocol::wire_text(protocol::ClassMessage{held.locked, held.spotlight,
+                                                        stream::render_choice_name(held.render)}));
 }
 
 void WebsocketSession::on_frame(stream::FramePtr frame) {

@@ -65,12 +65,14 @@ struct AuthReply {
   std::optional<long long> retry_after_ms;  // refused unread: too many wrong tokens lately
 };
 
-// How the teacher holds the viewer's room: sent when it changes, and on joining while either
-// holds. `spotlight`: the room whose scene the class is shown (null: none).
+// How the teacher holds the viewer's room: sent when it changes, and on joining while any
+// differs from the default. `spotlight`: the room whose scene the class is shown (null: none).
+// `render`: who the teacher wants to draw ("server", "browser" or "auto"; the page decides).
 struct ClassMessage {
   static constexpr std::string_view kType = "class";
   bool locked = false;
   std::string spotlight;
+  std::string_view render = "server";
 };
 
 // What a browser-mode viewer draws for one frame, as JSON ("format":"json"); the binary form
@@ -160,7 +162,8 @@ inline void to_json(Json& j, const AuthReply& m) {
 inline void to_json(Json& j, const ClassMessage& m) {
   j = Json{{"type", m.kType},
            {"locked", m.locked},
-           {"spotlight", m.spotlight.empty() ? Json(nullptr) : Json(m.spotlight)}};
+           {"spotlight", m.spotlight.empty() ? Json(nullptr) : Json(m.spotlight)},
+           {"render", m.render}};
 }
 
 inline void to_json(Json& j, const StateDraw& d) {

@@ -25,6 +25,7 @@ Room::Room(std::string name, const params::ParamTable& table, Metrics& metrics, 
   tokens_at_ = now;
   fps_window_start_ = now;
   spotlight_ = std::move(init.spotlight);
+  render_ = init.render;
 }
 
 Room::~Room() {
@@ -144,13 +145,17 @@ std::optional<Room::Clock::time_point> Room::last_change() const {
   return last_change_;
 }
 
+ClassState Room::class_state_locked() const {
+  return {locked_.load(std::memory_order_relaxed), spotlight_, render_};
+}
+
 ClassState Room::class_state() const {
   std::lock_guard lock(mutex_);
-  return {locked_.load(std::memory_order_relaxed), spotlight_};
+  return class_state_locked();
 }
 
 void Room::tell_class_state(std::unique_lock<std::mutex>& lock) {
-  const ClassState now{locked_.load(std::memory_order_relaxed), spotlight_};
+  const ClassState now = class_state_locked();
   std::vector<std::shared_ptr<Subscriber>> targets;
   live_viewers_locked(targets);
   lock.unlock();
@@ -174,6 +179,25 @@ bool Room::set_spotlight(const std::string& room) {
   return true;
 }
 
+bool Room::set_render(RenderChoice render) {
+  std::unique_lock lock(mutex_);
+  if (render_ == render) return false;
+  render_ = render;
+  tell_class_state(lock);
+  return true;
+}
+
+std::size_t Room::server_viewers() const {
+  std::vector<std::shared_ptr<Subscriber>> live;
+  {
+    std::lock_guard lock(mutex_);
+    live_viewers_locked(live);
+  }  // released outside the lock: the last reference may run a viewer's destructor
+  return static_cast<std::size_t>(std::count_if(live.begin(), live.end(), [](const auto& v) {
+    return v->view_mode() == ViewMode::Server;
+  }));
+}
+
 void Room::subscribe(const std::shared_ptr<Subscriber>& viewer) {
   bool closed = false;
   FramePtr current;
@@ -183,7 +207,7 @@ void Room::subscribe(const std::shared_ptr<Subscriber>& viewer) {
   {
     std::lock_guard lock(mutex_);
     std::erase_if(viewers_, [](const std::weak_ptr<Subscriber>& w) { return w.expired(); });
-    held = {locked_.load(std::memory_order_relaxed), spotlight_};
+    held = class_state_locked();
     if (closed_) {
       closed = true;
     } else {

@@ -41,6 +41,8 @@ struct RoomInit {
   bool locked = false;              // only the admin may write (the teacher locked it)
   std::string spotlight;            // the room its viewers are shown ("": their own)
   std::function<void()> on_change;  // after every accepted parameter change (persistence)
+  // Who the class's teacher wants to draw (ClassRenders).
+  RenderChoice render = RenderChoice::Server;
 };
 
 class Room {
@@ -66,6 +68,9 @@ class Room {
   stream::ClassState class_state() const;
   bool set_locked(bool locked);
   bool set_spotlight(const std::string& room);
+  bool set_render(RenderChoice render);  // the class's render setting (ClassRenders)
+  // Viewers that take JPEG frames now (ViewMode::Server): the server draws for them.
+  std::size_t server_viewers() const;
 
   // Viewer slots (admission control, before the viewer subscribes): false when `limit`
   // (0: none) are taken. Every admitted viewer calls release_slot() once.
@@ -137,6 +142,7 @@ class Room {
   void live_viewers_locked(std::vector<std::shared_ptr<Subscriber>>& out) const;
   bool watched_locked() const;                                // any viewer alive
   void tell_class_state(std::unique_lock<std::mutex>& lock);  // to every viewer, unlocked
+  ClassState class_state_locked() const;                      // under the lock
   void count_published_locked(Clock::time_point now);         // for fps()
   void mark_dirty_locked(Clock::time_point now);              // the picture must be drawn again
   double tokens_at(Clock::time_point now, double fps) const;  // the bucket refilled up to now
@@ -164,6 +170,7 @@ class Room {
   FramePtr last_frame_;
   bool closed_ = false;
   std::string spotlight_;
+  RenderChoice render_ = RenderChoice::Server;
   std::optional<Clock::time_point> last_change_;
   std::optional<RenderFailure> failure_;
   std::uint64_t next_seq_ = 1;

@@ -20,6 +20,7 @@ std::shared_ptr<Room> RoomRegistry::make_room(std::string name, const params::Pa
                                               RoomInit init) {
   init.on_change = options_.on_change;
   if (options_.spotlight_for) init.spotlight = options_.spotlight_for(name);
+  if (options_.render_for) init.render = options_.render_for(name);
   return std::make_shared<Room>(
       std::move(name), table_, metrics_, [this] { on_room_event(); }, p, std::move(init));
 }

@@ -23,6 +23,8 @@ struct RegistryOptions {
   std::function<void()> on_change;  // a room was created, deleted or changed its parameters
   // The spotlight a new room starts with (Spotlights::for_room); none when unset.
   std::function<std::string(std::string_view room)> spotlight_for;
+  // The render setting a new room starts with (ClassRenders::for_room); "server" when unset.
+  std::function<RenderChoice(std::string_view room)> render_for;
 };
 
 class RoomRegistry {

@@ -32,6 +32,22 @@ std::string utc_stamp() {
   return buf;
 }
 
+// The object `key` of the state file (class name → string; none when absent), or
+// std::runtime_error saying what is wrong; `what` names its values.
+std::map<std::string, std::string> class_strings(const json& doc, const std::string& key,
+                                                 const std::string& what) {
+  std::map<std::string, std::string> out;
+  if (!doc.contains(key)) return out;
+  const auto& map = doc[key];
+  if (!map.is_object()) throw std::runtime_error("\"" + key + "\" is not an object");
+  for (const auto& [klass, value] : map.items()) {
+    if (!value.is_string())
+      throw std::runtime_error("\"" + key + "\" of '" + klass + "' is not " + what);
+    out[klass] = value.get<std::string>();
+  }
+  return out;
+}
+
 // Throws std::runtime_error with the reason when the document is not a valid state file.
 StoredState parse(const std::string& text) {
   json doc;
@@ -71,15 +87,9 @@ StoredState parse(const std::string& text) {
     }
     out.rooms.push_back(std::move(s));
   }
-  if (doc.contains("spotlights")) {  // absent in files from before the teacher's page
-    const auto& spots = doc["spotlights"];
-    if (!spots.is_object()) throw std::runtime_error("\"spotlights\" is not an object");
-    for (const auto& [klass, room] : spots.items()) {
-      if (!room.is_string())
-        throw std::runtime_error("the spotlight of '" + klass + "' is not a room name");
-      out.spotlights[klass] = room.get<std::string>();
-    }
-  }
+  // Both absent in older files: from before the teacher's page, and the class render switch.
+  out.spotlights = class_strings(doc, "spotlights", "a room name");
+  out.renders = class_strings(doc, "renders", "a render setting");
   return out;
 }
 
@@ -184,6 +194,7 @@ bool RoomStore::write(const StoredState& state) {
   }
   json doc{{"format", kFormat}, {"rooms", list}};
   if (!state.spotlights.empty()) doc["spotlights"] = state.spotlights;
+  if (!state.renders.empty()) doc["renders"] = state.renders;
   const std::string text = doc.dump(1) + "\n";
   const fs::path tmp = file_.string() + ".tmp-" + std::to_string(::getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);

@@ -1,5 +1,5 @@
-// Saves rooms (name, parameters, params version, salted token hash, lock) and the teacher's
-// spotlights to DIR/rooms.json and loads
+// Saves rooms (name, parameters, params version, salted token hash, lock), the teacher's
+// spotlights and the classes' render settings to DIR/rooms.json and loads
 // them at start. Writes are atomic (temp file + fsync + rename), debounced on a writer thread,
 // and flushed by stop(). A file that cannot be read is moved aside (rooms.json.corrupt-<time>).
 #pragma once
@@ -32,6 +32,8 @@ struct StoredRoom {
 struct StoredState {
   std::vector<StoredRoom> rooms;
   std::map<std::string, std::string> spotlights;
+  // The render settings: class ("" : the whole server) → "server", "browser" or "auto".
+  std::map<std::string, std::string> renders;
 };
 
 class RoomStore {

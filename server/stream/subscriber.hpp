@@ -9,6 +9,7 @@
 #include "params/params.hpp"
 #include "stream/frame.hpp"
 #include "stream/frame_state.hpp"
+#include "stream/render_choice.hpp"
 
 namespace litstream::stream {
 
@@ -26,10 +27,12 @@ using ParamsStatePtr = std::shared_ptr<const ParamsState>;
 enum class ViewMode { Server, Browser, BrowserJson };
 
 // How the teacher holds a room (docs/classroom.md): locked (only the admin may change its
-// parameters) and the room whose scene its students are shown now (empty: their own).
+// parameters), the room whose scene its students are shown now (empty: their own) and who
+// the teacher wants to draw the pictures.
 struct ClassState {
   bool locked = false;
   std::string spotlight;
+  RenderChoice render = RenderChoice::Server;
   bool operator==(const ClassState&) const = default;
 };
 
@@ -46,8 +49,8 @@ class Subscriber {
   // The room's frames stopped rendering ("render failed: why"): told once when that starts,
   // and to a viewer joining while it lasts. Frames simply resume when they render again.
   virtual void on_render_error(const std::string& /*message*/) {}
-  // The room was locked or unlocked, or a spotlight began or ended; told to a viewer joining
-  // while either holds.
+  // The room was locked or unlocked, a spotlight began or ended, or the class's render setting
+  // changed; told to a viewer joining while any differs from ClassState{}.
   virtual void on_class_state(const ClassState& /*state*/) {}
 };
 

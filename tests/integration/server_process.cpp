@@ -197,4 +197,16 @@ std::pair<int, std::string> run_command(const std::vector<std::string>& argv_in)
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
+ScratchDir::ScratchDir(const std::string& tag)
+    : path(std::filesystem::temp_directory_path() /
+           ("litstream-" + tag + "-" + std::to_string(::getpid()))) {
+  std::filesystem::remove_all(path);
+  std::filesystem::create_directories(path);
+}
+
+ScratchDir::~ScratchDir() {
+  std::error_code ec;  // a destructor does not throw
+  std::filesystem::remove_all(path, ec);
+}
+
 }  // namespace litstream::itest

@@ -64,4 +64,14 @@ std::string file_text(const std::filesystem::path& path);
 // Runs a command, returns (exit status, stdout).
 std::pair<int, std::string> run_command(const std::vector<std::string>& argv);
 
+// A fresh, empty folder for one test (e.g. a server's --state-dir), removed with all in it
+// afterwards. `tag` and the test process's id keep tests running side by side apart.
+struct ScratchDir {
+  std::filesystem::path path;
+  explicit ScratchDir(const std::string& tag);
+  ~ScratchDir();
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+};
+
 }  // namespace litstream::itest

@@ -149,6 +149,8 @@ TEST(Protocol, TheClassMessageSaysNullForNoSpotlight) {
   EXPECT_EQ(none["locked"], true);
   EXPECT_TRUE(none["spotlight"].is_null());
   EXPECT_EQ(Json::parse(wire_text(ClassMessage{false, "p-07"}))["spotlight"], "p-07");
+  EXPECT_EQ(none["render"], "server") << "who draws: the server unless the teacher says";
+  EXPECT_EQ(Json::parse(wire_text(ClassMessage{false, "", "browser"}))["render"], "browser");
   AuthReply slowed;
   slowed.retry_after_ms = 1500;
   EXPECT_EQ(Json::parse(wire_text(slowed))["retry_after_ms"], 1500);

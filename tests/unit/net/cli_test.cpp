@@ -44,6 +44,20 @@ TEST(CommandLine, RenderThreadsOutOfRangeAreRefused) {
   }
 }
 
+TEST(CommandLine, DefaultRenderOtherThanServerBrowserOrAutoIsRefused) {
+  for (const char* bad : {"gpu", "Server", "", "browser,server"}) {
+    const auto [status, out] =
+        run_command({LITSTREAM_BINARY, "serve", "--port", "0", "--default-render", bad});
+    EXPECT_EQ(status, 2) << "'" << bad << "': " << out;
+  }
+  const auto [status, out] = run_command(
+      {"/usr/bin/env", "LITSTREAM_DEFAULT_RENDER=webgl", LITSTREAM_BINARY, "serve", "--port", "0"});
+  EXPECT_EQ(status, 2) << "from the environment too: " << out;
+  const auto [help_status, help] = run_command({LITSTREAM_BINARY, "serve", "--help"});
+  EXPECT_EQ(help_status, 0);
+  EXPECT_NE(help.find("--default-render"), std::string::npos) << help;
+}
+
 TEST(ServeAdminToken, CommandLineTokenWinsAndLeavesNoCopyInCmdlineOrEnviron) {
   const std::string cli = "cli-Token-7f3a9c-0123456789abcdef";
   const std::string env = "env-Token-51b2e8-fedcba9876543210";
