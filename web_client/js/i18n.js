@@ -66,6 +66,11 @@ export const STRINGS = {
   'render.server': { ja: 'サーバー', en: 'Server' },
   'render.browser': { ja: 'ブラウザー', en: 'Browser' },
   'render.compare': { ja: '比較', en: 'Compare' },
+  'render.auto': { ja: '自動', en: 'Auto' },
+  'render.class.cannot': {
+    ja: 'クラスはブラウザーで描画する設定ですが、このページでは描画できません',
+    en: 'The class is drawn in the browsers, but this page cannot draw',
+  },
   'render.fallback.no-webgl2': {
     ja: 'このブラウザーでは WebGL 2 が使えません。サーバーの映像を表示します',
     en: 'This browser has no WebGL 2: showing the server’s frames',

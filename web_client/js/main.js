@@ -60,10 +60,10 @@ const link = new ServerLink({
   onAcknowledged: (version, sentAt) => numbers.acknowledged(version, sentAt),
   onState: (state) => modes.push(state),
   onViewRefused: (why) => modes.refused(why),
-  onClass: (msg) => teacher.set(msg),
+  onClass: (msg) => { teacher.set(msg); modes.followClass(msg.render); },
 });
 const modes = new RenderModes(document, {
-  ep, schema: () => api.schema(), store, view, link, lang,
+  ep, schema: () => api.schema(), store, view, link, lang, location: window.location,
   onFallback: (message) => toast.show(message, '', 'error.render'),
   onDrawTime: (ms) => numbers.setDrawTime(ms),
 });

@@ -10,7 +10,7 @@ export const FromServer = Object.freeze({
   stats: 'stats',
   error: 'error',
   auth: 'auth',      // the answer to an auth message
-  class: 'class',    // the teacher's lock and spotlight
+  class: 'class',    // the teacher's lock, spotlight and render setting
   state: 'state',    // a frame state as JSON (browser rendering)
   view: 'view',      // the answer to a view message
   rooms: 'rooms',    // teacher's grid: the listing

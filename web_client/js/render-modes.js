@@ -3,10 +3,12 @@
 // server's shaders. Compare: browser frames beside the server's lossless frame at the same
 // time. When the page cannot draw (no WebGL 2, a shader error, a missing mesh or texture, a
 // lost context, a server without frame states) it goes back to server frames and the status
-// line under the switch says why.
+// line under the switch says why. The teacher may set the mode for the class (class-render.js):
+// the status line then says that the class draws in the browser and this page cannot.
 
 import { BrowserRenderer } from './render/browser-renderer.js';
 import { BrowserView } from './browser-view.js';
+import { ClassRender } from './class-render.js';
 import { CompareView } from './compare-view.js';
 import { fill, STRINGS, text } from './i18n.js';
 import { ParamsHistory } from './params-history.js';
@@ -31,9 +33,12 @@ export class RenderModes {
    * @param {() => string} o.lang
    * @param {(message: string) => void} o.onFallback  e.g. a toast
    * @param {(ms: number) => void} o.onDrawTime  the (median) time the page takes to draw a frame
+   * @param {Location} o.location  ?render= there is the student's own choice (class-render.js)
    */
-  constructor(doc, { ep, schema, store, view, link, lang, onFallback, onDrawTime }) {
+  constructor(doc, { ep, schema, store, view, link, lang, onFallback, onDrawTime, location }) {
     Object.assign(this, { doc, link, lang, onFallback, view });
+    this.classSetting = null;  // 'browser' | 'auto' while the page follows the teacher's setting
+    this.classRender = new ClassRender({ modes: this, location });
     this.buttons = [...doc.querySelectorAll('#render-switch [data-render]')];
     this.status = doc.querySelector('#render-status');
     this.title = doc.querySelector('#view-title');
@@ -57,7 +62,12 @@ export class RenderModes {
         this.compare.request();
       },
     });
-    for (const b of this.buttons) b.addEventListener('click', () => this.set(b.dataset.render));
+    for (const b of this.buttons) {
+      b.addEventListener('click', () => {
+        this.classRender.chose();
+        this.set(b.dataset.render);
+      });
+    }
   }
 
   /** A frame state from the link. */
@@ -92,7 +102,19 @@ export class RenderModes {
     this.failure = failure;
     this.link.setRender('server');
     this.render();
-    this.onFallback(this.statusText());
+    // "auto" asked for the browser only where it can: the status line is enough.
+    if (this.classSetting !== 'auto') this.onFallback(this.statusText());
+  }
+
+  /** A "class" message's `render`: the teacher's setting (see ClassRender). */
+  followClass(render) {
+    this.classRender.set(render);
+  }
+
+  /** The class's setting this page now follows ('browser' | 'auto'), or null. */
+  showClassSetting(setting) {
+    this.classSetting = setting;
+    this.render();
   }
 
   /** The server cannot send frame states (why: 'mjpeg' or its error message). */
@@ -107,7 +129,8 @@ export class RenderModes {
     // driver's first message); none where the sentence says it all.
     const detail = ['no-webgl2', 'lost'].includes(f.reason) ? ''
       : String(f.message ?? '').split('\n').filter(Boolean).slice(0, 2).join(' ');
-    return `${text(`render.fallback.${f.reason}`, this.lang())}${detail ? ` (${detail})` : ''}`;
+    const why = `${text(`render.fallback.${f.reason}`, this.lang())}${detail ? ` (${detail})` : ''}`;
+    return this.classSetting ? `${text('render.class.cannot', this.lang())}: ${why}` : why;
   }
 
   render() {

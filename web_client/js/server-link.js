@@ -31,8 +31,8 @@ export class ServerLink {
    * @param {(detail: {buffer?: ArrayBuffer, json?: object, bytes: number}) => void} [o.onState]  a frame state
    * @param {(message: {render: string, format?: string}) => void} [o.onView]  the server applied a "view"
    * @param {(why: string) => void} [o.onViewRefused]  browser rendering cannot be had over this link
-   * @param {(message: {locked: boolean, spotlight: string|null}) => void} [o.onClass]  the teacher
-   *        locked or unlocked the room, or began or ended a spotlight
+   * @param {(message: {locked: boolean, spotlight: string|null, render: string}) => void} [o.onClass]
+   *        the teacher locked or unlocked the room, began or ended a spotlight, or set who draws
    * @param {object} [o.senderOptions]  passed to PatchSender (tests: schedule, now)
    * @param {number} [o.viewRetryMs]  how long a "view" message waits for its answer before it goes again
    */
