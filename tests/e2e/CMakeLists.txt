@@ -19,6 +19,11 @@ add_test(NAME web_client.render_modules
          COMMAND ${LITSTREAM_NODE} --test ${e2e_dir}/unit/render_modules.test.mjs
          WORKING_DIRECTORY ${e2e_dir})
 set_tests_properties(web_client.render_modules PROPERTIES LABELS "unit;web" TIMEOUT 60)
+# The student page's half of the class render switch (class-render.js).
+add_test(NAME web_client.class_render
+         COMMAND ${LITSTREAM_NODE} --test ${e2e_dir}/unit/class_render.test.mjs
+         WORKING_DIRECTORY ${e2e_dir})
+set_tests_properties(web_client.class_render PROPERTIES LABELS "unit;web" TIMEOUT 60)
 # The page's message types (web_client/js/messages.js) against the server's, which
 # protocol_types (tests/unit) prints from the C++ definitions; and no other module of the page
 # spells a message type itself.
@@ -38,7 +43,7 @@ if(LITSTREAM_SANITIZE)
   set(e2e_timeout 1200)
 endif()
 foreach(suite view controls recovery fallback scene_glb browser_render browser_modes browser_fallback
-              class teacher)
+              class teacher class_render)
   add_test(NAME e2e.${suite}
            COMMAND ${LITSTREAM_NODE} --test --test-concurrency=1 ${e2e_dir}/${suite}.test.mjs
            WORKING_DIRECTORY ${e2e_dir})

@@ -133,8 +133,8 @@ export async function launchBrowser({ viewport = { width: 1280, height: 800 }, a
  * Runs body({server, browser, page}) with a fresh server, browser and page that has loaded the
  * client; afterwards asserts that the page threw no uncaught error and cleans everything up.
  */
-export async function withSession(body, { path: pagePath = '/', viewport, beforeLoad, browserArgs, serverArgs } = {}) {
-  const server = await startServer({ args: serverArgs });
+export async function withSession(body, { path: pagePath = '/', viewport, beforeLoad, browserArgs, serverArgs, serverEnv } = {}) {
+  const server = await startServer({ args: serverArgs, env: serverEnv });
   let browser;
   let status;
   try {

@@ -8,6 +8,7 @@ import { buildPresets } from '../presets.js';
 import { Preferences } from '../preferences.js';
 import { Toast } from '../toast.js';
 import { ClassApi } from './class-api.js';
+import { LoadPanel } from './load-panel.js';
 import { RoomGrid } from './room-grid.js';
 import { TeacherLink } from './teacher-link.js';
 
@@ -32,11 +33,15 @@ const grid = new RoomGrid($('#grid'), {
 const wsUrl = new URL('api/class/ws', base);
 wsUrl.protocol = wsUrl.protocol === 'https:' ? 'wss:' : 'ws:';
 if (klass) wsUrl.searchParams.set('class', klass);
+const load = new LoadPanel(document, { api, lang, onError: (message) => toast.show(message) });
+prefs.onLanguage(() => load.render());
+
 const link = new TeacherLink(wsUrl.href, {
   token,
   onAuth: (ok, retryAfterMs) => {
     $('#sign-in').hidden = ok;
     for (const id of ['#class-tools', '#grid-section', '#make-class']) $(id).hidden = !ok;
+    load.show(ok);
     if (ok) return;
     $('#sign-in-status').textContent = retryAfterMs
       ? text('teacher.slowed', lang(), { s: Math.ceil(retryAfterMs / 1000) })
