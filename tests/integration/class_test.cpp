@@ -302,8 +302,8 @@ TEST(Class, TheClassLockIsTheAdminsAloneAndRefusesBadInputWhole) {
   EXPECT_EQ(get.header("allow"), "POST, DELETE");
   EXPECT_EQ(class_lock(port, "PUT", "/api/class/lock?class=m").status, 405);
   // ?class= is a class name
-  for (const std::string bad : {std::string("M"), std::string("m_1"), std::string(),
-                                std::string(40, 'm'), std::string("%00")})
+  for (const std::string& bad : {std::string("M"), std::string("m_1"), std::string(),
+                                 std::string(40, 'm'), std::string("%00")})
     EXPECT_EQ(class_lock(port, "POST", "/api/class/lock?class=" + bad).status, 400) << bad;
   // a body is {"rooms": "*" or [names]}, as JSON
   for (const std::string bad :
