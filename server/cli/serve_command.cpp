@@ -157,6 +157,17 @@ std::optional<int> out_of_range(const net::ServeConfig& cfg, int port) {
   return std::nullopt;
 }
 
+// --proxy-header's value (either case); throws std::invalid_argument for anything else.
+net::ProxyHeader proxy_header_named(const std::string& name) {
+  std::string lower = name;
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (lower == "x-forwarded-for") return net::ProxyHeader::XForwardedFor;
+  if (lower == "forwarded") return net::ProxyHeader::Forwarded;
+  throw std::invalid_argument("--proxy-header must be x-forwarded-for or forwarded, got '" + name +
+                              "'");
+}
+
 }  // namespace
 
 int run_serve(int argc, char** argv) {
@@ -164,6 +175,8 @@ int run_serve(int argc, char** argv) {
   net::ServeConfig cfg;
   std::string web_root, shaders, textures, state_dir;
   std::vector<std::string> allow_origin;
+  std::vector<std::string> trusted_proxy;
+  std::string proxy_header = "x-forwarded-for";
   int port = 8080;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   po::options_description desc(
@@ -208,11 +221,20 @@ int run_serve(int argc, char** argv) {
       "for file:// pages, '*' for any page")(
       "patch-rate", po::value(&cfg.patch_rate)->default_value(cfg.patch_rate),
       "WebSocket messages, or REST changes, one connection may send a second (bursts up to as "
-      "many); beyond it they are refused (0: no limit)");
+      "many); beyond it they are refused (0: no limit)")(
+      "trusted-proxy", po::value(&trusted_proxy)->composing(),
+      "a reverse proxy's address or range (10.0.0.0/8, fd00::/8, 192.0.2.7): a request from it "
+      "names its client in --proxy-header, and the auth throttle, --patch-rate and the log count "
+      "that client; repeat it or separate with commas (none: every peer is the client)")(
+      "proxy-header", po::value(&proxy_header)->default_value(proxy_header),
+      "the header the trusted proxies name the client in: x-forwarded-for, or forwarded (RFC "
+      "7239); the other one is ignored, as the proxy passes it on from the client unchecked");
   if (auto exit_code = parse_options(desc, argc, argv, cfg.admin_token)) return *exit_code;
   if (auto exit_code = out_of_range(cfg, port)) return *exit_code;
   try {
     cfg.origins = net::OriginPolicy(split_list(allow_origin));
+    cfg.trusted_proxies =
+        net::TrustedProxies(split_list(trusted_proxy), proxy_header_named(proxy_header));
   } catch (const std::invalid_argument& e) {
     std::cerr << "litstream serve: " << e.what() << "\n";
     return 2;

@@ -2,6 +2,7 @@
 
 #include "log.hpp"
 #include "net/mjpeg_session.hpp"
+#include "net/request_client.hpp"
 #include "net/request_guard.hpp"
 #include "net/responses.hpp"
 #include "net/room_listing.hpp"
@@ -20,7 +21,7 @@ HttpSession::HttpSession(tcp::socket&& socket, ServerState& state)
       limiter_(state.config().patch_rate, state.config().patch_rate) {
   beast::error_code ec;
   const auto ep = stream_.socket().remote_endpoint(ec);
-  if (!ec) client_ = ep.address().to_string();
+  if (!ec) peer_ = ep;
 }
 
 HttpSession::~HttpSession() { state_.remove_session(this); }
@@ -78,10 +79,11 @@ void HttpSession::on_read(beast::error_code ec, std::size_t) {
 
 void HttpSession::dispatch(Request&& req) {
   const Route r = route(std::string_view(req.target().data(), req.target().size()));
-  GuardResult guard = guard_request(state_, r, req, limiter_);
+  ClientAddress client = request_client(state_, peer_.address(), req);
+  GuardResult guard = guard_request(state_, r, req, limiter_, client);
   if (guard.answer) return write(std::make_shared<Response>(std::move(*guard.answer)));
   if (r.resource == Resource::ClassStream && websocket::is_upgrade(req))
-    return open_teacher(std::move(req), r);
+    return open_teacher(std::move(req), r, std::move(client));
   const bool streaming = (r.resource == Resource::WebSocket && websocket::is_upgrade(req)) ||
                          (r.resource == Resource::Mjpeg && req.method() == http::verb::get);
   if (!streaming) {
@@ -91,7 +93,7 @@ void HttpSession::dispatch(Request&& req) {
           add_cors_headers(res, cors);
           self->send(std::move(res));
         },
-        client_);
+        client.address);
   }
   std::optional<Response> err;
   auto room = room_for(state_, r, req, err);
@@ -114,11 +116,13 @@ void HttpSession::dispatch(Request&& req) {
   detached_ = true;
   stream_.expires_never();
   if (r.resource == Resource::WebSocket) {
-    auto ws = std::make_shared<WebsocketSession>(stream_.release_socket(), state_, std::move(room));
+    auto ws = std::make_shared<WebsocketSession>(stream_.release_socket(), state_, std::move(room),
+                                                 std::move(client));
     state_.add_session(ws);
     ws->run(std::move(req));
   } else {
-    auto mj = std::make_shared<MjpegSession>(std::move(stream_), state_, std::move(room));
+    auto mj = std::make_shared<MjpegSession>(std::move(stream_), state_, std::move(room),
+                                             std::move(client));
     state_.add_session(mj);
     mj->run(req);
   }
@@ -126,7 +130,7 @@ void HttpSession::dispatch(Request&& req) {
 
 // The teacher's grid: admin mode only; the admin token comes as the first message (a browser
 // cannot set headers on a WebSocket).
-void HttpSession::open_teacher(Request&& req, const Route& r) {
+void HttpSession::open_teacher(Request&& req, const Route& r, ClientAddress client) {
   const auto klass = class_query(r);
   std::optional<Response> refused;
   if (!klass) refused = json_error(reply_to(req), http::status::bad_request, class_rule());
@@ -140,7 +144,8 @@ void HttpSession::open_teacher(Request&& req, const Route& r) {
   if (refused) return write(std::make_shared<Response>(std::move(*refused)));
   detached_ = true;
   stream_.expires_never();
-  auto teacher = std::make_shared<TeacherSession>(stream_.release_socket(), state_, *klass);
+  auto teacher = std::make_shared<TeacherSession>(stream_.release_socket(), state_, *klass,
+                                                  std::move(client.address));
   state_.add_session(teacher);
   teacher->run(std::move(req));
 }

@@ -1,13 +1,15 @@
 // One HTTP/1.1 connection: reads requests with size limits (431 headers, 413 body), answers
 // the REST API and static files, and hands WebSocket upgrades and MJPEG streams to their own
 // sessions. One request at a time, on the connection's strand. Each request first passes the
-// origin and rate checks of request_guard.hpp.
+// origin and rate checks of request_guard.hpp. Each request names its own client
+// (net/request_client.hpp): a proxy may carry many students' requests on one connection.
 #pragma once
 
 #include <memory>
 #include <optional>
 
 #include "net/api.hpp"
+#include "net/client_address.hpp"
 #include "net/http_types.hpp"
 #include "net/rate_limiter.hpp"
 #include "net/server_state.hpp"
@@ -24,7 +26,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession>, public Clo
  private:
   void do_read();
   void on_read(beast::error_code ec, std::size_t bytes);
-  void open_teacher(Request&& req, const Route& r);
+  void open_teacher(Request&& req, const Route& r, ClientAddress client);
   void dispatch(Request&& req);
   void send(Response&& res);  // any thread
   void write(std::shared_ptr<Response> res);
@@ -38,8 +40,8 @@ class HttpSession : public std::enable_shared_from_this<HttpSession>, public Clo
   std::optional<http::request_parser<http::string_body>> parser_;
   std::shared_ptr<Response> writing_;
   std::array<char, 4096> drain_{};
-  RateLimiter limiter_;    // state changes on this connection
-  std::string client_;     // the peer's address (the auth throttle counts per address)
+  RateLimiter limiter_;    // state changes on this connection (but a proxy's clients': their own)
+  tcp::endpoint peer_;     // the TCP peer: the client itself, or a proxy
   bool detached_ = false;  // the socket went to a WebSocket or MJPEG session
 };
 

@@ -3,6 +3,7 @@
 #include <array>
 
 #include "log.hpp"
+#include "net/request_client.hpp"
 #include "net/responses.hpp"
 #include "stream/room.hpp"
 
@@ -14,12 +15,12 @@ constexpr auto kWriteTimeout = std::chrono::seconds(60);
 }  // namespace
 
 MjpegSession::MjpegSession(beast::tcp_stream&& stream, ServerState& state,
-                           std::shared_ptr<stream::Room> room)
+                           std::shared_ptr<stream::Room> room, ClientAddress client)
     : stream_(std::move(stream)), strand_(stream_.get_executor()), state_(state),
-      room_(std::move(room)) {
+      room_(std::move(room)), client_(client.address) {
   beast::error_code ec;
   const auto ep = stream_.socket().remote_endpoint(ec);
-  if (!ec) peer_ = ep.address().to_string() + ":" + std::to_string(ep.port());
+  peer_ = ec ? client_ : client_label(client, ep);
 }
 
 MjpegSession::~MjpegSession() {

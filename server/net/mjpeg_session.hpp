@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "net/client_address.hpp"
 #include "net/http_types.hpp"
 #include "net/outbox.hpp"
 #include "net/server_state.hpp"
@@ -18,7 +19,9 @@ class MjpegSession : public std::enable_shared_from_this<MjpegSession>,
                      public stream::Subscriber,
                      public Closable {
  public:
-  MjpegSession(beast::tcp_stream&& stream, ServerState& state, std::shared_ptr<stream::Room> room);
+  // `client`: resolved from the request (net/request_client.hpp).
+  MjpegSession(beast::tcp_stream&& stream, ServerState& state, std::shared_ptr<stream::Room> room,
+               ClientAddress client);
   ~MjpegSession() override;
   void run(const Request& req);  // on the connection's strand
 
@@ -42,7 +45,8 @@ class MjpegSession : public std::enable_shared_from_this<MjpegSession>,
   std::optional<http::response_serializer<http::empty_body>> header_writer_;
   std::string part_header_;
   std::array<char, 512> discard_{};
-  std::string peer_;
+  std::string peer_;    // for the log: address:port, or the client and the proxy it came via
+  std::string client_;  // the client's address (after a trusted proxy's header)
 
   enum class Lane { Frame };
   using FrameOutbox = Outbox<stream::FramePtr, Lane>;

@@ -28,6 +28,12 @@ class RateLimiter {
     return true;
   }
 
+  // The bucket is full again: it is the same as a new one (a table of buckets may drop it).
+  bool idle(Clock::time_point now) {
+    refill(now);
+    return tokens_ >= burst_;
+  }
+
   // How long until a token is there again (zero when one is there now).
   std::chrono::milliseconds retry_after(Clock::time_point now) {
     if (!limited()) return std::chrono::milliseconds(0);

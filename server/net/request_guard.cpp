@@ -41,12 +41,24 @@ Response preflight_answer(const Request& req, const std::string& origin) {
   return res;
 }
 
+// --patch-rate's wait for one change: a client a trusted proxy named has a bucket of its own,
+// whichever connection its request came on; any other request takes the connection's.
+std::chrono::milliseconds change_wait(ServerState& state, RateLimiter& connection,
+                                      const ClientAddress& client) {
+  const auto now = RateLimiter::Clock::now();
+  if (client.source == ClientAddress::Source::Forwarded)
+    return state.take_proxied_change(client.address, now);
+  if (connection.try_take(now)) return std::chrono::milliseconds(0);
+  return connection.retry_after(now);
+}
+
 }  // namespace
 
-std::string rate_limit_message(double rate, std::string_view what) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "rate limited: at most %g %.*s a second on one connection", rate,
-                static_cast<int>(what.size()), what.data());
+std::string rate_limit_message(double rate, std::string_view what, std::string_view per) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "rate limited: at most %g %.*s a second %.*s", rate,
+                static_cast<int>(what.size()), what.data(), static_cast<int>(per.size()),
+                per.data());
   return buf;
 }
 
@@ -59,7 +71,7 @@ void add_cors_headers(Response& res, const std::string& origin) {
 }
 
 GuardResult guard_request(ServerState& state, const Route& route, const Request& req,
-                          RateLimiter& limiter) {
+                          RateLimiter& limiter, const ClientAddress& client) {
   GuardResult g;
   const auto origin = header(req, http::field::origin);
   const auto verdict =
@@ -81,11 +93,15 @@ GuardResult guard_request(ServerState& state, const Route& route, const Request&
   }
   const bool limited_request = changes_state(req, route) && route.resource != Resource::WebSocket &&
                                route.resource != Resource::ClassStream;
-  if (limited_request && !limiter.try_take(RateLimiter::Clock::now())) {
+  const auto wait =
+      limited_request ? change_wait(state, limiter, client) : std::chrono::milliseconds(0);
+  if (wait.count() > 0) {
     state.metrics().refuse(stream::Refusal::RateLimited);
-    const auto wait = limiter.retry_after(RateLimiter::Clock::now());
-    Response res = json_error(reply_to(req), http::status::too_many_requests,
-                              rate_limit_message(state.config().patch_rate, "changes"));
+    const bool proxied = client.source == ClientAddress::Source::Forwarded;
+    Response res =
+        json_error(reply_to(req), http::status::too_many_requests,
+                   rate_limit_message(state.config().patch_rate, "changes",
+                                      proxied ? "from one client" : "on one connection"));
     const auto seconds = std::max<long long>(1, (wait.count() + 999) / 1000);
     res.set(http::field::retry_after, std::to_string(seconds));
     add_cors_headers(res, g.cors_origin);

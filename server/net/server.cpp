@@ -78,6 +78,12 @@ int serve(const ServeConfig& config) {
   log::info("serve", "listening on http://" + host + ":" + std::to_string(bound.port()) + " (" +
                          std::to_string(threads) + " I/O threads, web root " +
                          config.web_root.string() + ")");
+  if (const auto& proxies = config.trusted_proxies; !proxies.empty())
+    log::info("serve",
+              std::string("clients behind the trusted proxies ") + proxies.describe() +
+                  " are named by their " +
+                  (proxies.header() == ProxyHeader::Forwarded ? "Forwarded" : "X-Forwarded-For") +
+                  " header");
 
   std::vector<std::thread> pool;
   for (int i = 1; i < threads; ++i) pool.emplace_back([&ioc] { ioc.run(); });

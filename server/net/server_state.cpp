@@ -75,6 +75,7 @@ ServerState::ServerState(ServeConfig cfg)
     : config_(std::move(cfg)), table_(table_options(config_)),
       schema_text_(params::json_schema(table_).dump()),
       render_(render_options(config_, table_), metrics_), store_(config_.state_dir),
+      proxied_rates_(config_.patch_rate),
       rooms_(
           table_, metrics_, config_.max_rooms, [this] { render_.wake(); },
           registry_options(config_, store_, spotlights_)) {
@@ -191,6 +192,11 @@ ServerState::AccessCheck ServerState::admin_access(const std::optional<std::stri
   if (auto refused = too_soon(client)) return *refused;
   const bool admin = is_admin(*token);
   return throttled(client, admin, admin);
+}
+
+std::chrono::milliseconds ServerState::take_proxied_change(
+    std::string_view client, std::chrono::steady_clock::time_point now) {
+  return proxied_rates_.take(client, now);
 }
 
 void ServerState::apply_spotlights() {

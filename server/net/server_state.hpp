@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "net/auth_throttle.hpp"
+#include "net/client_address.hpp"
+#include "net/client_rates.hpp"
 #include "net/origin_policy.hpp"
 #include "params/param_table.hpp"
 #include "stream/metrics.hpp"
@@ -47,6 +49,9 @@ struct ServeConfig {
   OriginPolicy origins;  // pages of other origins allowed to change state (--allow-origin)
   double patch_rate =
       100;  // per connection: WebSocket messages, or REST changes, a second (0: none)
+  // Peers that may name the client (--trusted-proxy): the auth throttle, --patch-rate and the
+  // log then count that client, not the proxy.
+  TrustedProxies trusted_proxies;
 };
 
 // A session that can be told to end (server shutdown).
@@ -130,6 +135,12 @@ class ServerState {
   // Is `token` (nullopt: none given) the admin's? NoToken outside admin mode too.
   AccessCheck admin_access(const std::optional<std::string>& token, std::string_view client);
 
+  // --patch-rate for a REST change of a client that a trusted proxy named, counted per client
+  // whatever connection it came on (the connection's own limit serves every other request):
+  // zero when it may go ahead, else how long until one may.
+  std::chrono::milliseconds take_proxied_change(std::string_view client,
+                                                std::chrono::steady_clock::time_point now);
+
   // Sets or ends a spotlight (class "" : the whole server) and tells every room it changes.
   void spotlight(std::string_view klass, std::optional<std::string_view> room);
   std::optional<std::string> spotlight_of(std::string_view klass) const;
@@ -174,6 +185,7 @@ class ServerState {
   stream::RoomStore store_;        // before rooms_: the registry's change callback schedules saves
   stream::Spotlights spotlights_;  // before rooms_: a new room asks for its spotlight
   AuthThrottle auth_throttle_;
+  ClientRates proxied_rates_;
   stream::RoomRegistry rooms_;
   SessionSet sessions_;
   std::atomic<bool> stopping_{false};

@@ -16,13 +16,10 @@ namespace {
 std::atomic<std::size_t> open_sessions{0};
 }  // namespace
 
-TeacherSession::TeacherSession(tcp::socket&& socket, ServerState& state, std::string klass)
+TeacherSession::TeacherSession(tcp::socket&& socket, ServerState& state, std::string klass,
+                               std::string client)
     : ws_(std::move(socket)), strand_(ws_.get_executor()), state_(state), klass_(std::move(klass)),
-      timer_(strand_) {
-  beast::error_code ec;
-  const auto ep = ws_.socket().remote_endpoint(ec);
-  if (!ec) client_ = ep.address().to_string();
-}
+      client_(std::move(client)), timer_(strand_) {}
 
 TeacherSession::~TeacherSession() { state_.remove_session(this); }
 

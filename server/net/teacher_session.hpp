@@ -26,7 +26,8 @@ class TeacherSession : public std::enable_shared_from_this<TeacherSession>, publ
   static constexpr int kTileFps = 3;
   static constexpr std::size_t kMaxSessions = 8;  // teacher pages open at once
 
-  TeacherSession(tcp::socket&& socket, ServerState& state, std::string klass);
+  // `client`: the address resolved from the upgrade request (net/request_client.hpp).
+  TeacherSession(tcp::socket&& socket, ServerState& state, std::string klass, std::string client);
   ~TeacherSession() override;
   void run(Request req);
   void shutdown() override;
@@ -50,8 +51,8 @@ class TeacherSession : public std::enable_shared_from_this<TeacherSession>, publ
   ws::Stream ws_;
   asio::any_io_executor strand_;
   ServerState& state_;
-  const std::string klass_;  // "" : every room of the server
-  std::string client_;
+  const std::string klass_;   // "" : every room of the server
+  const std::string client_;  // after a trusted proxy's header: the auth throttle, the log
   asio::steady_timer timer_;
   std::optional<stream::TileFeed> feed_;  // made once the admin token was accepted
   int ticks_ = 0;

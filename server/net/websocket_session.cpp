@@ -4,6 +4,7 @@
 
 #include "log.hpp"
 #include "net/client_message.hpp"
+#include "net/request_client.hpp"
 #include "net/request_guard.hpp"
 #include "net/responses.hpp"
 #include "protocol/messages.hpp"
@@ -12,15 +13,13 @@
 namespace litstream::net {
 
 WebsocketSession::WebsocketSession(tcp::socket&& socket, ServerState& state,
-                                   std::shared_ptr<stream::Room> room)
+                                   std::shared_ptr<stream::Room> room, ClientAddress client)
     : ws_(std::move(socket)), strand_(ws_.get_executor()), state_(state), room_(std::move(room)),
-      stats_timer_(strand_), limiter_(state.config().patch_rate, state.config().patch_rate) {
+      stats_timer_(strand_), client_(client.address),
+      limiter_(state.config().patch_rate, state.config().patch_rate) {
   beast::error_code ec;
   const auto ep = ws_.socket().remote_endpoint(ec);
-  if (!ec) {
-    client_ = ep.address().to_string();
-    peer_ = client_ + ":" + std::to_string(ep.port());
-  }
+  peer_ = ec ? client_ : client_label(client, ep);
 }
 
 WebsocketSession::~WebsocketSession() {

@@ -13,6 +13,7 @@
 #include <string>
 #include <variant>
 
+#include "net/client_address.hpp"
 #include "net/client_message.hpp"
 #include "net/http_types.hpp"
 #include "net/outbox.hpp"
@@ -27,7 +28,9 @@ class WebsocketSession : public std::enable_shared_from_this<WebsocketSession>,
                          public stream::Subscriber,
                          public Closable {
  public:
-  WebsocketSession(tcp::socket&& socket, ServerState& state, std::shared_ptr<stream::Room> room);
+  // `client`: resolved from the upgrade request (net/request_client.hpp).
+  WebsocketSession(tcp::socket&& socket, ServerState& state, std::shared_ptr<stream::Room> room,
+                   ClientAddress client);
   ~WebsocketSession() override;
   void run(Request req);
 
@@ -78,8 +81,8 @@ class WebsocketSession : public std::enable_shared_from_this<WebsocketSession>,
   ServerState& state_;
   std::shared_ptr<stream::Room> room_;
   asio::steady_timer stats_timer_;
-  std::string peer_;    // address:port, for the log
-  std::string client_;  // address, for the auth throttle
+  std::string peer_;    // for the log: address:port, or the client and the proxy it came via
+  std::string client_;  // the client's address (after a trusted proxy's header): auth throttle
 
   std::atomic<stream::ViewMode> view_{stream::ViewMode::Server};  // written on the strand
 

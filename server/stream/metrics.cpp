@@ -93,6 +93,10 @@ std::string Metrics::prometheus() const {
   counter(out, "litstream_params_changes_total", "Accepted parameter changes.",
           get(params_changes));
   counter(out, "litstream_http_requests_total", "HTTP requests read.", get(http_requests));
+  counter(out, "litstream_proxy_header_unreadable_total",
+          "Requests from a trusted proxy whose client header could not be read (the proxy's "
+          "address stood in).",
+          get(proxy_header_unreadable));
   line(out,
        "# HELP litstream_viewers Connected viewers.\n# TYPE litstream_viewers gauge\n"
        "litstream_viewers{transport=\"ws\"} %lld\nlitstream_viewers{transport=\"mjpeg\"} %lld\n",

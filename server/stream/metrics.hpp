@@ -52,6 +52,7 @@ struct Metrics {
   std::atomic<std::uint64_t> bytes_sent{0};
   std::atomic<std::uint64_t> params_changes{0};
   std::atomic<std::uint64_t> http_requests{0};
+  std::atomic<std::uint64_t> proxy_header_unreadable{0};  // a trusted proxy's, peer used instead
   std::atomic<std::int64_t> viewers_ws{0};
   std::atomic<std::int64_t> viewers_mjpeg{0};
   std::atomic<std::int64_t> rooms{0};

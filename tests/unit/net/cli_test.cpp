@@ -1,6 +1,7 @@
 // The litstream binary's command line: `--version`, and how `serve` takes the admin token: it
 // still works, and neither /proc/PID/cmdline nor /proc/PID/environ shows it once the server
-// listens (the command line wins over LITSTREAM_ADMIN_TOKEN).
+// listens (the command line wins over LITSTREAM_ADMIN_TOKEN); --trusted-proxy from the command
+// line or LITSTREAM_TRUSTED_PROXY, and its bad values refused at start.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -79,6 +80,49 @@ TEST(ServeAdminToken, EmptyTokenIsRefused) {
   const auto [status, out] =
       run_command({LITSTREAM_BINARY, "serve", "--port", "0", "--admin-token="});
   EXPECT_EQ(status, 2) << out;
+}
+
+// `litstream serve` with `args` and `env` ("NAME=value ..." for sh): its exit status and
+// everything it printed.
+std::pair<int, std::string> serve_output(const std::string& env, const std::string& args) {
+  return run_command(
+      {"/bin/sh", "-c",
+       env + " exec '" LITSTREAM_BINARY "' serve --port 0 " + args + " 2>&1 </dev/null"});
+}
+
+TEST(ServeTrustedProxy, BadValuesAreRefusedAtStart) {
+  for (const std::string& bad : {std::string("10.0.0.0/33"), std::string("fd00::/129"),
+                                 std::string("proxy.local"), std::string("10.0.0.0/8/8")}) {
+    const auto [status, out] = serve_output("", "--trusted-proxy '" + bad + "'");
+    EXPECT_EQ(status, 2) << bad << ": " << out;
+    EXPECT_NE(out.find("--trusted-proxy '" + bad + "'"), std::string::npos) << out;
+  }
+  const auto [env_status, env_out] =
+      serve_output("LITSTREAM_TRUSTED_PROXY='10.0.0.0/8, 300.1.1.1'", "");
+  EXPECT_EQ(env_status, 2) << env_out;
+  EXPECT_NE(env_out.find("'300.1.1.1'"), std::string::npos) << env_out;
+  const auto [header_status, header_out] = serve_output("", "--proxy-header x-real-ip");
+  EXPECT_EQ(header_status, 2) << header_out;
+  EXPECT_NE(header_out.find("x-forwarded-for or forwarded"), std::string::npos) << header_out;
+}
+
+// Whether `server` reads the forwarded header of a request from 127.0.0.1: an unreadable one
+// is counted only from a trusted proxy.
+bool trusts_the_test_client(const ServerProcess& server) {
+  EXPECT_EQ(http(server.port(), "GET", "/healthz", "", {{"X-Forwarded-For", "junk"}}).status, 200);
+  return metric(http(server.port(), "GET", "/metrics").body,
+                "litstream_proxy_header_unreadable_total") == 1.0;
+}
+
+TEST(ServeTrustedProxy, FromTheCommandLineOrTheEnvironment) {
+  EXPECT_FALSE(trusts_the_test_client(ServerProcess()));
+  EXPECT_FALSE(trusts_the_test_client(ServerProcess({"--trusted-proxy", "10.0.0.0/8"})));
+  EXPECT_TRUE(trusts_the_test_client(
+      ServerProcess({"--trusted-proxy", "10.0.0.0/8", "--trusted-proxy", "127.0.0.0/8"})));
+  EXPECT_TRUE(trusts_the_test_client(
+      ServerProcess({}, {{"LITSTREAM_TRUSTED_PROXY", "fd00::/8, 127.0.0.1"}})));
+  EXPECT_FALSE(trusts_the_test_client(ServerProcess({}, {{"LITSTREAM_TRUSTED_PROXY", ""}})))
+      << "empty: no proxy (compose passes the variable through unset)";
 }
 
 }  // namespace
