@@ -331,6 +331,67 @@ const std::vector<Row>& teacher_rows() {
   return table;
 }
 
+// Forwarded headers from a trusted proxy (the test client, 127.0.0.1): whatever they hold, the
+// request is answered as without them (an unreadable one names the proxy), or refused by the
+// parser's own limits. Each row runs on a server reading X-Forwarded-For and on one reading
+// Forwarded (docs/classroom.md).
+std::string with_headers(std::string request, const std::string& lines) {
+  return request.insert(request.find("\r\n") + 2, lines);
+}
+
+std::string proxied_get(const std::string& lines) {
+  return with_headers(get_request("/api/params"), lines);
+}
+
+std::string repeated(int n, const std::string& each, const std::string& separator) {
+  std::string out;
+  for (int i = 0; i < n; ++i) out += (i ? separator : "") + each;
+  return out;
+}
+
+const std::vector<Row>& proxy_rows() {
+  static const std::vector<Row> table = {
+      {"ForwardedUnterminatedQuote", Kind::Http,
+       proxied_get("Forwarded: for=\"[2001:db8::1]:4711\r\n"), 200},
+      {"ForwardedPairWithoutValue", Kind::Http, proxied_get("Forwarded: for;proto=http\r\n"), 200},
+      {"ForwardedForTwice", Kind::Http, proxied_get("Forwarded: for=192.0.2.1;for=192.0.2.2\r\n"),
+       200},
+      {"ForwardedBadIpv6", Kind::Http, proxied_get("Forwarded: for=\"[2001:db8::zz]:80\"\r\n"),
+       200},
+      {"ForwardedIpv6UnclosedBracket", Kind::Http,
+       proxied_get("Forwarded: for=\"[2001:db8::1:80\"\r\n"), 200},
+      {"ForwardedPortTooLarge", Kind::Http, proxied_get("Forwarded: for=\"192.0.2.1:99999\"\r\n"),
+       200},
+      {"ForwardedObfuscated", Kind::Http, proxied_get("Forwarded: for=_hidden;by=_proxy\r\n"), 200},
+      {"ForwardedUnknown", Kind::Http, proxied_get("Forwarded: for=unknown\r\n"), 200},
+      {"ForwardedOnlyCommas", Kind::Http, proxied_get("Forwarded: ,,, ;;\r\n"), 200},
+      {"ForwardedHundredHops", Kind::Http,
+       proxied_get("Forwarded: " + repeated(150, "for=127.0.0.1", ", ") + "\r\n"), 200},
+      {"ForwardedManyLines", Kind::Http,
+       proxied_get(repeated(200, "Forwarded: for=192.0.2.7", "\r\n") + "\r\n"), 200},
+      {"ForwardedHighBytes", Kind::Http, proxied_get("Forwarded: for=\"\xff\xfe\x80\"\r\n"), 200},
+      {"ForwardedHuge", Kind::Http,
+       proxied_get("Forwarded: for=\"" + std::string(9000, 'a') + "\"\r\n"), 431},
+      {"XffHundredHops", Kind::Http,
+       proxied_get("X-Forwarded-For: " + repeated(150, "127.0.0.1", ", ") + "\r\n"), 200},
+      {"XffIpv6WithPorts", Kind::Http,
+       proxied_get("X-Forwarded-For: [2001:db8::1]:4711, [::1]:80\r\n"), 200},
+      {"XffIpv4WithPort", Kind::Http, proxied_get("X-Forwarded-For: 192.0.2.1:4711\r\n"), 200},
+      {"XffPortTooLarge", Kind::Http, proxied_get("X-Forwarded-For: 192.0.2.1:65536\r\n"), 200},
+      {"XffGarbage", Kind::Http, proxied_get("X-Forwarded-For: not; an=address,,, [::1\r\n"), 200},
+      {"XffHighBytes", Kind::Http, proxied_get("X-Forwarded-For: \xff\xfe\x80\r\n"), 200},
+      {"XffControlBytes", Kind::Http, proxied_get("X-Forwarded-For: 192.0.2.1\x01\r\n"), 400},
+      {"XffEmpty", Kind::Http, proxied_get("X-Forwarded-For:\r\n"), 200},
+      {"XffHuge", Kind::Http,
+       proxied_get("X-Forwarded-For: " + repeated(2000, "10.0.0.1", ",") + "\r\n"), 431},
+      {"XffWithABadPatch", Kind::Http,
+       with_headers(patch_request(R"({"shading":"raytraced"})"),
+                    "X-Forwarded-For: junk\r\nForwarded: for=junk\r\n"),
+       400},
+  };
+  return table;
+}
+
 void PrintTo(const Row& row, std::ostream* os) { *os << row.name; }
 
 class HostileInput : public ::testing::TestWithParam<Row> {
@@ -402,9 +463,34 @@ std::unique_ptr<ServerProcess> HostileTeacherInput::server_;
 
 TEST_P(HostileTeacherInput, IsRefusedAndChangesNothing) { check_row(server_->port(), GetParam()); }
 
+// The proxy rows, on a server that trusts the test client to name its clients in `header`.
+template <const char* header>
+class HostileProxyInput : public ::testing::TestWithParam<Row> {
+ protected:
+  static void SetUpTestSuite() {
+    server_ = std::make_unique<ServerProcess>(
+        std::vector<std::string>{"--trusted-proxy", "127.0.0.1/32,::1", "--proxy-header", header});
+  }
+  static void TearDownTestSuite() { server_.reset(); }
+  static std::unique_ptr<ServerProcess> server_;
+};
+template <const char* header>
+std::unique_ptr<ServerProcess> HostileProxyInput<header>::server_;
+
+const char kXff[] = "x-forwarded-for";
+const char kForwarded[] = "forwarded";
+using HostileXffInput = HostileProxyInput<kXff>;
+using HostileForwardedInput = HostileProxyInput<kForwarded>;
+TEST_P(HostileXffInput, IsAnsweredAsWithoutIt) { check_row(server_->port(), GetParam()); }
+TEST_P(HostileForwardedInput, IsAnsweredAsWithoutIt) { check_row(server_->port(), GetParam()); }
+
 INSTANTIATE_TEST_SUITE_P(Table, HostileInput, ::testing::ValuesIn(rows()),
                          [](const ::testing::TestParamInfo<Row>& info) { return info.param.name; });
 INSTANTIATE_TEST_SUITE_P(Teacher, HostileTeacherInput, ::testing::ValuesIn(teacher_rows()),
+                         [](const ::testing::TestParamInfo<Row>& info) { return info.param.name; });
+INSTANTIATE_TEST_SUITE_P(Proxy, HostileXffInput, ::testing::ValuesIn(proxy_rows()),
+                         [](const ::testing::TestParamInfo<Row>& info) { return info.param.name; });
+INSTANTIATE_TEST_SUITE_P(Proxy, HostileForwardedInput, ::testing::ValuesIn(proxy_rows()),
                          [](const ::testing::TestParamInfo<Row>& info) { return info.param.name; });
 
 }  // namespace
