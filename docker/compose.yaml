@@ -12,6 +12,10 @@
 # and deleting rooms needs `Authorization: Bearer <token>`.
 # Port: LITSTREAM_HOST_PORT (default 8080) on every interface of the host, so that students'
 # machines reach it; set LITSTREAM_BIND=127.0.0.1 to keep it to this machine.
+# Behind a reverse proxy (nginx, Caddy) set LITSTREAM_TRUSTED_PROXY to its address or range
+# (e.g. 172.17.0.1 for one on the host, reaching the container through Docker's bridge):
+# each student is then named by the proxy's X-Forwarded-For. Unset (the default): no proxy,
+# every peer is the client (docs/classroom.md, "Behind a reverse proxy").
 x-litstream: &litstream
   image: ${LITSTREAM_IMAGE:-localhost/litstream:latest}
   build:
@@ -22,6 +26,7 @@ x-litstream: &litstream
   environment:
     # Empty (the default) means open mode; the value is passed through, never printed.
     LITSTREAM_ADMIN_TOKEN: ${LITSTREAM_ADMIN_TOKEN:-}
+    LITSTREAM_TRUSTED_PROXY: ${LITSTREAM_TRUSTED_PROXY:-}
   volumes:
     - litstream-state:/var/lib/litstream
   restart: unless-stopped
@@ -48,6 +53,7 @@ services:
     profiles: ["gpu"]
     environment:
       LITSTREAM_ADMIN_TOKEN: ${LITSTREAM_ADMIN_TOKEN:-}
+      LITSTREAM_TRUSTED_PROXY: ${LITSTREAM_TRUSTED_PROXY:-}
       NVIDIA_VISIBLE_DEVICES: ${NVIDIA_VISIBLE_DEVICES:-all}
       # graphics: the toolkit mounts the driver's EGL/GLES libraries (libEGL_nvidia.so.0) that
       # glvnd then picks through /usr/share/glvnd/egl_vendor.d/10_nvidia.json.

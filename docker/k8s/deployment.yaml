@@ -51,6 +51,15 @@ spec:
                   optional: true
             - name: LITSTREAM_STATE_DIR
               value: /var/lib/litstream
+            # The Ingress controller's pods, whose X-Forwarded-For names each student: without
+            # it every student has the controller's address, and one guesser slows down the
+            # whole class (docs/classroom.md, "Behind a reverse proxy"). 10.0.0.0/8 holds the
+            # pod ranges of flannel and kind (10.244.0.0/16), k3s (10.42.0.0/16) and GKE; set
+            # your ingress-nginx pods' range here (kubectl -n ingress-nginx get pods -o wide),
+            # e.g. 192.168.0.0/16 under Calico's default. A comma list is fine. The GPU overlay
+            # (docker/k8s-gpu) keeps it.
+            - name: LITSTREAM_TRUSTED_PROXY
+              value: 10.0.0.0/8
           resources:
             # llvmpipe renders on the CPU: the CPU request is what a replica's rooms x fps
             # is measured against (a 2-core container in the benchmark).

@@ -4,7 +4,8 @@
 #    Kubernetes API schema and litstream's own rules (k8s-validate/validate.mjs), and known
 #    breakages of the manifests are caught (so this check can fail);
 #  - docker/compose.yaml passes docker-compose's schema validation, with the CPU service by
-#    default, the GPU service under the gpu profile, the state volume and the admin token.
+#    default, the GPU service under the gpu profile, the state volume, the admin token and the
+#    trusted proxy.
 # Installs what is missing (docker-compose from Debian, the pinned npm packages).
 # Exit 0 pass, 1 fail, 77 skipped (no kubectl with kustomize on this machine).
 set -euo pipefail
@@ -57,7 +58,8 @@ step "kubernetes manifests valid (base and GPU overlay)"
 # --- Compose ----------------------------------------------------------------------------------
 compose() { env -u LITSTREAM_ADMIN_TOKEN docker-compose --project-directory "$root/docker" "$@" 2>"$tmp/err"; }
 compose -f "$root/docker/compose.yaml" config -q || fail "compose.yaml: $(cat "$tmp/err")"
-LITSTREAM_ADMIN_TOKEN=s3cret-token docker-compose --project-directory "$root/docker" \
+LITSTREAM_ADMIN_TOKEN=s3cret-token LITSTREAM_TRUSTED_PROXY=172.17.0.1 \
+  docker-compose --project-directory "$root/docker" \
   -f "$root/docker/compose.yaml" --profile gpu config >"$tmp/compose.yaml" 2>"$tmp/err" ||
   fail "compose.yaml: $(cat "$tmp/err")"
 python3 - "$tmp/compose.yaml" <<'EOF' || fail "compose.yaml does not have what the classroom needs"
@@ -68,6 +70,8 @@ for name in ("litstream", "litstream-gpu"):
     s = c["services"][name]
     if s.get("environment", {}).get("LITSTREAM_ADMIN_TOKEN") != "s3cret-token":
         problems.append(f"{name}: LITSTREAM_ADMIN_TOKEN is not taken from the environment")
+    if s.get("environment", {}).get("LITSTREAM_TRUSTED_PROXY") != "172.17.0.1":
+        problems.append(f"{name}: LITSTREAM_TRUSTED_PROXY is not taken from the environment")
     if not any(str(v).startswith("litstream-state:/var/lib/litstream") for v in s.get("volumes", [])):
         problems.append(f"{name}: no named volume at /var/lib/litstream")
     if not any(str(p).endswith(":8080/tcp") or str(p).endswith(":8080") for p in s.get("ports", [])):
@@ -100,5 +104,5 @@ sed 's/^    stop_grace_period:/    stop_grace_periode:/; s/^  stop_grace_period:
   "$root/docker/compose.yaml" >"$tmp/bad-compose.yaml"
 grep -q stop_grace_periode "$tmp/bad-compose.yaml" || fail "could not make the broken compose file"
 compose -f "$tmp/bad-compose.yaml" config -q && fail "docker-compose accepted a misspelt key"
-step "compose.yaml valid (CPU service, gpu profile, state volume, admin token)"
+step "compose.yaml valid (CPU service, gpu profile, state volume, admin token, trusted proxy)"
 echo "test_manifests: PASS"

@@ -7,6 +7,7 @@
 // Exit 0 when valid; 1 with one line per problem otherwise. --self-test also breaks the
 // rendered objects in known ways and fails unless every breakage is caught.
 import { readFileSync } from "node:fs";
+import { isIP } from "node:net";
 import { parseAllDocuments } from "yaml";
 import { Namespace, Service } from "kubernetes-models/v1";
 import { Deployment } from "kubernetes-models/apps/v1";
@@ -32,6 +33,15 @@ function parse(text) {
     if (o !== null && o !== undefined) objects.push(o);
   }
   return objects;
+}
+
+// An IPv4 or IPv6 address with an optional /prefix, as `litstream serve --trusted-proxy` takes it.
+function isCidr(text) {
+  const [addr, prefix, extra] = text.split("/");
+  if (extra !== undefined) return false;
+  const v4 = isIP(addr) === 4, v6 = isIP(addr) === 6;
+  if (!v4 && !v6) return false;
+  return prefix === undefined || (/^\d{1,3}$/.test(prefix) && Number(prefix) <= (v4 ? 32 : 128));
 }
 
 const isSubset = (a, b) => !!a && !!b && Object.keys(a).length > 0 &&
@@ -131,6 +141,14 @@ export function check(objects, { gpu = false } = {}) {
   if (c.securityContext?.readOnlyRootFilesystem && !mounts["/tmp"])
     problems.push("Deployment: read-only root filesystem without a volume at /tmp");
 
+  // The Ingress controller must be a trusted proxy, or every student has its address.
+  const trusted = (c.env ?? []).find((e) => e.name === "LITSTREAM_TRUSTED_PROXY")?.value ?? "";
+  const ranges = trusted.split(",").map((s) => s.trim()).filter(Boolean);
+  if (!ranges.length) problems.push("Deployment: no LITSTREAM_TRUSTED_PROXY (behind the Ingress every student would have its address)");
+  for (const r of ranges)
+    if (!isCidr(r)) problems.push(`Deployment: LITSTREAM_TRUSTED_PROXY '${r}' is not an address or range`);
+    else if (/\/0$/.test(r)) problems.push(`Deployment: LITSTREAM_TRUSTED_PROXY '${r}' trusts every peer: any student could name themselves`);
+
   if (!isSubset(svc.spec?.selector, podLabels)) problems.push("Service: selector does not select the Deployment's pods");
   for (const p of svc.spec?.ports ?? []) {
     const t = p.targetPort ?? p.port;
@@ -220,6 +238,9 @@ const breakages = [
   ["ingress room path without capture", (o) => { kind(o, "Ingress").spec.rules[0].http.paths[0].path = "/api/rooms/[a-z0-9-]+"; }],
   ["ingress to a missing service", (o) => { kind(o, "Ingress").spec.rules[0].http.paths[0].backend.service.name = "other"; }],
   ["ingress pathType invalid", (o) => { kind(o, "Ingress").spec.rules[0].http.paths[0].pathType = "Regex"; }],
+  ["no trusted proxy", (o) => { ctr(o).env = ctr(o).env.filter((e) => e.name !== "LITSTREAM_TRUSTED_PROXY"); }],
+  ["trusted proxy not a range", (o) => { ctr(o).env.find((e) => e.name === "LITSTREAM_TRUSTED_PROXY").value = "10.0.0.0/33"; }],
+  ["every peer trusted", (o) => { ctr(o).env.find((e) => e.name === "LITSTREAM_TRUSTED_PROXY").value = "0.0.0.0/0"; }],
   ["unknown kind", (o) => { o.push({ apiVersion: "v1", kind: "Pod", metadata: { name: "x", namespace: APP } }); }],
 ];
 const kind = (o, k) => o.find((x) => x.kind === k);
