@@ -112,6 +112,14 @@ json to_json(const BenchResult& r) {
                       {"max_ms", l.max},
                       {"error", l.error}}}};
   }
+  if (r.ran("class")) {
+    const auto& c = r.class_render;
+    j["class"] = {{"rooms", c.rooms},
+                  {"server_drawn", crowd({c.server}, "rooms")[0]},
+                  {"browser_drawn", crowd({c.browser}, "rooms")[0]},
+                  {"switch_ms", c.switch_ms},
+                  {"error", c.error}};
+  }
   j["memory"] = json::array();
   for (const auto& m : r.memory)
     j["memory"].push_back({{"section", m.section}, {"peak_rss_kib", m.hwm_kib}, {"held", m.what}});

@@ -12,8 +12,8 @@
 namespace litstream::bench {
 
 // Every section --sections may name, in the order they run (rooms includes idle).
-inline constexpr std::string_view kSections[] = {"bare",   "e2e",   "latency",
-                                                 "fanout", "rooms", "browser"};
+inline constexpr std::string_view kSections[] = {"bare",  "e2e",     "latency", "fanout",
+                                                 "rooms", "browser", "class"};
 
 struct Size {
   int width = 0;
@@ -35,6 +35,7 @@ struct BenchOptions {
   std::vector<int> fanout{1, 10, 50, 100, 200};
   std::vector<int> rooms{1, 4, 8, 16};
   int browser_viewers = 500;  // of one room, in browser mode
+  int class_rooms = 30;       // of the class section: one viewer each
   std::string server_exe = "/proc/self/exe";
   std::string data_dir;  // holds shaders/ and textures/ for the bare loop
   std::vector<std::string> sections{std::begin(kSections), std::end(kSections)};  // --sections
@@ -109,6 +110,16 @@ struct BrowserResult {
   LatencyResult latency;
 };
 
+// A class of rooms, one viewer each, drawn by the server, then switched to the browser with
+// POST /api/class/render (docs/classroom.md): what the switch saves the server.
+struct ClassRenderResult {
+  int rooms = 0;
+  CrowdPoint server;     // JPEG viewers: frames/s each
+  CrowdPoint browser;    // after the switch: frame states/s each
+  double switch_ms = 0;  // the POST -> every viewer confirmed in browser mode
+  std::string error;
+};
+
 struct SectionMemory {
   std::string section;
   std::size_t hwm_kib = 0;  // server VmHWM (peak RSS) of the section's server process
@@ -135,6 +146,7 @@ struct BenchResult {
   BareResult sphere_reference;  // of the rooms section: one textured sphere, bare loop, 640x480
   IdleResult idle;
   BrowserResult browser;
+  ClassRenderResult class_render;
   std::vector<SectionMemory> memory;
 };
 

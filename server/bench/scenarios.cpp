@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "bench/http_get.hpp"
+#include "bench/http_request.hpp"
 #include "bench/server_child.hpp"
 #include "bench/stats.hpp"
 #include "bench/ws_viewer.hpp"
@@ -26,9 +26,9 @@ double seconds_between(Clock::time_point a, Clock::time_point b) {
 
 void sleep_s(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
 
-std::vector<std::string> server_args(const BenchOptions& o) {
+std::vector<std::string> server_args(const BenchOptions& o, int max_rooms = 24) {
   return {"--max-fps",     std::to_string(o.max_fps),
-          "--max-rooms",   "24",
+          "--max-rooms",   std::to_string(max_rooms),
           "--max-viewers", std::to_string(std::max(400, o.browser_viewers + 20))};
 }
 
@@ -363,6 +363,64 @@ BrowserResult run_browser(const BenchOptions& o, std::vector<SectionMemory>& mem
   memory.push_back({"browser", server.hwm_kib(),
                     "3 rooms of 1 viewer, then 1 room of " + std::to_string(o.browser_viewers) +
                         " browser viewers, at 640x480"});
+  return r;
+}
+
+namespace {
+
+constexpr const char* kTeacherToken = "bench-teacher-token";
+constexpr const char* kClass = "bench";
+
+// A teacher's request: throws unless the server answers `want`.
+void teacher_request(const ServerChild& server, const HttpCall& call, int want) {
+  const HttpReply reply = http_request(server.port(), call);
+  if (reply.status != want)
+    throw std::runtime_error(call.method + " " + call.target + ": " + std::to_string(reply.status) +
+                             " " + reply.body);
+}
+
+}  // namespace
+
+ClassRenderResult run_class_render(const BenchOptions& o, std::vector<SectionMemory>& memory) {
+  ClassRenderResult r;
+  r.rooms = o.class_rooms;
+  auto args = server_args(o, o.class_rooms + 1);  // and "default"
+  args.insert(args.end(), {"--admin-token", kTeacherToken});
+  ServerChild server(o.server_exe, args);
+  try {
+    ViewerPool pool;
+    std::vector<std::shared_ptr<Viewer>> viewers;
+    for (int i = 1; i <= o.class_rooms; ++i) {
+      const std::string room = std::string(kClass) + "-" + std::to_string(i);
+      teacher_request(server, {"POST", "/api/rooms", json{{"name", room}}.dump(), kTeacherToken},
+                      201);
+      auto v = pool.add(server.port(), room_ws(room));
+      v->follow_class_render();
+      viewers.push_back(v);
+      join(*v);
+      configure(*v, stream_patch(640, 480, 30, o.quality));
+    }
+    r.server.count = r.browser.count = o.class_rooms;
+    measure_window(o, server, viewers, r.server);
+
+    const auto asked = Clock::now();
+    teacher_request(server,
+                    {"POST", std::string("/api/class/render?class=") + kClass,
+                     json{{"render", "browser"}}.dump(), kTeacherToken},
+                    200);
+    const auto deadline = asked + 10s;
+    for (const auto& v : viewers)
+      if (!v->wait_render("browser", deadline))
+        throw std::runtime_error("a viewer did not follow the class to the browser: " + v->error());
+    r.switch_ms = std::chrono::duration<double, std::milli>(Clock::now() - asked).count();
+    measure_window(o, server, viewers, r.browser);
+    pool.close_all(3000ms);
+  } catch (const std::exception& e) {
+    r.error = with_stderr(e.what(), server);
+  }
+  memory.push_back({"class", server.hwm_kib(),
+                    std::to_string(o.class_rooms) +
+                        " rooms at 640x480, 1 viewer each, server- then browser-drawn"});
   return r;
 }
 

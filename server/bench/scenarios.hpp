@@ -22,5 +22,8 @@ std::vector<CrowdPoint> run_rooms_and_idle(const BenchOptions& o, IdleResult& id
 // alone (bytes, server CPU); browser_viewers frame-state viewers of one room; change -> first
 // frame state with its version.
 BrowserResult run_browser(const BenchOptions& o, std::vector<SectionMemory>& memory);
+// A class of class_rooms rooms, one viewer each that follows the class's render setting, at
+// 640x480 / 30 fps: drawn by the server, then after POST /api/class/render {"render":"browser"}.
+ClassRenderResult run_class_render(const BenchOptions& o, std::vector<SectionMemory>& memory);
 
 }  // namespace litstream::bench

@@ -1,6 +1,7 @@
 // The bench's readable table (see report.hpp): one function per section, in the order run.
 #include <cstdio>
 #include <ostream>
+#include <utility>
 
 #include "bench/report.hpp"
 #include "bench/targets.hpp"
@@ -159,12 +160,30 @@ void print_browser(const BenchResult& r, Lines& p) {
   if (!l.error.empty()) p("   error: %s\n", l.error.c_str());
 }
 
+void print_class(const BenchResult& r, Lines& p) {
+  const auto& c = r.class_render;
+  p("\n8. A class switched to the browser: %d rooms, one viewer each, 640x480 / 30 fps\n",
+    r.ran("class") ? c.rooms : 0);
+  if (skipped(r, p, "class")) return;
+  p("%-16s %9s %8s %9s %11s %9s %11s\n", "drawn by", "connected", "min /s", "mean /s", "server CPU",
+    "RSS MiB", "bench CPU");
+  using Row = std::pair<const char*, const CrowdPoint*>;
+  for (const auto& [who, point] :
+       {Row{"server (JPEG)", &c.server}, Row{"browser (state)", &c.browser}})
+    p("%-16s %9d %8.1f %9.1f %10.3fc %9.1f %10.3fc\n", who, point->connected, point->min_fps,
+      point->mean_fps, point->server_cpu, point->rss_kib / 1024.0, point->client_cpu);
+  p("   POST /api/class/render {\"render\":\"browser\"} -> every viewer in browser mode: %.0f "
+    "ms\n",
+    c.switch_ms);
+  if (!c.error.empty()) p("   error: %s\n", c.error.c_str());
+}
+
 void print_memory(const BenchResult& r, Lines& p) {
   p("\nMemory: peak RSS (VmHWM) of each section's server process\n");
   for (const auto& m : r.memory)
     p("   %-8s %7.1f MiB  (%s)\n", m.section.c_str(), m.hwm_kib / 1024.0, m.what.c_str());
   if (!r.ran("e2e") && !r.ran("latency") && !r.ran("fanout") && !r.ran("rooms") &&
-      !r.ran("browser"))
+      !r.ran("browser") && !r.ran("class"))
     p("   not run (--sections: no server section)\n");
   p("   Frames are per room (a few RGBA buffers + the latest JPEG per room and size), shared by\n"
     "   every viewer (one pending frame each): memory follows rooms x sizes, not viewers or "
@@ -177,7 +196,7 @@ void print_targets(const BenchResult& r, Lines& p) {
     const char* mark = t.outcome == Outcome::Met      ? "met "
                        : t.outcome == Outcome::Missed ? "MISS"
                                                       : " -- ";
-    p("   [%s] %-46s %s\n", mark, t.name.c_str(), t.measured.c_str());
+    p("   [%s] %-50s %s\n", mark, t.name.c_str(), t.measured.c_str());
   }
 }
 
@@ -192,6 +211,7 @@ void print_table(const BenchResult& r, std::ostream& out) {
   print_fanout(r, p);
   print_rooms(r, p);
   print_browser(r, p);
+  print_class(r, p);
   print_memory(r, p);
   print_targets(r, p);
 }

@@ -112,6 +112,19 @@ void rooms_targets(const BenchResult& r, std::vector<Target>& t) {
                      fmt("%.2f%%", r.idle.cpu_percent)));
 }
 
+// A class switched to the browser: what the server still spends, what each viewer gets.
+void class_targets(const BenchResult& r, std::vector<Target>& t) {
+  const std::string cpu = "30 browser-drawn rooms: server CPU <= 0.3 core";
+  const std::string rate = "30 browser-drawn rooms: each >= 29 states/s";
+  if (none_run(r, "class", {cpu, rate}, t)) return;
+  const auto& c = r.class_render;
+  const bool ok = c.error.empty() && c.rooms >= 30 && c.browser.connected == c.rooms;
+  t.push_back(target(cpu, ok && c.browser.server_cpu <= 0.3,
+                     ok ? fmt("%.2f core", c.browser.server_cpu) : "not measured"));
+  t.push_back(target(rate, ok && c.browser.min_fps >= 29,
+                     ok ? fmt("lowest %.1f/s", c.browser.min_fps) : "not measured"));
+}
+
 }  // namespace
 
 std::vector<Target> targets(const BenchResult& r) {
@@ -151,6 +164,7 @@ std::vector<Target> targets(const BenchResult& r) {
   fanout_targets(r, t);
   rooms_targets(r, t);
   browser_targets(r, t);
+  class_targets(r, t);
   return t;
 }
 

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <nlohmann/json.hpp>
 
+#include "protocol/client_messages.hpp"
 #include "protocol/messages.hpp"
 
 namespace litstream::bench {
@@ -91,6 +92,15 @@ void Viewer::on_read(beast::error_code ec, std::size_t bytes) {
           std::lock_guard lock(mutex_);
           params_version_ = std::max(params_version_, msg["version"].get<std::uint64_t>());
           cv_.notify_all();
+        } else if (type == protocol::ClassMessage::kType) {
+          const auto render = msg.find("render");
+          if (follow_class_ && render != msg.end() && render->is_string())
+            follow_render(render->get<std::string>());
+        } else if (type == protocol::ViewReply::kType) {
+          std::lock_guard lock(mutex_);
+          const auto render = msg.find("render");
+          render_ = render != msg.end() && render->is_string() ? render->get<std::string>() : "?";
+          cv_.notify_all();
         } else if (type == protocol::ErrorMessage::kType) {
           std::lock_guard lock(mutex_);
           error_ = "server error: " + msg.value("error", std::string("?")) + " at " +
@@ -112,6 +122,16 @@ void Viewer::on_read(beast::error_code ec, std::size_t bytes) {
     record_arrival(now, bytes, version);
   }
   do_read();
+}
+
+void Viewer::follow_class_render() {
+  asio::post(ws_.get_executor(), [self = shared_from_this()] { self->follow_class_ = true; });
+}
+
+void Viewer::follow_render(const std::string& render) {
+  const bool browser = render == "browser" || render == "auto";
+  send_text(protocol::wire_text(protocol::ViewRequest{
+      browser ? protocol::Renderer::Browser : protocol::Renderer::Server, std::nullopt}));
 }
 
 void Viewer::record_arrival(Clock::time_point now, std::size_t bytes, std::uint64_t version) {
@@ -193,6 +213,12 @@ std::optional<Clock::time_point> Viewer::wait_frame_version(std::uint64_t versio
   cv_.wait_until(lock, deadline, [&] { return frame_version_ >= version || finished_; });
   if (frame_version_ >= version) return frame_version_first_;
   return std::nullopt;
+}
+
+bool Viewer::wait_render(const std::string& render, Clock::time_point deadline) {
+  std::unique_lock lock(mutex_);
+  cv_.wait_until(lock, deadline, [&] { return render_ == render || finished_; });
+  return render_ == render && !finished_;
 }
 
 std::uint64_t Viewer::params_version() const {

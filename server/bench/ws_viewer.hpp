@@ -1,7 +1,8 @@
 // Bench viewers: Beast async WebSocket clients, all on one io_context run by one thread of
 // the bench process. A viewer records when each JPEG (or, in browser mode, each frame state)
-// arrives and with which params version,
-// and can send params patches; the bench's main thread waits on it with deadlines.
+// arrives and with which params version, and can send params patches; the bench's main thread
+// waits on it with deadlines. Like the student's page, it can follow the class's render
+// setting (the "render" of a "class" message).
 #pragma once
 
 #include <boost/asio/executor_work_guard.hpp>
@@ -29,6 +30,9 @@ class Viewer : public std::enable_shared_from_this<Viewer> {
   void start();                      // any thread
   void send_text(std::string text);  // any thread; queued, one write at a time
   void close();                      // any thread
+  // From now on, a "class" message's "render" switches this viewer as the page would:
+  // "browser" or "auto" to binary frame states, "server" to JPEGs. Any thread.
+  void follow_class_render();
 
   bool wait_open(Clock::time_point deadline);
   // The first params version above `after` the server announced, or nullopt (timeout, error
@@ -38,6 +42,9 @@ class Viewer : public std::enable_shared_from_this<Viewer> {
   std::optional<Clock::time_point> wait_frame_version(std::uint64_t version,
                                                       Clock::time_point deadline);
   std::uint64_t params_version() const;
+  // Until the server confirmed that this viewer is drawn by `render` ("server" or "browser",
+  // its "view" reply); false on timeout or a closed viewer.
+  bool wait_render(const std::string& render, Clock::time_point deadline);
   std::size_t frames_between(Clock::time_point a, Clock::time_point b) const;
   double mean_bytes_between(Clock::time_point a, Clock::time_point b) const;
   bool failed() const;
@@ -51,6 +58,7 @@ class Viewer : public std::enable_shared_from_this<Viewer> {
   void on_read(boost::beast::error_code ec, std::size_t bytes);
   void pump();
   void fail(const std::string& what, boost::beast::error_code ec);
+  void follow_render(const std::string& render);  // io thread: a view request as the page's
   // A frame (JPEG or frame state) of `bytes` with params `version` arrived.
   void record_arrival(Clock::time_point now, std::size_t bytes, std::uint64_t version);
 
@@ -61,6 +69,7 @@ class Viewer : public std::enable_shared_from_this<Viewer> {
   bool writing_ = false;
   bool open_io_ = false;
   bool closing_ = false;
+  bool follow_class_ = false;       // io thread
   std::uint64_t meta_version_ = 0;  // version from the last "frame" metadata (io thread)
 
   mutable std::mutex mutex_;
@@ -68,6 +77,7 @@ class Viewer : public std::enable_shared_from_this<Viewer> {
   bool open_ = false, failed_ = false, finished_ = false;
   std::string error_;
   std::uint64_t params_version_ = 0;
+  std::string render_ = "server";  // from the last "view" reply
   std::uint64_t frame_version_ = 0;
   Clock::time_point frame_version_first_;
   std::vector<Clock::time_point> arrivals_;  // bounded: kMaxArrivals

@@ -1,6 +1,6 @@
 // litstream bench: the bare render/readback/encode loop, then the real server on loopback with
-// WebSocket viewers (end to end, latency, fan-out, rooms, idle, browser rendering); a table, and
-// JSON (--json).
+// WebSocket viewers (end to end, latency, fan-out, rooms, idle, browser rendering, a class
+// switched to the browser); a table, and JSON (--json).
 #include <algorithm>
 #include <boost/program_options.hpp>
 #include <chrono>
@@ -57,16 +57,16 @@ std::optional<int> read_bench_options(int argc, char** argv, bench::BenchOptions
   double seconds = 0;
   po::options_description desc(
       "litstream bench: measure render, readback and encode, then the real server on loopback\n"
-      "(end to end, change-to-frame latency, fan-out, rooms, idle, browser rendering). Prints a "
-      "table.\nOptions");
+      "(end to end, change-to-frame latency, fan-out, rooms, idle, browser rendering, a class "
+      "switched\nto the browser). Prints a table.\nOptions");
   desc.add_options()("help,h", "show this help")("json", po::value(&o.json_path),
                                                  "also write the results as JSON to FILE")(
       "quick", po::bool_switch(&o.quick), "short windows (a smoke run, under a minute)")(
       "seconds", po::value(&seconds),
       "measuring window of each server point (default 4, --quick 1)")(
       "sections", po::value(&sections)->multitoken(),
-      "run only these: bare,e2e,latency,fanout,rooms,browser (rooms includes idle; e2e ratios "
-      "need bare)")(
+      "run only these: bare,e2e,latency,fanout,rooms,browser,class (rooms includes idle; e2e "
+      "ratios need bare)")(
       "sizes", po::value(&sizes)->multitoken(),
       "sizes of the bare loop and end-to-end runs, e.g. 640x480,1280x720 (default 640x480 1280x720 "
       "1920x1080)");
@@ -98,7 +98,7 @@ std::optional<int> read_bench_options(int argc, char** argv, bench::BenchOptions
     for (const auto& s : o.sections)
       if (std::ranges::find(bench::kSections, s) == std::ranges::end(bench::kSections)) {
         std::cerr << "litstream bench: unknown section '" << s
-                  << "' (bare, e2e, latency, fanout, rooms, browser)\n";
+                  << "' (bare, e2e, latency, fanout, rooms, browser, class)\n";
         return 2;
       }
   }
@@ -129,6 +129,9 @@ bool run_sections(const bench::BenchOptions& o, bench::BenchResult& r) {
     });
   if (r.ran("browser"))
     section("browser rendering", [&] { r.browser = bench::run_browser(o, r.memory); });
+  if (r.ran("class"))
+    section("a class switched to the browser",
+            [&] { r.class_render = bench::run_class_render(o, r.memory); });
   return ok;
 }
 
@@ -150,6 +153,8 @@ bool has_every_figure(const bench::BenchOptions& o, const bench::BenchResult& r)
          r.browser.latency.error.empty() && r.browser.latency.changes > 0;
     for (const auto& v : r.browser.viewers) ok = ok && v.error.empty();
   }
+  if (r.ran("class"))
+    ok = ok && r.class_render.error.empty() && r.class_render.browser.connected == o.class_rooms;
   return ok;
 }
 

@@ -1,5 +1,5 @@
-// Blocking HTTP GET (see http_get.hpp).
-#include "bench/http_get.hpp"
+// Blocking HTTP requests (see http_request.hpp).
+#include "bench/http_request.hpp"
 
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
@@ -12,13 +12,20 @@ namespace asio = boost::asio;
 namespace beast = boost::beast;
 namespace http = beast::http;
 
-HttpReply http_get(std::uint16_t port, const std::string& target,
-                   std::chrono::milliseconds timeout) {
+HttpReply http_request(std::uint16_t port, const HttpCall& call,
+                       std::chrono::milliseconds timeout) {
   asio::io_context ioc;
   beast::tcp_stream stream(ioc);
   HttpReply reply;
-  http::request<http::empty_body> req{http::verb::get, target, 11};
+  http::request<http::string_body> req{http::string_to_verb(call.method), call.target, 11};
   req.set(http::field::host, "127.0.0.1");
+  if (!call.bearer_token.empty())
+    req.set(http::field::authorization, "Bearer " + call.bearer_token);
+  if (!call.json_body.empty()) {
+    req.set(http::field::content_type, "application/json");
+    req.body() = call.json_body;
+  }
+  req.prepare_payload();
   http::response<http::string_body> res;
   beast::flat_buffer buffer;
   stream.expires_after(timeout);
