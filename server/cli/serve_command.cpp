@@ -159,13 +159,26 @@ std::optional<int> out_of_range(const net::ServeConfig& cfg, int port) {
   return std::nullopt;
 }
 
+// --proxy-header's value (either case); throws std::invalid_argument for anything else.
+net::ProxyHeader proxy_header_named(const std::string& name) {
+  std::string lower = name;
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (lower == "x-forwarded-for") return net::ProxyHeader::XForwardedFor;
+  if (lower == "forwarded") return net::ProxyHeader::Forwarded;
+  throw std::invalid_argument("--proxy-header must be x-forwarded-for or forwarded, got '" + name +
+                              "'");
+}
+
 }  // namespace
 
 int run_serve(int argc, char** argv) {
   const auto data = default_data_dir();
   net::ServeConfig cfg;
-  std::string web_root, shaders, textures, state_dir;
+  std::string web_root, shaders, textures, state_dir, default_render;
   std::vector<std::string> allow_origin;
+  std::vector<std::string> trusted_proxy;
+  std::string proxy_header = "x-forwarded-for";
   int port = 8080;
   double ping_interval_s = 2.0;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -197,6 +210,10 @@ int run_serve(int argc, char** argv) {
       "viewers of one room (0: only --max-viewers)")(
       "frame-budget", po::value(&cfg.frame_budget)->default_value(0.0),
       "rendered frames per second, all rooms together, shared fairly (0: no limit)")(
+      "default-render", po::value(&default_render)->default_value("server"),
+      "who draws a class until its teacher switches it (POST /api/class/render): server "
+      "(JPEG frames, as before), browser (the pages draw with WebGL 2) or auto (the browser "
+      "where the page can, the server otherwise)")(
       "admin-token", po::value<std::string>(),
       "admin mode: creating/deleting rooms needs Authorization: Bearer TOKEN, unknown rooms are "
       "404; the admin may change every room (prefer LITSTREAM_ADMIN_TOKEN: a command line is "
@@ -212,6 +229,13 @@ int run_serve(int argc, char** argv) {
       "patch-rate", po::value(&cfg.patch_rate)->default_value(cfg.patch_rate),
       "WebSocket messages, or REST changes, one connection may send a second (bursts up to as "
       "many); beyond it they are refused (0: no limit)")(
+      "trusted-proxy", po::value(&trusted_proxy)->composing(),
+      "a reverse proxy's address or range (10.0.0.0/8, fd00::/8, 192.0.2.7): a request from it "
+      "names its client in --proxy-header, and the auth throttle, --patch-rate and the log count "
+      "that client; repeat it or separate with commas (none: every peer is the client)")(
+      "proxy-header", po::value(&proxy_header)->default_value(proxy_header),
+      "the header the trusted proxies name the client in: x-forwarded-for, or forwarded (RFC "
+      "7239); the other one is ignored, as the proxy passes it on from the client unchecked")(
       "ping-interval", po::value(&ping_interval_s)->default_value(2.0),
       "seconds between pings to a WebSocket viewer (its round-trip time); one that misses 3 "
       "pongs in a row is closed");
@@ -224,8 +248,17 @@ int run_serve(int argc, char** argv) {
   cfg.ping_interval = std::chrono::milliseconds(std::llround(ping_interval_s * 1000.0));
   try {
     cfg.origins = net::OriginPolicy(split_list(allow_origin));
+    cfg.trusted_proxies =
+        net::TrustedProxies(split_list(trusted_proxy), proxy_header_named(proxy_header));
   } catch (const std::invalid_argument& e) {
     std::cerr << "litstream serve: " << e.what() << "\n";
+    return 2;
+  }
+  if (const auto render = stream::parse_render_choice(default_render)) {
+    cfg.default_render = *render;
+  } else {
+    std::cerr << "litstream serve: --default-render must be server, browser or auto, got '"
+              << default_render << "'\n";
     return 2;
   }
   cfg.state_dir = state_dir;

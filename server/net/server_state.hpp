@@ -13,8 +13,12 @@
 #include <vector>
 
 #include "net/auth_throttle.hpp"
+#include "net/client_address.hpp"
+#include "net/client_rates.hpp"
 #include "net/origin_policy.hpp"
+#include "net/process_cpu.hpp"
 #include "params/param_table.hpp"
+#include "stream/class_renders.hpp"
 #include "stream/metrics.hpp"
 #include "stream/render_service.hpp"
 #include "stream/room_registry.hpp"
@@ -39,6 +43,7 @@ struct ServeConfig {
   int max_fps = params::TableOptions{}.max_fps;  // top of the stream.fps range (bench raises it)
   std::size_t max_viewers_per_room = 0;          // 0: only the total applies
   double frame_budget = 0.0;                     // rendered fps, all rooms together; 0: none
+  stream::RenderChoice default_render = stream::RenderChoice::Server;  // --default-render
   std::optional<stream::TokenHash> admin_token;  // set: admin mode (hash only, never the token)
   std::filesystem::path state_dir;               // empty: no persistence
   int http_idle_timeout_s = 30;
@@ -48,6 +53,9 @@ struct ServeConfig {
   OriginPolicy origins;  // pages of other origins allowed to change state (--allow-origin)
   double patch_rate =
       100;  // per connection: WebSocket messages, or REST changes, a second (0: none)
+  // Peers that may name the client (--trusted-proxy): the auth throttle, --patch-rate and the
+  // log then count that client, not the proxy.
+  TrustedProxies trusted_proxies;
   // between pings to a WebSocket viewer; 3 missed pongs in a row close it (ws/ping_tracker.hpp)
   std::chrono::milliseconds ping_interval = ws::PingTracker::kInterval;
 };
@@ -133,9 +141,21 @@ class ServerState {
   // Is `token` (nullopt: none given) the admin's? NoToken outside admin mode too.
   AccessCheck admin_access(const std::optional<std::string>& token, std::string_view client);
 
+  // --patch-rate for a REST change of a client that a trusted proxy named, counted per client
+  // whatever connection it came on (the connection's own limit serves every other request):
+  // zero when it may go ahead, else how long until one may.
+  std::chrono::milliseconds take_proxied_change(std::string_view client,
+                                                std::chrono::steady_clock::time_point now);
+
   // Sets or ends a spotlight (class "" : the whole server) and tells every room it changes.
   void spotlight(std::string_view klass, std::optional<std::string_view> room);
   std::optional<std::string> spotlight_of(std::string_view klass) const;
+  // The render setting of class `klass` ("" : the whole server), saved; every room it changes
+  // tells its viewers. render_of: what the class's rooms follow (see ClassRenders).
+  void set_render(std::string_view klass, stream::RenderChoice choice);
+  stream::RenderChoice render_of(std::string_view klass) const;
+  // The cores this process kept busy lately (GET /api/class/load).
+  ProcessCpu::Sample cpu_busy() { return cpu_.sample(); }
 
   // The renderer, as GET /api/health and /api/renderer report it.
   stream::RendererInfo renderer_info() const;
@@ -166,7 +186,8 @@ class ServerState {
   // The throttle's part of a token check: Throttled, or the verdict (`ok`) counted.
   AccessCheck throttled(std::string_view client, bool ok, bool admin);
   void apply_spotlights();  // every room's spotlight from `spotlights_`
-  void restore_saved();     // the rooms and spotlights of --state-dir, at start
+  void apply_renders();     // every room's render setting from `renders_`
+  void restore_saved();     // the rooms, spotlights and render settings of --state-dir
 
   const ServeConfig config_;
   const params::ParamTable table_;
@@ -176,7 +197,10 @@ class ServerState {
   stream::RenderService render_;
   stream::RoomStore store_;        // before rooms_: the registry's change callback schedules saves
   stream::Spotlights spotlights_;  // before rooms_: a new room asks for its spotlight
+  stream::ClassRenders renders_;   // before rooms_: a new room asks for its render setting
+  ProcessCpu cpu_;
   AuthThrottle auth_throttle_;
+  ClientRates proxied_rates_;
   stream::RoomRegistry rooms_;
   SessionSet sessions_;
   std::atomic<bool> stopping_{false};

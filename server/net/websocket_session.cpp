@@ -4,6 +4,7 @@
 
 #include "log.hpp"
 #include "net/client_message.hpp"
+#include "net/request_client.hpp"
 #include "net/request_guard.hpp"
 #include "net/responses.hpp"
 #include "protocol/messages.hpp"
@@ -12,16 +13,13 @@
 namespace litstream::net {
 
 WebsocketSession::WebsocketSession(tcp::socket&& socket, ServerState& state,
-                                   std::shared_ptr<stream::Room> room)
+                                   std::shared_ptr<stream::Room> room, ClientAddress client)
     : ws_(std::move(socket)), strand_(ws_.get_executor()), state_(state), room_(std::move(room)),
-      stats_timer_(strand_), ping_timer_(strand_),
+      stats_timer_(strand_), ping_timer_(strand_), client_(client.address),
       limiter_(state.config().patch_rate, state.config().patch_rate) {
   beast::error_code ec;
   const auto ep = ws_.socket().remote_endpoint(ec);
-  if (!ec) {
-    client_ = ep.address().to_string();
-    peer_ = client_ + ":" + std::to_string(ep.port());
-  }
+  peer_ = ec ? client_ : client_label(client, ep);
 }
 
 WebsocketSession::~WebsocketSession() {
@@ -152,7 +150,8 @@ void WebsocketSession::queue_text(std::string text) {
 }
 
 void WebsocketSession::on_class_state(const stream::ClassState& held) {
-  queue_text(protocol::wire_text(protocol::ClassMessage{held.locked, held.spotlight}));
+  queue_text(protocol::wire_text(protocol::ClassMessage{held.locked, held.spotlight,
+                                                        stream::render_choice_name(held.render)}));
 }
 
 void WebsocketSession::on_frame(stream::FramePtr frame) {

@@ -322,6 +322,50 @@ const std::vector<Row>& teacher_rows() {
        teacher_request("POST", "/api/class/spotlight", R"({"room":["default"]})"), 400},
       {"SpotlightWrongMethod", Kind::Http,
        teacher_request("PUT", "/api/class/spotlight", R"({"room":"default"})"), 405},
+      {"ClassLockNoToken", Kind::Http, teacher_request("POST", "/api/class/lock", "", ""), 401},
+      {"ClassLockGuessedToken", Kind::Http,
+       teacher_request("POST", "/api/class/lock?class=p", "", "guess"), 403},
+      {"ClassUnlockGuessedToken", Kind::Http,
+       teacher_request("DELETE", "/api/class/lock", "", "guess"), 403},
+      {"ClassLockBadClass", Kind::Http, teacher_request("POST", "/api/class/lock?class=%2e%2e", ""),
+       400},
+      {"ClassLockNotJson", Kind::Http, teacher_request("POST", "/api/class/lock", "{rooms"), 400},
+      {"ClassLockNotJsonType", Kind::Http,
+       teacher_request("POST", "/api/class/lock", R"({"rooms":"*"})", kHostileAdmin, "text/plain"),
+       415},
+      {"ClassLockRoomsNotAList", Kind::Http,
+       teacher_request("DELETE", "/api/class/lock", R"({"rooms":"all"})"), 400},
+      {"ClassLockBadRoomName", Kind::Http,
+       teacher_request("POST", "/api/class/lock", R"({"rooms":["default","../etc"]})"), 400},
+      {"ClassLockUnknownField", Kind::Http,
+       teacher_request("POST", "/api/class/lock", R"({"rooms":"*","locked":false})"), 400},
+      {"ClassLockDeepNesting", Kind::Http,
+       teacher_request("POST", "/api/class/lock", R"({"rooms":)" + nested(1000) + "}"), 400},
+      {"ClassLockWrongMethod", Kind::Http, teacher_request("PATCH", "/api/class/lock", ""), 405},
+      {"ClassRenderNoToken", Kind::Http,
+       teacher_request("POST", "/api/class/render", R"({"render":"browser"})", ""), 401},
+      {"ClassRenderUnknownValue", Kind::Http,
+       teacher_request("POST", "/api/class/render", R"({"render":"gpu"})"), 400},
+      {"ClassRenderNotAString", Kind::Http,
+       teacher_request("POST", "/api/class/render", R"({"render":["browser"]})"), 400},
+      {"ClassRenderUnknownField", Kind::Http,
+       teacher_request("POST", "/api/class/render", R"({"render":"browser","rooms":"*"})"), 400},
+      {"ClassRenderNotJson", Kind::Http, teacher_request("POST", "/api/class/render", "{render"),
+       400},
+      {"ClassRenderHugeValue", Kind::Http,
+       teacher_request("POST", "/api/class/render",
+                       R"({"render":")" + std::string(60000, 'b') + R"("})"),
+       400},
+      {"ClassRenderWrongType", Kind::Http,
+       teacher_request("POST", "/api/class/render", R"({"render":"browser"})", kHostileAdmin,
+                       "text/plain"),
+       415},
+      {"ClassRenderBadClass", Kind::Http,
+       teacher_request("POST", "/api/class/render?class=%00", R"({"render":"browser"})"), 400},
+      {"ClassRenderWrongMethod", Kind::Http, teacher_request("DELETE", "/api/class/render", ""),
+       405},
+      {"ClassLoadNoToken", Kind::Http, teacher_request("GET", "/api/class/load", "", ""), 401},
+      {"ClassLoadWrongMethod", Kind::Http, teacher_request("POST", "/api/class/load", "{}"), 405},
       {"LockUnknownRoom", Kind::Http, teacher_request("POST", "/api/rooms/nobody/lock", ""), 404},
       {"LockBadRoomName", Kind::Http, teacher_request("POST", "/api/rooms/No_Good/lock", ""), 400},
       {"LockWrongMethod", Kind::Http, teacher_request("PATCH", "/api/rooms/default/lock", "{}"),
@@ -338,6 +382,67 @@ const std::vector<Row>& teacher_rows() {
        teacher_request("DELETE", "/api/rooms/default/viewers", ""), 405},
       {"WsAuthNoToken", Kind::WsText, R"({"type":"auth"})", 0},
       {"WsAuthTokenNotString", Kind::WsText, R"({"type":"auth","token":4821})", 0},
+  };
+  return table;
+}
+
+// Forwarded headers from a trusted proxy (the test client, 127.0.0.1): whatever they hold, the
+// request is answered as without them (an unreadable one names the proxy), or refused by the
+// parser's own limits. Each row runs on a server reading X-Forwarded-For and on one reading
+// Forwarded (docs/classroom.md).
+std::string with_headers(std::string request, const std::string& lines) {
+  return request.insert(request.find("\r\n") + 2, lines);
+}
+
+std::string proxied_get(const std::string& lines) {
+  return with_headers(get_request("/api/params"), lines);
+}
+
+std::string repeated(int n, const std::string& each, const std::string& separator) {
+  std::string out;
+  for (int i = 0; i < n; ++i) out += (i ? separator : "") + each;
+  return out;
+}
+
+const std::vector<Row>& proxy_rows() {
+  static const std::vector<Row> table = {
+      {"ForwardedUnterminatedQuote", Kind::Http,
+       proxied_get("Forwarded: for=\"[2001:db8::1]:4711\r\n"), 200},
+      {"ForwardedPairWithoutValue", Kind::Http, proxied_get("Forwarded: for;proto=http\r\n"), 200},
+      {"ForwardedForTwice", Kind::Http, proxied_get("Forwarded: for=192.0.2.1;for=192.0.2.2\r\n"),
+       200},
+      {"ForwardedBadIpv6", Kind::Http, proxied_get("Forwarded: for=\"[2001:db8::zz]:80\"\r\n"),
+       200},
+      {"ForwardedIpv6UnclosedBracket", Kind::Http,
+       proxied_get("Forwarded: for=\"[2001:db8::1:80\"\r\n"), 200},
+      {"ForwardedPortTooLarge", Kind::Http, proxied_get("Forwarded: for=\"192.0.2.1:99999\"\r\n"),
+       200},
+      {"ForwardedObfuscated", Kind::Http, proxied_get("Forwarded: for=_hidden;by=_proxy\r\n"), 200},
+      {"ForwardedUnknown", Kind::Http, proxied_get("Forwarded: for=unknown\r\n"), 200},
+      {"ForwardedOnlyCommas", Kind::Http, proxied_get("Forwarded: ,,, ;;\r\n"), 200},
+      {"ForwardedHundredHops", Kind::Http,
+       proxied_get("Forwarded: " + repeated(150, "for=127.0.0.1", ", ") + "\r\n"), 200},
+      {"ForwardedManyLines", Kind::Http,
+       proxied_get(repeated(200, "Forwarded: for=192.0.2.7", "\r\n") + "\r\n"), 200},
+      {"ForwardedHighBytes", Kind::Http, proxied_get("Forwarded: for=\"\xff\xfe\x80\"\r\n"), 200},
+      {"ForwardedHuge", Kind::Http,
+       proxied_get("Forwarded: for=\"" + std::string(9000, 'a') + "\"\r\n"), 431},
+      {"XffHundredHops", Kind::Http,
+       proxied_get("X-Forwarded-For: " + repeated(150, "127.0.0.1", ", ") + "\r\n"), 200},
+      {"XffIpv6WithPorts", Kind::Http,
+       proxied_get("X-Forwarded-For: [2001:db8::1]:4711, [::1]:80\r\n"), 200},
+      {"XffIpv4WithPort", Kind::Http, proxied_get("X-Forwarded-For: 192.0.2.1:4711\r\n"), 200},
+      {"XffPortTooLarge", Kind::Http, proxied_get("X-Forwarded-For: 192.0.2.1:65536\r\n"), 200},
+      {"XffGarbage", Kind::Http, proxied_get("X-Forwarded-For: not; an=address,,, [::1\r\n"), 200},
+      {"XffHighBytes", Kind::Http, proxied_get("X-Forwarded-For: \xff\xfe\x80\r\n"), 200},
+      {"XffControlBytes", Kind::Http, proxied_get("X-Forwarded-For: 192.0.2.1\x01\r\n"), 400},
+      {"XffEmpty", Kind::Http, proxied_get("X-Forwarded-For:\r\n"), 200},
+      {"XffHuge", Kind::Http,
+       proxied_get("X-Forwarded-For: " + repeated(2000, "10.0.0.1", ",") + "\r\n"), 431},
+      {"XffWithABadPatch", Kind::Http,
+       with_headers(patch_request(R"({"shading":"raytraced"})"),
+                    "X-Forwarded-For: junk\r\nForwarded: for=junk\r\n"),
+       400},
   };
   return table;
 }
@@ -393,6 +498,9 @@ void check_row(std::uint16_t port, const Row& row) {
   ASSERT_EQ(after.status, 200);
   EXPECT_EQ(after.header("x-litstream-version"), version) << row.name << " changed the parameters";
   EXPECT_EQ(after.body, before.body);
+  EXPECT_NE(http(port, "GET", "/api/rooms/default").body.find(R"("locked":false)"),
+            std::string::npos)
+      << row.name << " locked the room";
   const HttpResult health = http(port, "GET", "/healthz");
   EXPECT_EQ(health.status, 200) << "the server stopped serving after " << row.name;
 }
@@ -413,9 +521,34 @@ std::unique_ptr<ServerProcess> HostileTeacherInput::server_;
 
 TEST_P(HostileTeacherInput, IsRefusedAndChangesNothing) { check_row(server_->port(), GetParam()); }
 
+// The proxy rows, on a server that trusts the test client to name its clients in `header`.
+template <const char* header>
+class HostileProxyInput : public ::testing::TestWithParam<Row> {
+ protected:
+  static void SetUpTestSuite() {
+    server_ = std::make_unique<ServerProcess>(
+        std::vector<std::string>{"--trusted-proxy", "127.0.0.1/32,::1", "--proxy-header", header});
+  }
+  static void TearDownTestSuite() { server_.reset(); }
+  static std::unique_ptr<ServerProcess> server_;
+};
+template <const char* header>
+std::unique_ptr<ServerProcess> HostileProxyInput<header>::server_;
+
+const char kXff[] = "x-forwarded-for";
+const char kForwarded[] = "forwarded";
+using HostileXffInput = HostileProxyInput<kXff>;
+using HostileForwardedInput = HostileProxyInput<kForwarded>;
+TEST_P(HostileXffInput, IsAnsweredAsWithoutIt) { check_row(server_->port(), GetParam()); }
+TEST_P(HostileForwardedInput, IsAnsweredAsWithoutIt) { check_row(server_->port(), GetParam()); }
+
 INSTANTIATE_TEST_SUITE_P(Table, HostileInput, ::testing::ValuesIn(rows()),
                          [](const ::testing::TestParamInfo<Row>& info) { return info.param.name; });
 INSTANTIATE_TEST_SUITE_P(Teacher, HostileTeacherInput, ::testing::ValuesIn(teacher_rows()),
+                         [](const ::testing::TestParamInfo<Row>& info) { return info.param.name; });
+INSTANTIATE_TEST_SUITE_P(Proxy, HostileXffInput, ::testing::ValuesIn(proxy_rows()),
+                         [](const ::testing::TestParamInfo<Row>& info) { return info.param.name; });
+INSTANTIATE_TEST_SUITE_P(Proxy, HostileForwardedInput, ::testing::ValuesIn(proxy_rows()),
                          [](const ::testing::TestParamInfo<Row>& info) { return info.param.name; });
 
 }  // namespace

@@ -8,6 +8,7 @@ import { buildPresets } from '../presets.js';
 import { Preferences } from '../preferences.js';
 import { Toast } from '../toast.js';
 import { ClassApi } from './class-api.js';
+import { LoadPanel } from './load-panel.js';
 import { RoomGrid } from './room-grid.js';
 import { TeacherLink } from './teacher-link.js';
 
@@ -32,11 +33,15 @@ const grid = new RoomGrid($('#grid'), {
 const wsUrl = new URL('api/class/ws', base);
 wsUrl.protocol = wsUrl.protocol === 'https:' ? 'wss:' : 'ws:';
 if (klass) wsUrl.searchParams.set('class', klass);
+const load = new LoadPanel(document, { api, lang, onError: (message) => toast.show(message) });
+prefs.onLanguage(() => load.render());
+
 const link = new TeacherLink(wsUrl.href, {
   token,
   onAuth: (ok, retryAfterMs) => {
     $('#sign-in').hidden = ok;
     for (const id of ['#class-tools', '#grid-section', '#make-class']) $(id).hidden = !ok;
+    load.show(ok);
     if (ok) return;
     $('#sign-in-status').textContent = retryAfterMs
       ? text('teacher.slowed', lang(), { s: Math.ceil(retryAfterMs / 1000) })
@@ -107,14 +112,12 @@ $('#act-reset').addEventListener('click', () => {
 for (const [id, on] of [['#act-lock', true], ['#act-unlock', false]]) {
   $(id).addEventListener('click', () => {
     const rooms = chosen();
-    if (!rooms.length) return;
-    act(async () => {
-      const answers = await Promise.all(rooms.map((r) => api.lock(r, on)));
-      const results = rooms.map((room, i) => ({ room, ok: answers[i].status < 400, error: answers[i].body?.error }));
-      const applied = results.filter((r) => r.ok).length;
-      return { status: 200, body: { results, applied, refused: results.length - applied } };
-    }, appliedText);
+    if (rooms.length) act(() => api.lock(rooms, on), appliedText);
   });
+}
+// The whole class in one click, whatever is ticked.
+for (const [id, on] of [['#act-lock-all', true], ['#act-unlock-all', false]]) {
+  $(id).addEventListener('click', () => act(() => api.lock('*', on), appliedText));
 }
 $('#act-unspot').addEventListener('click', () => act(() => api.endSpotlight()));
 
