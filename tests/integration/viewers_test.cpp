@@ -130,6 +130,18 @@ TEST(Viewers, TheListIsTheTeachersOnly) {
   EXPECT_TRUE(empty["link"].is_null());
 }
 
+// Behind a trusted proxy the list names the student, as the proxy's header does.
+TEST(Viewers, BehindATrustedProxyEachViewerIsTheStudent) {
+  ServerProcess server({"--trusted-proxy", "127.0.0.1"}, admin_mode());
+  const auto port = server.port();
+  make_room(port, "lab", R"({"stream":{"width":160,"height":120}})");
+  WsClient student(port, "/api/rooms/lab/ws", 0, {{"X-Forwarded-For", "203.0.113.7"}});
+  ASSERT_TRUE(student.read_frame(scaled(10s)));
+  const json list = viewers_of(port, "lab");
+  ASSERT_EQ(list["viewers"].size(), 1u) << list.dump();
+  EXPECT_EQ(list["viewers"][0]["client"], "203.0.113.7");
+}
+
 // The silent viewer did the upgrade and then never reads nor writes: its kernel buffers take
 // what the server sends at first, but no pong ever comes back. The server pings at once and
 // every 2 s; after the third ping missed it closes the socket outright and counts it. The check
