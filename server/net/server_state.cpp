@@ -77,8 +77,7 @@ ServerState::ServerState(ServeConfig cfg)
     : config_(std::move(cfg)), table_(table_options(config_)),
       schema_text_(params::json_schema(table_).dump()),
       render_(render_options(config_, table_), metrics_), store_(config_.state_dir),
-      renders_(config_.default_render),
-      proxied_rates_(config_.patch_rate),
+      renders_(config_.default_render), proxied_rates_(config_.patch_rate),
       rooms_(
           table_, metrics_, config_.max_rooms, [this] { render_.wake(); },
           registry_options(config_, store_, spotlights_, renders_)) {
