@@ -5,7 +5,7 @@
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { WEBGL_ARGS, connectionState, until, waitForFrames, withSession, scaled } from './lib/harness.mjs';
+import { WEBGL_ARGS, until, waitForFrames, withSession, scaled, waitForLive } from './lib/harness.mjs';
 
 const drawnBy = (page) => page.evaluate(() => document.querySelector('#view').dataset.drawnBy);
 
@@ -26,7 +26,7 @@ async function expectFallback(page, reason, pattern) {
 
 test('no WebGL 2: server frames, and the page says why', { timeout: scaled(90000) }, async () => {
   await withSession(async ({ page }) => {
-    await until(async () => (await connectionState(page)) === 'live', 'the page to be live');
+    await waitForLive(page, 'the page to be live');
     const message = await expectFallback(page, 'no-webgl2', /WebGL 2/);
     console.log(`no WebGL 2: "${message}"`);
     assert.match(await page.locator('#toast').textContent(), /WebGL 2/, 'a toast says it too');
@@ -69,7 +69,7 @@ test('a lost WebGL context: server frames and a message; Browser works again aft
 
 test('a shader that does not compile: server frames, and the message names the file and line', { timeout: scaled(90000) }, async () => {
   await withSession(async ({ page }) => {
-    await until(async () => (await connectionState(page)) === 'live', 'the page to be live');
+    await waitForLive(page, 'the page to be live');
     const message = await expectFallback(page, 'shader', /scene\.frag:9: shader compile error/);
     console.log(`broken scene.frag: "${message}"`);
   }, {

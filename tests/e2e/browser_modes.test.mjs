@@ -9,10 +9,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFile } from 'node:fs/promises';
 import { decodePng, viewRgba } from './lib/pictures.mjs';
-import {
-  WEBGL_ARGS, connectionState, framesDrawn, getJson, knownVersion, patchJson, scaled, until, viewPixels, waitForCurrentFrame,
-  withSession,
-} from './lib/harness.mjs';
+import { WEBGL_ARGS, framesDrawn, getJson, knownVersion, patchJson, scaled, until, viewPixels, waitForCurrentFrame, withSession, waitForLive } from './lib/harness.mjs';
 
 /**
  * Records what the page's WebSocket receives, in order: the server's "stats" and "view"
@@ -81,7 +78,7 @@ function statsAfter(seen, since, afterMs) {
 test('server → browser → server: the picture keeps moving, bytes per second fall, nothing goes wrong', { timeout: scaled(120000) }, async () => {
   let seen;
   await withSession(async ({ page }) => {
-    await until(async () => (await connectionState(page)) === 'live', 'the page to be live');
+    await waitForLive(page, 'the page to be live');
     await until(async () => (await drawnBy(page)) === 'server', 'JPEG frames');
     await recordDraws(page);
     const t0 = Date.now();
@@ -190,7 +187,7 @@ test('server → browser → server: the picture keeps moving, bytes per second 
 
 test('a change sent from the page shows in the browser-drawn picture; latency on the page clock', { timeout: scaled(120000) }, async () => {
   await withSession(async ({ server, page }) => {
-    await until(async () => (await connectionState(page)) === 'live', 'the page to be live');
+    await waitForLive(page, 'the page to be live');
     await patchJson(`${server.url}/api/params`, {
       animation: { playing: false }, light: { ambient: [0, 0, 0], diffuse: [0, 0, 0], specular: [0, 0, 0] },
     });
@@ -317,7 +314,7 @@ test("the page's frame rate and draw time in headless Chromium (SwiftShader), an
 
 test('?room=lab1&render=compare: that room compared; labels in ja/en; snapshot (S) is the drawn frame as a PNG at the stream size', { timeout: scaled(90000) }, async () => {
   await withSession(async ({ server, page }) => {
-    await until(async () => (await connectionState(page)) === 'live', 'the page to be live');
+    await waitForLive(page, 'the page to be live');
     assert.equal(await page.evaluate(() => document.body.dataset.render), 'compare');
     assert.equal(await page.getAttribute('#render-switch [data-render="compare"]', 'aria-pressed'), 'true');
     await patchJson(`${server.url}/api/rooms/lab1/params`, { animation: { playing: false }, stream: { width: 800, height: 450 } });

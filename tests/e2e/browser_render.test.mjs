@@ -8,7 +8,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { closeness, decodePng, viewRgba } from './lib/pictures.mjs';
-import { WEBGL_ARGS, connectionState, getJson, until, withSession, scaled } from './lib/harness.mjs';
+import { WEBGL_ARGS, getJson, until, withSession, scaled, waitForLive } from './lib/harness.mjs';
 
 const web = new URL('../../web_client/js/', import.meta.url);
 const { Glb } = await import(new URL('render/glb.js', web).href);
@@ -48,7 +48,7 @@ function drawnFrame(page) {
 
 test('browser-drawn frames equal frame.png: 4 models × vertex/fragment × Phong/Blinn (and 4× MSAA) at 640x480', { timeout: scaled(180000) }, async () => {
   await withSession(async ({ server, page }) => {
-    await until(async () => (await connectionState(page)) === 'live', 'the page to be live');
+    await waitForLive(page, 'the page to be live');
     await patchVersion(server.url, { animation: { playing: false }, stream: { width: 640, height: 480 } });
     await until(async () => (await drawnFrame(page)).by === 'browser', 'a frame drawn by the page', 30000);
     const info = await page.evaluate(() => {

@@ -5,7 +5,7 @@
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { connectionState, launchBrowser, startServer, until, waitForFrames, scaled } from './lib/harness.mjs';
+import { launchBrowser, startServer, until, waitForFrames, scaled, waitForLive } from './lib/harness.mjs';
 
 // A disabled <fieldset> (Playwright's isDisabled() does not look at fieldsets).
 const editAreaOff = (page) => page.evaluate(() => document.querySelector('#edit-area').disabled);
@@ -30,7 +30,7 @@ async function withTeacher(body, { pagePath = '/', viewport, before } = {}) {
     browser = await launchBrowser({ viewport });
     const page = await browser.newPage();
     await page.goto(server.url + pagePath);
-    await until(async () => (await connectionState(page)) === 'live', 'the page to be live');
+    await waitForLive(page, 'the page to be live');
     await body({ server, page, ...context });
     assert.deepEqual(page.errors, [], 'uncaught errors in the page');
   } catch (err) {

@@ -7,7 +7,7 @@
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { WEBGL_ARGS, connectionState, framesDrawn, until, waitForFrames, scaled, withSession } from './lib/harness.mjs';
+import { WEBGL_ARGS, framesDrawn, until, waitForFrames, scaled, withSession, waitForLive } from './lib/harness.mjs';
 
 const ADMIN = 'e2e-Render-Token-0e7a';
 
@@ -40,7 +40,7 @@ function countFrameStates(page) {
 async function withClass(body, { serverArgs = [], studentInit, teacher = true } = {}) {
   let states;
   await withSession(async ({ server, browser, page: student, pages }) => {
-    await until(async () => (await connectionState(student)) === 'live', 'the student page to be live');
+    await waitForLive(student, 'the student page to be live');
     await waitForFrames(student, 2);
     assert.equal(await drawnBy(student), 'server', 'drawn by the server before the teacher acts');
     let teacherPage = null;

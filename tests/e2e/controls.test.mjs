@@ -5,10 +5,10 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  getJson, getPath, patchJson, schemaLeaves, setControl, until, withSession, connectionState, scaled,
+  getJson, getPath, patchJson, schemaLeaves, setControl, until, withSession, scaled, waitForLive,
 } from './lib/harness.mjs';
 
-const live = (page) => until(async () => (await connectionState(page)) === 'live', 'the page to be live');
+const live = (page) => waitForLive(page);
 const near = (a, b) => Math.abs(a - b) < 1e-6;
 
 test('every schema parameter has a control carrying data-param', { timeout: scaled(120000) }, async () => {

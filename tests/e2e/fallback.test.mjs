@@ -6,7 +6,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFile } from 'node:fs/promises';
-import { connectionState, getJson, setControl, until, waitForFrames, withSession, scaled } from './lib/harness.mjs';
+import { connectionState, getJson, setControl, until, waitForFrames, withSession, scaled, waitForLive } from './lib/harness.mjs';
 
 test('without WebSockets the page shows the MJPEG stream and patches over REST', { timeout: scaled(120000) }, async () => {
   await withSession(async ({ server, page }) => {
@@ -30,7 +30,7 @@ test('without WebSockets the page shows the MJPEG stream and patches over REST',
 
 test('?room=NAME watches and changes that room only', { timeout: scaled(120000) }, async () => {
   await withSession(async ({ server, page }) => {
-    await until(async () => (await connectionState(page)) === 'live', 'the page to be live');
+    await waitForLive(page, 'the page to be live');
     await waitForFrames(page, 2);
     assert.equal((await page.locator('#room-name').textContent()).trim(), 'lab1');
     await setControl(page, 'material.shininess', 5);
@@ -43,7 +43,7 @@ test('?room=NAME watches and changes that room only', { timeout: scaled(120000) 
 
 test('snapshot downloads the current frame; full screen; keyboard; the layout fits a phone', { timeout: scaled(120000) }, async () => {
   await withSession(async ({ page }) => {
-    await until(async () => (await connectionState(page)) === 'live', 'the page to be live');
+    await waitForLive(page, 'the page to be live');
     await waitForFrames(page, 2);
     const [download] = await Promise.all([
       page.waitForEvent('download', { timeout: scaled(15000) }),

@@ -3,9 +3,7 @@
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import {
-  connectionState, framesDrawn, getJson, launchBrowser, setControl, startServer, until, waitForFrames, scaled,
-} from './lib/harness.mjs';
+import { connectionState, framesDrawn, getJson, launchBrowser, setControl, startServer, until, waitForFrames, scaled, waitForLive } from './lib/harness.mjs';
 
 async function startOnPort(port) {
   // The old listener's port may take a moment to be free again; bounded retries.
@@ -27,7 +25,7 @@ test('the page recovers after the server restarts on the same port', { timeout: 
   try {
     const page = await browser.newPage();
     await page.goto(server.url + '/');
-    await until(async () => (await connectionState(page)) === 'live', 'the page to be live');
+    await waitForLive(page, 'the page to be live');
     await waitForFrames(page, 3);
     const port = server.port;
 
@@ -40,7 +38,7 @@ test('the page recovers after the server restarts on the same port', { timeout: 
     // Stay down for a little while: a few reconnect attempts fail, with backoff.
     await new Promise((r) => setTimeout(r, 2500));
     server = await startOnPort(port);
-    await until(async () => (await connectionState(page)) === 'live', 'the page to be live again', 30000);
+    await waitForLive(page, 'the page to be live again', 30000);
     const before = await framesDrawn(page);
     await waitForFrames(page, 3, 20000);
     assert.ok((await framesDrawn(page)) > before);

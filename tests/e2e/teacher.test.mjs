@@ -5,7 +5,7 @@
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { connectionState, launchBrowser, startServer, until, waitForFrames, scaled } from './lib/harness.mjs';
+import { launchBrowser, startServer, until, waitForFrames, scaled, waitForLive } from './lib/harness.mjs';
 
 // A disabled <fieldset> (Playwright's isDisabled() does not look at fieldsets).
 const editAreaOff = (page) => page.evaluate(() => document.querySelector('#edit-area').disabled);
@@ -27,7 +27,7 @@ test('the teacher’s page: every room at a glance, and the class in hand', { ti
     browsers.push(studentBrowser);
     const student = await studentBrowser.newPage();
     await student.goto(`${server.url}/?room=k-02`);
-    await until(async () => (await connectionState(student)) === 'live', 'the student page to be live');
+    await waitForLive(student, 'the student page to be live');
     await waitForFrames(student, 2);
 
     const teacherBrowser = await launchBrowser({ viewport: { width: 1280, height: 900 } });

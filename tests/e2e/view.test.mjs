@@ -3,14 +3,11 @@
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import {
-  getJson, patchJson, signatureDistance, until, viewPixels, waitForCurrentFrame, waitForFrames,
-  withSession, connectionState, setControl, knownVersion, scaled,
-} from './lib/harness.mjs';
+import { getJson, patchJson, signatureDistance, until, viewPixels, waitForCurrentFrame, waitForFrames, withSession, setControl, knownVersion, scaled, waitForLive } from './lib/harness.mjs';
 
 test('frames arrive over the WebSocket and the picture moves', { timeout: scaled(120000) }, async () => {
   await withSession(async ({ server, page }) => {
-    await until(async () => (await connectionState(page)) === 'live', 'the page to be live');
+    await waitForLive(page, 'the page to be live');
     await waitForFrames(page, 3);
     const params = await getJson(`${server.url}/api/params`);
     const first = await viewPixels(page);
@@ -37,7 +34,7 @@ test('frames arrive over the WebSocket and the picture moves', { timeout: scaled
 
 test('a lighting change shows in the picture (ambient 0 → 1)', { timeout: scaled(120000) }, async () => {
   await withSession(async ({ server, page }) => {
-    await until(async () => (await connectionState(page)) === 'live', 'the page to be live');
+    await waitForLive(page, 'the page to be live');
     // Hold the scene still and switch every light off, over REST.
     await patchJson(`${server.url}/api/params`, {
       animation: { playing: false },
@@ -71,7 +68,7 @@ test('a lighting change shows in the picture (ambient 0 → 1)', { timeout: scal
 
 test('shininess changes the specular highlight', { timeout: scaled(120000) }, async () => {
   await withSession(async ({ server, page }) => {
-    await until(async () => (await connectionState(page)) === 'live', 'the page to be live');
+    await waitForLive(page, 'the page to be live');
     // Specular only, still scene, per-pixel shading so the highlight is not lost between vertices.
     await patchJson(`${server.url}/api/params`, {
       animation: { playing: false },

@@ -40,7 +40,8 @@ export function binary() {
 export async function startServer({ port = 0, timeoutMs = 30000, args = [], env = {} } = {}) {
   const proc = spawn(binary(), ['serve', '--host', '127.0.0.1', '--port', String(port), ...args], {
     stdio: ['ignore', 'pipe', 'pipe'],
-    env: { ...process.env, ...env },
+    // Debug lines too (a failed handshake, a refused request): a failed test shows their tail.
+    env: { LITSTREAM_LOG: 'debug', ...process.env, ...env },
   });
   const stderr = [];
   proc.stderr.setEncoding('utf8');
@@ -116,17 +117,48 @@ export async function launchBrowser({ viewport = { width: 1280, height: 800 }, a
   context.setDefaultTimeout(scaled(20000));
   return {
     context,
-    /** A new tab; its uncaught exceptions collect in page.errors. */
+    /**
+     * A new tab; its uncaught exceptions collect in page.errors, and what its network and
+     * console said in page.events (shown when a test fails: a module that did not load, a
+     * WebSocket that never opened).
+     */
     async newPage() {
       const page = await context.newPage();
       page.errors = [];
       page.on('pageerror', (err) => page.errors.push(String(err && err.stack || err)));
+      recordEvents(page);
       return page;
     },
     async close() {
       await context.close().catch(() => {});
     },
   };
+}
+
+// What a tab's console, network and WebSockets said, the last 60 events, each with its time.
+function recordEvents(page) {
+  const t0 = Date.now();
+  page.events = [];
+  const note = (what) => {
+    page.events.push(`+${Date.now() - t0} ms ${what}`);
+    if (page.events.length > 60) page.events.shift();
+  };
+  page.on('console', (msg) => { if (msg.type() !== 'log') note(`console.${msg.type()}: ${msg.text()}`); });
+  page.on('requestfailed', (req) => note(`request failed: ${req.method()} ${req.url()}: ${req.failure()?.errorText}`));
+  page.on('response', (res) => { if (res.status() >= 400) note(`HTTP ${res.status()}: ${res.request().method()} ${res.url()}`); });
+  page.on('websocket', (ws) => {
+    note(`WebSocket ${ws.url()}: opening`);
+    ws.on('socketerror', (err) => note(`WebSocket error: ${err}`));
+    ws.on('close', () => note('WebSocket closed'));
+  });
+  page.on('pageerror', (err) => note(`uncaught: ${err}`));
+  page.on('load', () => note('load'));
+  page.on('crash', () => note('the tab crashed'));
+}
+
+/** What each tab said (recordEvents), for a failed test's message. */
+function pageEvents(pages) {
+  return pages.map((p, i) => `--- tab ${i}: ${p.url()} ---\n${(p.events ?? []).join('\n') || '(nothing)'}`).join('\n');
 }
 
 /**
@@ -137,16 +169,17 @@ export async function withSession(body, { path: pagePath = '/', viewport, before
   const server = await startServer({ args: serverArgs, env: serverEnv });
   let browser;
   let status;
+  const pages = [];
   try {
     browser = await launchBrowser({ viewport, args: browserArgs });
     const page = await browser.newPage();
+    pages.push(page);
     if (beforeLoad) await beforeLoad(page);
     await page.goto(server.url + pagePath);
-    const pages = [page];
     await body({ server, browser, page, pages });
     for (const p of pages) assert.deepEqual(p.errors, [], 'uncaught errors in the page');
   } catch (err) {
-    err.message += `\n--- server stderr (tail) ---\n${server.log().slice(-4000)}`;
+    err.message += `\n${pageEvents(pages)}\n--- server stderr (tail) ---\n${server.log().slice(-4000)}`;
     throw err;
   } finally {
     if (browser) await browser.close();
@@ -270,6 +303,16 @@ export function signatureDistance(a, b) {
 /** The page's connection state: connecting | live | reconnecting | waiting | mjpeg | offline. */
 export function connectionState(page) {
   return page.evaluate(() => document.body.dataset.connection);
+}
+
+/** Waits until the page's WebSocket is open ("live"); a timeout names the state it was in. */
+export async function waitForLive(page, what = 'the page to be live', timeoutMs = 20000) {
+  let state;
+  await until(async () => (state = await connectionState(page)) === 'live', what, timeoutMs)
+    .catch((err) => {
+      err.message += ` (its link state: ${state ?? 'none: the page did not start'})`;
+      throw err;
+    });
 }
 
 /** Every leaf of a JSON Schema's "properties" tree: [{path, schema}]. */
