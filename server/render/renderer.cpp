@@ -6,8 +6,10 @@
 // gl2ext.h needs the types of gl3.h: its own block, so that sorting keeps it second.
 #include <GLES2/gl2ext.h>  // GL_KHR_robustness tokens
 
+#include <algorithm>
 #include <array>
 #include <chrono>
+#include <list>
 #include <stdexcept>
 #include <utility>
 
@@ -38,23 +40,48 @@ std::array<GpuMesh, sizeof...(Kind)> make_meshes(std::index_sequence<Kind...>) {
   return {GpuMesh(mesh_data(MeshKind(Kind)))...};
 }
 
+// How many rooms' own programs a renderer keeps built (least recently used goes first).
+constexpr std::size_t kRoomPrograms = 16;
+
 }  // namespace
 
 struct Renderer::Impl {
   explicit Impl(const RendererOptions& options)
-      : context(options.displays_in_use), scene_program(options.shader_dir, table),
-        marker_program(options.shader_dir),
+      : context(options.displays_in_use), lecture(SceneSources::from_dir(options.shader_dir)),
+        scene_program(lecture, table, true), marker_program(options.shader_dir),
         meshes(make_meshes(std::make_index_sequence<kMeshKinds>())), textures(options.texture_dir) {
     frame.draws.reserve(kSpiralObjects + 2);
   }
 
   const GpuMesh& mesh(MeshKind kind) const { return meshes[std::size_t(kind)]; }
 
+  // The program of a room's own shader, built (variant by variant) on first use.
+  SceneProgram& room_program(const SceneShader& shader) {
+    const auto found = std::find_if(room_programs.begin(), room_programs.end(),
+                                    [&](const RoomProgram& p) { return p.shader == shader; });
+    if (found != room_programs.end()) {
+      room_programs.splice(room_programs.begin(), room_programs, found);  // most recent first
+    } else {
+      SceneSources sources = lecture;
+      sources.lighting.text = shader.lighting;
+      sources.deform.text = shader.deform;
+      room_programs.push_front({shader, std::make_unique<SceneProgram>(sources, table, false)});
+      if (room_programs.size() > kRoomPrograms) room_programs.pop_back();
+    }
+    return *room_programs.front().program;
+  }
+
   EglContext context;  // first member: created first, destroyed last
   ContextInfo info{context.path(), gl_string(GL_RENDERER), gl_string(GL_VERSION),
                    context.detects_resets()};
   params::ParamTable table;  // which parameters feed which uniforms
+  SceneSources lecture;      // the lecture's shader texts, read once
   SceneProgram scene_program;
+  struct RoomProgram {
+    SceneShader shader;
+    std::unique_ptr<SceneProgram> program;
+  };
+  std::list<RoomProgram> room_programs;  // most recently used first
   MarkerProgram marker_program;
   std::array<GpuMesh, kMeshKinds> meshes;  // indexed by MeshKind
   TextureCache textures;
@@ -77,12 +104,25 @@ const RenderStageTimes& Renderer::last_times() const { return impl_->times; }
 
 DisplayId Renderer::display() const { return impl_->context.display(); }
 
-void Renderer::render(const params::Params& params, double t, RgbaFrame& out) {
+void Renderer::prepare_shader(const SceneShader& shader, std::size_t variant) {
+  impl_->room_program(shader).prepare(variant);
+}
+
+void Renderer::render(const params::Params& params, double t, RgbaFrame& out,
+                      const SceneShader* shader) {
   Impl& r = *impl_;
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   const int width = params.stream.width, height = params.stream.height;
   const GLuint texture = r.textures.get(params.texture);  // may throw before any GL state changes
+  SceneProgram& program = shader ? r.room_program(*shader) : r.scene_program;
+  if (shader) {
+    try {  // before any GL state changes, as the texture
+      program.prepare(variant_of(params));
+    } catch (const std::exception& e) {
+      throw FrameInputError(std::string("the room's shader does not build: ") + e.what());
+    }
+  }
 
   r.target.begin(width, height, params.render.samples);
   const auto& bg = params.render.background;
@@ -96,12 +136,12 @@ void Renderer::render(const params::Params& params, double t, RgbaFrame& out) {
   frame_draws(params, t, r.frame);
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, texture);
-  r.scene_program.use_for_frame(params, r.frame.projection, r.frame.phase);
+  program.use_for_frame(params, r.frame.projection, r.frame.phase);
   for (const Draw& draw : r.frame.draws) {
     if (draw.program == DrawProgram::Marker) {  // last: the scene program is not needed again
       r.marker_program.use(draw.model_view, r.frame.projection, r.frame.marker_colour);
     } else {
-      r.scene_program.set_object(draw.model_view);
+      program.set_object(draw.model_view);
     }
     r.mesh(draw.mesh).draw();
   }

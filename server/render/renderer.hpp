@@ -26,6 +26,14 @@ struct RenderStageTimes {
   double readback_ms = 0.0;
 };
 
+// A room's own lighting.glsl and deform.glsl texts, in place of the lecture's (checked before
+// they get here: shader/shader_check.hpp).
+struct SceneShader {
+  std::string lighting;
+  std::string deform;
+  bool operator==(const SceneShader&) const = default;
+};
+
 // An EGL display, opaque here (EGLDisplay): which one a renderer draws on.
 using DisplayId = void*;
 
@@ -60,7 +68,14 @@ class Renderer {
   // Throws (render_errors.hpp) FrameInputError for a texture that cannot be loaded (the
   // renderer stays usable), ContextLostError when the context was reset or lost (the renderer
   // is unusable: make a new one), std::runtime_error for another GL error.
-  void render(const params::Params& params, double t, RgbaFrame& out);
+  // `shader`: a room's own texts (null: the lecture's); its program is built on first use and
+  // kept for the next frames; one that does not build throws FrameInputError.
+  void render(const params::Params& params, double t, RgbaFrame& out,
+              const SceneShader* shader = nullptr);
+  // Builds `shader`'s program variant `variant` (render/scene_program.hpp: 0..3) now, as
+  // render() would: throws ShaderCompileError (render/shader_program.hpp) or
+  // std::runtime_error (a link error) when it does not build.
+  void prepare_shader(const SceneShader& shader, std::size_t variant);
 
   const ContextInfo& info() const;
   const RenderStageTimes& last_times() const;

@@ -2,6 +2,7 @@
 #include "render/scene_program.hpp"
 
 #include <stdexcept>
+#include <utility>
 
 #include <glm/gtc/type_ptr.hpp>
 
@@ -38,54 +39,94 @@ void set_param_uniform(const params::ParamDef& def, GLint location, params::Para
 
 }  // namespace
 
-SceneProgram::Variant::Variant(const std::filesystem::path& dir, std::vector<std::string> defines)
-    : program(load_program(dir / "scene.vert", dir / "scene.frag",
-                           ShaderSplice{std::move(defines), {dir / "lighting.glsl"}})) {
-  const GLuint id = program.get();
-  mv = uniform_location(id, "uMVMatrix");
-  p = uniform_location(id, "uPMatrix");
-  n = uniform_location(id, "uNMatrix");
-  phase = uniform_location(id, "uPhase");
-  sampler = uniform_location(id, "uSampler");
+SceneSources SceneSources::from_dir(const std::filesystem::path& dir) {
+  const auto file = [&](const char* name) {
+    const auto path = dir / name;
+    return ShaderText{path.string(), read_shader_file(path)};
+  };
+  return {file("scene.vert"), file("scene.frag"), file("lighting.glsl"), file("deform.glsl")};
 }
 
-SceneProgram::SceneProgram(const std::filesystem::path& dir, const params::ParamTable& table)
-    : variants_{Variant(dir, {}), Variant(dir, {"BLINN"}), Variant(dir, {"PER_FRAGMENT"}),
-                Variant(dir, {"PER_FRAGMENT", "BLINN"})} {
+std::vector<std::string> variant_defines(std::size_t variant) {
+  std::vector<std::string> defines;
+  if (variant & 2) defines.emplace_back("PER_FRAGMENT");
+  if (variant & 1) defines.emplace_back("BLINN");
+  return defines;
+}
+
+std::size_t variant_of(const params::Params& params) {
+  const bool per_fragment = params.shading == "fragment";
+  const bool blinn = params.material.specular_model == "blinn";
+  return std::size_t(per_fragment) * 2 + std::size_t(blinn);
+}
+
+SceneProgram::Variant::Variant(const SceneSources& s, std::size_t index, bool strict)
+    : program(link_program(s.vertex, {variant_defines(index), {s.lighting, s.deform}}, s.fragment,
+                           {variant_defines(index), {s.lighting}})) {
+  const GLuint id = program.get();
+  const auto location = [&](const char* name) {
+    return strict ? uniform_location(id, name) : glGetUniformLocation(id, name);
+  };
+  mv = location("uMVMatrix");
+  p = location("uPMatrix");
+  n = location("uNMatrix");
+  phase = location("uPhase");
+  sampler = location("uSampler");
+}
+
+SceneProgram::SceneProgram(SceneSources sources, const params::ParamTable& table, bool strict)
+    : sources_(std::move(sources)), strict_(strict) {
   for (const auto& def : table.defs()) {
     if (def.uniform.empty()) continue;
     if (def.kind == params::Kind::Choice)
       throw std::logic_error(def.path +
                              ": a choice picks a shader variant, it cannot feed a uniform");
-    ParamUniform u{&def, {}};
+    param_defs_.push_back(&def);
+  }
+  if (!strict_) return;
+  for (std::size_t i = 0; i < kSceneVariants; ++i) prepare(i);
+  for (std::size_t k = 0; k < param_defs_.size(); ++k) {
     bool used = false;
-    for (std::size_t i = 0; i < variants_.size(); ++i) {
-      u.location[i] = glGetUniformLocation(variants_[i].program.get(), def.uniform.c_str());
-      used = used || u.location[i] >= 0;
-    }
+    for (const auto& v : variants_) used = used || v->param_locations[k] >= 0;
     if (!used)
-      throw std::runtime_error("no scene shader variant uses uniform '" + def.uniform +
-                               "', which parameter " + def.path + " feeds");
-    param_uniforms_.push_back(u);
+      throw std::runtime_error("no scene shader variant uses uniform '" + param_defs_[k]->uniform +
+                               "', which parameter " + param_defs_[k]->path + " feeds");
+  }
+}
+
+void SceneProgram::prepare(std::size_t index) { variant(index); }
+
+SceneProgram::Variant& SceneProgram::variant(std::size_t index) {
+  if (failures_[index]) std::rethrow_exception(failures_[index]);
+  if (variants_[index]) return *variants_[index];
+  try {
+    Variant& v = variants_[index].emplace(sources_, index, strict_);
+    for (const auto* def : param_defs_)
+      v.param_locations.push_back(glGetUniformLocation(v.program.get(), def->uniform.c_str()));
+    return v;
+  } catch (...) {
+    variants_[index].reset();
+    failures_[index] = std::current_exception();
+    throw;
   }
 }
 
 void SceneProgram::use_for_frame(const params::Params& params, const glm::mat4& projection,
                                  float phase) {
-  const bool per_fragment = params.shading == "fragment";
-  const bool blinn = params.material.specular_model == "blinn";
-  current_ = std::size_t(per_fragment) * 2 + std::size_t(blinn);
-  const Variant& v = variants_[current_];
+  const std::size_t index = variant_of(params);
+  const Variant& v = variant(index);
+  current_ = index;
   glUseProgram(v.program.get());
   glUniformMatrix4fv(v.p, 1, GL_FALSE, glm::value_ptr(projection));
   glUniform1f(v.phase, phase);
   glUniform1i(v.sampler, 0);
   params::Params values = params;
-  for (const auto& u : param_uniforms_) set_param_uniform(*u.def, u.location[current_], values);
+  for (std::size_t k = 0; k < param_defs_.size(); ++k)
+    set_param_uniform(*param_defs_[k], v.param_locations[k], values);
 }
 
 void SceneProgram::set_object(const glm::mat4& model_view) const {
-  const Variant& v = variants_[current_];
+  const Variant& v = *variants_[current_];
   glUniformMatrix4fv(v.mv, 1, GL_FALSE, glm::value_ptr(model_view));
   glUniformMatrix3fv(v.n, 1, GL_FALSE, glm::value_ptr(normal_matrix(model_view)));
 }

@@ -1,11 +1,14 @@
 // The scene and marker GL programs (shaders/scene.*, shaders/marker.*, with lighting.glsl
-// spliced into the scene's) and their uniforms. The scene shaders are compiled four times
+// spliced into both scene shaders and deform.glsl into the vertex one, or a room's own texts
+// of those two) and their uniforms. The scene shaders are compiled four times
 // (vertex/fragment shading x phong/blinn, via #defines), because a software rasteriser runs
 // both sides of a uniform branch. Uniforms that parameters feed come from the parameter table.
 #pragma once
 
 #include <array>
+#include <exception>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,32 +16,55 @@
 
 #include "params/param_table.hpp"
 #include "render/gl_handles.hpp"
+#include "render/shader_program.hpp"
 
 namespace litstream::render {
 
+// The texts of the scene program: scene.vert and scene.frag, and what is spliced into them.
+struct SceneSources {
+  ShaderText vertex, fragment;
+  ShaderText lighting;  // into both shaders: lightWeighting()
+  ShaderText deform;    // into the vertex shader, after lighting: deform()
+  // The lecture's: shaders/scene.vert, scene.frag, lighting.glsl, deform.glsl (throws when
+  // one cannot be read).
+  static SceneSources from_dir(const std::filesystem::path& shader_dir);
+};
+
+// The variants, by index (per_fragment * 2 + blinn), and their #defines.
+inline constexpr std::size_t kSceneVariants = 4;
+std::vector<std::string> variant_defines(std::size_t variant);
+std::size_t variant_of(const params::Params& params);
+
 class SceneProgram {
  public:
-  // Throws when a shader does not build, or when a uniform the table names is used by no
-  // variant at all (a misspelt name); one variant may leave out what it does not need.
-  SceneProgram(const std::filesystem::path& shader_dir, const params::ParamTable& table);
+  // The lecture's program (`strict`): every variant is built now, and this throws when a
+  // shader does not build or when a uniform the table names is used by no variant at all (a
+  // misspelt name); one variant may leave out what it does not need. A room's own program
+  // (not strict) builds each variant when it is first needed, and may leave out any uniform.
+  SceneProgram(SceneSources sources, const params::ParamTable& table, bool strict);
 
-  // Binds the program and sets everything that is the same for all objects of a frame.
+  // Builds `variant` now unless it is built: throws ShaderCompileError or std::runtime_error
+  // (a link error), and then throws the same again each time, without compiling it again.
+  void prepare(std::size_t variant);
+  // Binds the program and sets everything that is the same for all objects of a frame
+  // (prepares the variant first).
   void use_for_frame(const params::Params& params, const glm::mat4& projection, float phase);
   void set_object(const glm::mat4& model_view) const;
 
  private:
-  // A uniform that a parameter feeds, with its location in each variant (-1: not used there).
-  struct ParamUniform {
-    const params::ParamDef* def;
-    std::array<GLint, 4> location;
-  };
   struct Variant {
-    Variant(const std::filesystem::path& dir, std::vector<std::string> defines);
+    Variant(const SceneSources& sources, std::size_t index, bool strict);
     GlProgram program;
-    GLint mv, p, n, phase, sampler;  // set by the renderer itself, in every variant
+    GLint mv, p, n, phase, sampler;      // set by the renderer itself (-1: a room's leaves it out)
+    std::vector<GLint> param_locations;  // of param_defs_, in order (-1: not used there)
   };
-  std::array<Variant, 4> variants_;  // index: per_fragment * 2 + blinn
-  std::vector<ParamUniform> param_uniforms_;
+  Variant& variant(std::size_t index);
+
+  const SceneSources sources_;
+  const bool strict_;
+  std::vector<const params::ParamDef*> param_defs_;  // the parameters that feed uniforms
+  std::array<std::optional<Variant>, kSceneVariants> variants_;
+  std::array<std::exception_ptr, kSceneVariants> failures_;  // why a variant does not build
   std::size_t current_ = 0;
 };
 

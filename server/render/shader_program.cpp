@@ -7,18 +7,11 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace litstream::render {
 
 namespace {
-
-std::string read_file(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw std::runtime_error(file.string() + ": cannot read shader file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 std::string info_log(GLuint object, bool is_program) {
   GLint length = 0;
@@ -52,30 +45,41 @@ std::optional<LogPosition> first_position(const std::string& log) {
   return LogPosition{std::stoul(m[1].str()), m[2].str()};
 }
 
-GlShader compile(GLenum type, const std::filesystem::path& file, const ShaderSplice& splice) {
-  const std::string source = spliced_source(file, splice);
-  GlShader shader(glCreateShader(type));
+GlShader compile(GLenum type, const ShaderText& shader, const ShaderSplice& splice) {
+  const std::string source = spliced_source(shader.text, splice);
+  GlShader object(glCreateShader(type));
   const char* text = source.c_str();
   const GLint length = static_cast<GLint>(source.size());
-  glShaderSource(shader.get(), 1, &text, &length);
-  glCompileShader(shader.get());
+  glShaderSource(object.get(), 1, &text, &length);
+  glCompileShader(object.get());
   GLint ok = GL_FALSE;
-  glGetShaderiv(shader.get(), GL_COMPILE_STATUS, &ok);
+  glGetShaderiv(object.get(), GL_COMPILE_STATUS, &ok);
   if (ok != GL_TRUE) {
-    const std::string log = info_log(shader.get(), false);
+    const std::string log = info_log(object.get(), false);
     const auto at = first_position(log);
     const bool in_include = at && at->source >= 1 && at->source <= splice.includes.size();
-    const auto& culprit = in_include ? splice.includes[at->source - 1] : file;
-    throw std::runtime_error(culprit.string() + ":" + (at ? at->line : "?") +
-                             ": shader compile error:\n" + log);
+    const auto& culprit = in_include ? splice.includes[at->source - 1].name : shader.name;
+    throw ShaderCompileError(culprit, at ? std::stoi(at->line) : 0, log);
   }
-  return shader;
+  return object;
 }
 
 }  // namespace
 
-std::string spliced_source(const std::filesystem::path& file, const ShaderSplice& splice) {
-  const std::string source = read_file(file);
+ShaderCompileError::ShaderCompileError(std::string file, int line, std::string log)
+    : std::runtime_error(file + ":" + (line > 0 ? std::to_string(line) : "?") +
+                         ": shader compile error:\n" + log),
+      file_(std::move(file)), line_(line), log_(std::move(log)) {}
+
+std::string read_shader_file(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::runtime_error(file.string() + ": cannot read shader file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string spliced_source(const std::string& source, const ShaderSplice& splice) {
   if (splice.defines.empty() && splice.includes.empty()) return source;
   const std::size_t eol = source.find('\n');  // #version must stay the first line
   if (eol == std::string::npos) return source;
@@ -83,7 +87,7 @@ std::string spliced_source(const std::filesystem::path& file, const ShaderSplice
   for (const auto& d : splice.defines) out += "#define " + d + " 1\n";
   for (std::size_t k = 0; k < splice.includes.size(); ++k) {
     out += "#line 1 " + std::to_string(k + 1) + "\n";
-    out += read_file(splice.includes[k]);
+    out += splice.includes[k].text;
     if (out.back() != '\n') out += '\n';
   }
   out += "#line 2 0\n";
@@ -91,10 +95,10 @@ std::string spliced_source(const std::filesystem::path& file, const ShaderSplice
   return out;
 }
 
-GlProgram load_program(const std::filesystem::path& vertex_file,
-                       const std::filesystem::path& fragment_file, const ShaderSplice& splice) {
-  const GlShader vs = compile(GL_VERTEX_SHADER, vertex_file, splice);
-  const GlShader fs = compile(GL_FRAGMENT_SHADER, fragment_file, splice);
+GlProgram link_program(const ShaderText& vertex, const ShaderSplice& vertex_splice,
+                       const ShaderText& fragment, const ShaderSplice& fragment_splice) {
+  const GlShader vs = compile(GL_VERTEX_SHADER, vertex, vertex_splice);
+  const GlShader fs = compile(GL_FRAGMENT_SHADER, fragment, fragment_splice);
   GlProgram program(glCreateProgram());
   glAttachShader(program.get(), vs.get());
   glAttachShader(program.get(), fs.get());
@@ -102,12 +106,18 @@ GlProgram load_program(const std::filesystem::path& vertex_file,
   GLint ok = GL_FALSE;
   glGetProgramiv(program.get(), GL_LINK_STATUS, &ok);
   if (ok != GL_TRUE) {
-    throw std::runtime_error(vertex_file.string() + " + " + fragment_file.string() +
-                             ": shader link error:\n" + info_log(program.get(), true));
+    throw std::runtime_error(vertex.name + " + " + fragment.name + ": shader link error:\n" +
+                             info_log(program.get(), true));
   }
   glDetachShader(program.get(), vs.get());
   glDetachShader(program.get(), fs.get());
   return program;
+}
+
+GlProgram load_program(const std::filesystem::path& vertex_file,
+                       const std::filesystem::path& fragment_file) {
+  return link_program({vertex_file.string(), read_shader_file(vertex_file)}, {},
+                      {fragment_file.string(), read_shader_file(fragment_file)}, {});
 }
 
 GLint uniform_location(GLuint program, const char* name) {

@@ -1,8 +1,10 @@
-// Loads a GLSL ES 3.00 vertex + fragment shader pair from files and links them; errors name
-// the file, the line and carry the driver's info log.
+// Compiles and links GLSL ES 3.00 vertex + fragment shaders, from files or from text with
+// other texts spliced in (lighting.glsl, deform.glsl or a room's own); errors name the file,
+// the line and carry the driver's info log.
 #pragma once
 
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -10,23 +12,49 @@
 
 namespace litstream::render {
 
-// What is spliced into both shaders of a program, after their #version line, in this order:
-// `defines` as "#define NAME 1" lines, then each file of `includes` (e.g. lighting.glsl) whole.
-// "#line" directives keep the line numbers the driver reports those of each file: the
-// shader's own text is source string 0, include k is source string k + 1.
-struct ShaderSplice {
-  std::vector<std::string> defines;
-  std::vector<std::filesystem::path> includes;
+// A shader source and the name its errors go under (its file, e.g. ".../lighting.glsl").
+struct ShaderText {
+  std::string name;
+  std::string text;
 };
 
-// The text the driver compiles for `file` (also what tests and the browser can compare with).
-std::string spliced_source(const std::filesystem::path& file, const ShaderSplice& splice);
+// What is spliced into a shader after its #version line, in this order: `defines` as
+// "#define NAME 1" lines, then each of `includes` whole. "#line" directives keep the line
+// numbers the driver reports those of each text: the shader's own text is source string 0,
+// include k is source string k + 1.
+struct ShaderSplice {
+  std::vector<std::string> defines;
+  std::vector<ShaderText> includes;
+};
 
-// Throws std::runtime_error "FILE:LINE: shader compile error ..." naming the file the error
-// is in (the shader or an include), or a link error naming both files, with the driver's
-// info log; also when a file cannot be read.
+// A driver's compile error: which text it is in (the shader's or an include's name), the
+// line there (0: the log names none) and the whole log.
+class ShaderCompileError : public std::runtime_error {
+ public:
+  ShaderCompileError(std::string file, int line, std::string log);
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }
+  const std::string& log() const { return log_; }
+
+ private:
+  std::string file_;
+  int line_;
+  std::string log_;
+};
+
+// The text of a shader file; throws std::runtime_error naming a file that cannot be read.
+std::string read_shader_file(const std::filesystem::path& file);
+
+// The text the driver compiles for `source` (also what tests and the browser compare with).
+std::string spliced_source(const std::string& source, const ShaderSplice& splice);
+
+// Throws ShaderCompileError ("FILE:LINE: shader compile error ...") for a compile error, or
+// std::runtime_error for a link error naming both shaders, with the driver's info log.
+GlProgram link_program(const ShaderText& vertex, const ShaderSplice& vertex_splice,
+                       const ShaderText& fragment, const ShaderSplice& fragment_splice);
+// The same for two files as they are (also std::runtime_error when one cannot be read).
 GlProgram load_program(const std::filesystem::path& vertex_file,
-                       const std::filesystem::path& fragment_file, const ShaderSplice& splice = {});
+                       const std::filesystem::path& fragment_file);
 
 // Uniform location; throws when the uniform is not active (for uniforms every variant uses).
 GLint uniform_location(GLuint program, const char* name);

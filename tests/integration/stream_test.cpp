@@ -189,7 +189,7 @@ TEST(ServerStream, PngFramesAreTheLosslessPictureOfTheJpegOnes) {
 TEST(ServerStream, ShadersAreServedAsTheyAre) {
   ServerProcess server;
   for (const char* file :
-       {"scene.vert", "scene.frag", "lighting.glsl", "marker.vert", "marker.frag"}) {
+       {"scene.vert", "scene.frag", "lighting.glsl", "deform.glsl", "marker.vert", "marker.frag"}) {
     std::ifstream in(std::string(LITSTREAM_SOURCE_DIR) + "/shaders/" + file, std::ios::binary);
     std::ostringstream text;
     text << in.rdbuf();

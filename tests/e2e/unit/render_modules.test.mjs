@@ -15,7 +15,7 @@ const shaderText = (name) => readFile(new URL(`../../../shaders/${name}`, import
 
 const { Glb } = await load('render/glb.js');
 const { decodeBinaryState, stateFromJson, isFrameState, rotationMatrix } = await load('render/frame-state.js');
-const { spliceShader, compileErrorMessage, variantIndex, VARIANTS } = await load('render/programs.js');
+const { spliceShader, compileErrorMessage, variantIndex, VARIANTS, SHADER_FILES, VERTEX_INCLUDES, FRAGMENT_INCLUDES, createPrograms } = await load('render/programs.js');
 const { MESH_NAMES } = await load('render/meshes.js');
 
 /** A GLB file from a glTF JSON document and a BIN chunk (both padded to 4 bytes as the spec says). */
@@ -237,6 +237,33 @@ test('shader splice: #version, the defines, #line 1 1, lighting.glsl, #line 2 0,
   assert.equal(variantIndex({ shading: 'vertex', material: { specular_model: 'blinn' } }), 1);
   assert.equal(variantIndex({ shading: 'fragment', material: { specular_model: 'phong' } }), 2);
   assert.equal(variantIndex({ shading: 'fragment', material: { specular_model: 'blinn' } }), 3);
+});
+
+test('the vertex shader gets lighting.glsl then deform.glsl, the fragment shader lighting.glsl only', async () => {
+  assert.ok(SHADER_FILES.includes('deform.glsl'), 'deform.glsl is fetched with the others');
+  assert.deepEqual(VERTEX_INCLUDES, ['lighting.glsl', 'deform.glsl']);
+  assert.deepEqual(FRAGMENT_INCLUDES, ['lighting.glsl']);
+  const sources = Object.fromEntries(await Promise.all(SHADER_FILES.map(async (n) => [n, await shaderText(n)])));
+  const texts = [];
+  const gl = new Proxy({}, {
+    get(target, prop) {
+      if (prop === 'shaderSource') return (shader, text) => texts.push(text);
+      if (prop === 'getShaderParameter' || prop === 'getProgramParameter') return () => true;
+      if (prop === 'getActiveUniform') return () => null;
+      if (typeof prop === 'string' && /^[A-Z_0-9]+$/.test(prop)) return prop;
+      return () => ({});
+    },
+  });
+  createPrograms(gl, sources);
+  const [vert, frag] = texts;
+  assert.equal(vert, spliceShader(sources['scene.vert'], [], [sources['lighting.glsl'], sources['deform.glsl']]));
+  assert.equal(frag, spliceShader(sources['scene.frag'], [], [sources['lighting.glsl']]));
+  assert.match(vert, /#line 1 2\n\/\/ The lecture's deformation/, 'deform.glsl is source string 2');
+  assert.doesNotMatch(frag, /void deform\(/, 'the fragment shader has no deform()');
+  const room = { ...sources, 'deform.glsl': 'void deform(inout vec3 p, inout vec3 n, vec3 t, vec2 c, vec3 w) {}\n' };
+  texts.length = 0;
+  createPrograms(gl, room);
+  assert.match(texts[0], /#line 1 2\nvoid deform\(inout vec3 p/, "a room's own deform.glsl in its place");
 });
 
 test('shader errors name the file and line: source string 1 is lighting.glsl', () => {

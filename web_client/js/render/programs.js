@@ -1,9 +1,14 @@
 // The server's own shader files, put together exactly as the server does (docs/scene.md):
-// after the #version line the variant's defines, then "#line 1 1", lighting.glsl, "#line 2 0"
-// and the rest, so that a compile error names the right file and line. Four scene variants
-// (PER_FRAGMENT × BLINN) and the light marker's program.
+// after the #version line the variant's defines, then "#line 1 1", lighting.glsl, (in the
+// vertex shader) "#line 1 2", deform.glsl, then "#line 2 0" and the rest, so that a compile
+// error names the right file and line. Four scene variants (PER_FRAGMENT × BLINN) and the
+// light marker's program.
 
-export const SHADER_FILES = ['scene.vert', 'scene.frag', 'lighting.glsl', 'marker.vert', 'marker.frag'];
+export const SHADER_FILES = ['scene.vert', 'scene.frag', 'lighting.glsl', 'deform.glsl', 'marker.vert', 'marker.frag'];
+
+/** What is spliced into each scene shader, in source-string order 1, 2, … */
+export const VERTEX_INCLUDES = ['lighting.glsl', 'deform.glsl'];
+export const FRAGMENT_INCLUDES = ['lighting.glsl'];
 
 /** The scene program's variants in the server's order; the index is variantIndex(). */
 export const VARIANTS = [[], ['BLINN'], ['PER_FRAGMENT'], ['PER_FRAGMENT', 'BLINN']];
@@ -55,12 +60,14 @@ export async function fetchShaderSources(base, fetchFn = (...a) => globalThis.fe
 /**
  * Compiles and links every program. Returns {scene: [4 programs], marker}; each program is
  * {program, uniforms: Map(name → {location, type})}. Throws "file:line: …" on an error.
+ * A room's own lighting.glsl or deform.glsl is passed in `sources` under the same name.
  */
 export function createPrograms(gl, sources) {
-  const lighting = [sources['lighting.glsl']];
+  const vertexIncludes = VERTEX_INCLUDES.map((name) => sources[name]);
+  const fragmentIncludes = FRAGMENT_INCLUDES.map((name) => sources[name]);
   const scene = VARIANTS.map((defines) => link(gl,
-    compile(gl, gl.VERTEX_SHADER, 'scene.vert', spliceShader(sources['scene.vert'], defines, lighting), ['lighting.glsl']),
-    compile(gl, gl.FRAGMENT_SHADER, 'scene.frag', spliceShader(sources['scene.frag'], defines, lighting), ['lighting.glsl']),
+    compile(gl, gl.VERTEX_SHADER, 'scene.vert', spliceShader(sources['scene.vert'], defines, vertexIncludes), VERTEX_INCLUDES),
+    compile(gl, gl.FRAGMENT_SHADER, 'scene.frag', spliceShader(sources['scene.frag'], defines, fragmentIncludes), FRAGMENT_INCLUDES),
     'scene.vert + scene.frag'));
   const marker = link(gl,
     compile(gl, gl.VERTEX_SHADER, 'marker.vert', sources['marker.vert']),
