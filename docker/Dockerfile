@@ -55,10 +55,11 @@ FROM ${DEBIAN_SLIM_IMAGE} AS runtime
 #   libopengl0                   glvnd's libOpenGL (CMake's OpenGL::EGL target links it)
 #   libegl-mesa0 libgl1-mesa-dri  Mesa's EGL vendor and its drivers (llvmpipe: CPU rendering)
 #   libturbojpeg0 libpng16-16 libboost-program-options1.74.0  what the binary links
+#   glslang-tools                glslangValidator, which checks a room's own shader (run as a child)
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       libegl1 libgles2 libglvnd0 libopengl0 libegl-mesa0 libgl1-mesa-dri \
-      libturbojpeg0 libpng16-16 libboost-program-options1.74.0 \
+      libturbojpeg0 libpng16-16 libboost-program-options1.74.0 glslang-tools \
  && rm -rf /var/lib/apt/lists/*
 
 # glvnd's vendor file for the NVIDIA driver. The NVIDIA container toolkit mounts the driver's

@@ -6,7 +6,8 @@ want=${1:-build}
 
 packages=(cmake g++ make pkg-config libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
           libopengl-dev libglm-dev libjpeg62-turbo-dev libboost-dev libboost-program-options-dev libturbojpeg0-dev
-          nlohmann-json3-dev libpng-dev)
+          nlohmann-json3-dev libpng-dev
+          glslang-tools)  # glslangValidator: the shader checker's GLSL front end (server/shader/)
 if [ "$want" = test ]; then
   # ccache: the builds (scripts/build.sh, scripts/sanitize.sh) recompile only what
   # changed since the last run on this machine, in any clone. lld: the sanitizer builds' linker.

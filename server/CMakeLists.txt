@@ -27,6 +27,7 @@ target_compile_definitions(litstream_common PUBLIC LITSTREAM_VERSION="${PROJECT_
 add_subdirectory(params)
 add_subdirectory(protocol)
 add_subdirectory(encode)
+add_subdirectory(shader)
 add_subdirectory(render)
 add_subdirectory(stream)
 add_subdirectory(ws)

@@ -6,5 +6,5 @@ add_library(litstream_render STATIC
   scene_layout.cpp scene_meshes.cpp draw_culling.cpp frame_draws.cpp renderer.cpp glb_writer.cpp gltf_mesh.cpp gltf_param_extras.cpp texture_bytes.cpp
   scene_gltf.cpp)
 litstream_expose(litstream_render render PUBLIC)
-target_link_libraries(litstream_render PUBLIC litstream_params glm::glm OpenGL::EGL GLES3::GLES3
+target_link_libraries(litstream_render PUBLIC litstream_params litstream_shader glm::glm OpenGL::EGL GLES3::GLES3
                       litstream_common PRIVATE litstream_encode libjpeg-turbo::turbojpeg)

@@ -79,22 +79,6 @@ std::string read_shader_file(const std::filesystem::path& file) {
   return text.str();
 }
 
-std::string spliced_source(const std::string& source, const ShaderSplice& splice) {
-  if (splice.defines.empty() && splice.includes.empty()) return source;
-  const std::size_t eol = source.find('\n');  // #version must stay the first line
-  if (eol == std::string::npos) return source;
-  std::string out = source.substr(0, eol + 1);
-  for (const auto& d : splice.defines) out += "#define " + d + " 1\n";
-  for (std::size_t k = 0; k < splice.includes.size(); ++k) {
-    out += "#line 1 " + std::to_string(k + 1) + "\n";
-    out += splice.includes[k].text;
-    if (out.back() != '\n') out += '\n';
-  }
-  out += "#line 2 0\n";
-  out += source.substr(eol + 1);
-  return out;
-}
-
 GlProgram link_program(const ShaderText& vertex, const ShaderSplice& vertex_splice,
                        const ShaderText& fragment, const ShaderSplice& fragment_splice) {
   const GlShader vs = compile(GL_VERTEX_SHADER, vertex, vertex_splice);

@@ -9,23 +9,14 @@
 #include <vector>
 
 #include "render/gl_handles.hpp"
+#include "shader/splice.hpp"
 
 namespace litstream::render {
 
-// A shader source and the name its errors go under (its file, e.g. ".../lighting.glsl").
-struct ShaderText {
-  std::string name;
-  std::string text;
-};
-
-// What is spliced into a shader after its #version line, in this order: `defines` as
-// "#define NAME 1" lines, then each of `includes` whole. "#line" directives keep the line
-// numbers the driver reports those of each text: the shader's own text is source string 0,
-// include k is source string k + 1.
-struct ShaderSplice {
-  std::vector<std::string> defines;
-  std::vector<ShaderText> includes;
-};
+// The texts and how they are spliced: shader/splice.hpp (the checker splices the same way).
+using shader::ShaderSplice;
+using shader::ShaderText;
+using shader::spliced_source;
 
 // A driver's compile error: which text it is in (the shader's or an include's name), the
 // line there (0: the log names none) and the whole log.
@@ -44,9 +35,6 @@ class ShaderCompileError : public std::runtime_error {
 
 // The text of a shader file; throws std::runtime_error naming a file that cannot be read.
 std::string read_shader_file(const std::filesystem::path& file);
-
-// The text the driver compiles for `source` (also what tests and the browser compare with).
-std::string spliced_source(const std::string& source, const ShaderSplice& splice);
 
 // Throws ShaderCompileError ("FILE:LINE: shader compile error ...") for a compile error, or
 // std::runtime_error for a link error naming both shaders, with the driver's info log.

@@ -3,6 +3,7 @@ litstream_test(params_test SOURCES params_test.cpp LIBS litstream_params LABELS 
 litstream_test(params_doc_test SOURCES params_doc/params_doc_test.cpp params_doc/markdown_table.cpp
                LIBS litstream_params litstream_render LABELS unit)
 add_subdirectory(render)
+add_subdirectory(shader)
 add_subdirectory(stream)
 add_subdirectory(net)
 litstream_test(protocol_test SOURCES protocol_test.cpp LIBS litstream_protocol LABELS unit)
