@@ -5,10 +5,10 @@ add_library(litstream_net STATIC routes.cpp static_files.cpp origin_policy.cpp r
             auth_throttle.cpp request_auth.cpp class_api.cpp room_listing.cpp
             process_cpu.cpp server_load.cpp
             teacher_session.cpp client_address.cpp request_client.cpp client_rates.cpp
-            viewer_list.cpp)
+            viewer_list.cpp shader_jobs.cpp shader_api.cpp)
 litstream_expose(litstream_net net PUBLIC)
 target_compile_definitions(litstream_net PUBLIC BOOST_ASIO_NO_DEPRECATED)
-target_link_libraries(litstream_net PUBLIC litstream_stream litstream_params litstream_protocol
+target_link_libraries(litstream_net PUBLIC litstream_stream litstream_shader litstream_params litstream_protocol
                       litstream_common litstream_ws Boost::boost Threads::Threads)
 
 # litstream-probe: fps and change-to-frame latency of a running server (see stream_probe.hpp).

@@ -12,6 +12,7 @@
 #include "net/request_auth.hpp"
 #include "net/responses.hpp"
 #include "net/room_listing.hpp"
+#include "net/shader_api.hpp"
 #include "net/static_files.hpp"
 #include "net/viewer_list.hpp"
 #include "params/param_json.hpp"
@@ -394,6 +395,7 @@ void handle_request(ServerState& state, const Route& route, Request&& req, Send 
     case Resource::Frame:
     case Resource::FramePng:
     case Resource::SceneGlb:
+    case Resource::RoomShader:
     case Resource::BadRoom: break;
   }
   std::optional<Response> err;
@@ -406,6 +408,8 @@ void handle_request(ServerState& state, const Route& route, Request&& req, Send 
   }
   if (route.resource == Resource::Params) return send(handle_params(state, *room, req, client));
   if (route.resource == Resource::SceneGlb) return send(handle_scene_glb(state, *room, route, req));
+  if (route.resource == Resource::RoomShader)
+    return handle_shader(state, std::move(room), req, std::move(send), client);
   handle_frame(state, std::move(room), route, req, std::move(send));
 }
 

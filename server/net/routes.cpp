@@ -16,6 +16,7 @@ Resource room_resource(std::string_view rest) {
   if (rest == "schema") return Resource::Schema;
   if (rest == "lock") return Resource::RoomLock;
   if (rest == "viewers") return Resource::RoomViewers;
+  if (rest == "shader") return Resource::RoomShader;
   return Resource::NotFound;
 }
 
@@ -32,6 +33,7 @@ Route route(std::string_view target) {
   else if (p == "/metrics") r.resource = Resource::Metrics;
   else if (p == "/api/schema") r.resource = Resource::Schema;
   else if (p == "/api/params") r.resource = Resource::Params;
+  else if (p == "/api/shader") r.resource = Resource::RoomShader;
   else if (p == "/api/frame.jpg") r.resource = Resource::Frame;
   else if (p == "/api/frame.png") r.resource = Resource::FramePng;
   else if (p == "/api/scene.glb") r.resource = Resource::SceneGlb;

@@ -31,6 +31,7 @@ enum class Resource {
   Shader,       // /shaders/{file}: the GLSL sources the renderer compiles, as they are
   Texture,      // /textures/{name}: a texture's exact texels (PNG, or the JPEG file)
   RoomViewers,  // /api/rooms/{room}/viewers: each viewer's link (the teacher)
+  RoomShader,   // /api/shader, /api/rooms/{room}/shader: the room's own lighting/deform source
 };
 
 struct Route {

@@ -81,6 +81,12 @@ ServerState::ServerState(ServeConfig cfg)
       rooms_(
           table_, metrics_, config_.max_rooms, [this] { render_.wake(); },
           registry_options(config_, store_, spotlights_, renders_)) {
+  try {
+    checker_ = std::make_unique<const shader::ShaderChecker>(
+        shader::LectureShaders::from_dir(config_.shader_dir));
+  } catch (const std::exception& e) {
+    log::warn("shader", std::string("rooms cannot have their own shaders: ") + e.what());
+  }
   restore_saved();
   store_.start([this] {
     std::vector<std::shared_ptr<stream::Room>> list;
@@ -89,7 +95,9 @@ ServerState::ServerState(ServeConfig cfg)
     out.rooms.reserve(list.size());
     for (const auto& r : list) {
       const auto st = r->state();
-      out.rooms.push_back({r->name(), st->json, st->version, r->token_hash(), r->locked()});
+      const auto sh = r->shader();
+      out.rooms.push_back({r->name(), st->json, st->version, r->token_hash(), r->locked(),
+                           sh->version, sh->sources.lighting, sh->sources.deform});
     }
     out.spotlights = spotlights_.all();
     out.renders = renders_.all();
@@ -117,6 +125,7 @@ void ServerState::restore_saved() {
     init.version = saved.version;
     init.token = saved.token;
     init.locked = saved.locked;
+    init.shader = {saved.shader_version, {saved.lighting, saved.deform}};
     rooms_.restore(saved.name, p, std::move(init));
   }
   spotlights_.restore(saved_state.spotlights);

@@ -6,7 +6,9 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <exception>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -17,7 +19,9 @@
 #include "net/client_rates.hpp"
 #include "net/origin_policy.hpp"
 #include "net/process_cpu.hpp"
+#include "net/shader_jobs.hpp"
 #include "params/param_table.hpp"
+#include "shader/shader_check.hpp"
 #include "stream/class_renders.hpp"
 #include "stream/metrics.hpp"
 #include "stream/render_service.hpp"
@@ -166,6 +170,17 @@ class ServerState {
                 stream::SnapshotDone done,
                 stream::ImageEncoding encoding = stream::ImageEncoding::Jpeg);
 
+  // Rooms' own shaders (net/shader_api.cpp): the checker (null when the lecture's shaders
+  // could not be read at start), its worker thread (false: too many checks queued), and a
+  // program variant built on the first render thread (see RenderService::try_shader).
+  const shader::ShaderChecker* shader_checker() const { return checker_.get(); }
+  bool post_shader_check(std::function<void()> job) { return shader_jobs_.post(std::move(job)); }
+  bool try_shader(std::shared_ptr<stream::Room> room,
+                  std::shared_ptr<const shader::SceneShader> shader, std::size_t variant,
+                  std::function<void(std::exception_ptr)> built) {
+    return render_.try_shader(std::move(room), std::move(shader), variant, std::move(built));
+  }
+
   // Sessions to be closed at shutdown: every add is undone by a remove in the destructor.
   void add_session(const std::shared_ptr<Closable>& session) { sessions_.add(session); }
   void remove_session(const Closable* session) { sessions_.remove(session); }
@@ -202,6 +217,8 @@ class ServerState {
   AuthThrottle auth_throttle_;
   ClientRates proxied_rates_;
   stream::RoomRegistry rooms_;
+  std::unique_ptr<const shader::ShaderChecker> checker_;
+  ShaderJobs shader_jobs_;  // after rooms_ and render_: its jobs use them, and it ends first
   SessionSet sessions_;
   std::atomic<bool> stopping_{false};
   std::atomic<std::size_t> viewers_{0};

@@ -7,6 +7,7 @@
 #include "net/request_client.hpp"
 #include "net/request_guard.hpp"
 #include "net/responses.hpp"
+#include "net/shader_api.hpp"
 #include "protocol/messages.hpp"
 #include "stream/room.hpp"
 
@@ -152,6 +153,10 @@ void WebsocketSession::queue_text(std::string text) {
 void WebsocketSession::on_class_state(const stream::ClassState& held) {
   queue_text(protocol::wire_text(protocol::ClassMessage{held.locked, held.spotlight,
                                                         stream::render_choice_name(held.render)}));
+}
+
+void WebsocketSession::on_shader(stream::ShaderStatePtr state) {
+  queue_text(shader_message(state_, *state));
 }
 
 void WebsocketSession::on_frame(stream::FramePtr frame) {

@@ -42,6 +42,7 @@ class WebsocketSession : public std::enable_shared_from_this<WebsocketSession>,
   void on_frame(stream::FramePtr frame) override;
   void on_frame_state(stream::FrameStatePtr state) override;
   void on_params(stream::ParamsStatePtr state) override;
+  void on_shader(stream::ShaderStatePtr state) override;  // one "shader" message
   void shutdown() override;
   void on_room_closed() override;  // the room was deleted: close (1001, "room deleted")
   void on_render_error(const std::string& message) override;     // one "error" message, path ""

@@ -17,8 +17,8 @@ inline constexpr std::array<std::string_view, sizeof...(Messages)> kTypesOf{Mess
 
 // What the server sends, to a viewer (/ws) or the teacher's grid (/api/class/ws).
 inline constexpr auto kServerMessageTypes =
-    kTypesOf<FrameMessage, ParamsMessage, StatsMessage, ErrorMessage, AuthReply, ClassMessage,
-             StateMessage, ViewReply, RoomsMessage, TileMessage>;
+    kTypesOf<FrameMessage, ParamsMessage, ShaderMessage, StatsMessage, ErrorMessage, AuthReply,
+             ClassMessage, StateMessage, ViewReply, RoomsMessage, TileMessage>;
 
 // What the server reads from a client.
 inline constexpr auto kClientMessageTypes = kTypesOf<ParamsRequest, AuthRequest, ViewRequest>;

@@ -37,6 +37,20 @@ struct ParamsMessage {
   Json params;
 };
 
+// The room's shader (docs/api.md, GET /api/rooms/{room}/shader has the same keys): on connect
+// when it is the room's own, and after every change. Each file's source, and its origin:
+// "lecture" (the lecture's own file) or "room" (the room's own text).
+struct ShaderFile {
+  std::string source;
+  bool own = false;
+};
+struct ShaderMessage {
+  static constexpr std::string_view kType = "shader";
+  std::uint64_t version = 0;
+  ShaderFile lighting;
+  ShaderFile deform;
+};
+
 // Once a second, for this viewer.
 struct StatsMessage {
   static constexpr std::string_view kType = "stats";
@@ -136,6 +150,20 @@ inline void to_json(Json& j, const FrameMessage& m) {
 
 inline void to_json(Json& j, const ParamsMessage& m) {
   j = Json{{"type", m.kType}, {"version", m.version}, {"params", m.params}};
+}
+
+inline void to_json(Json& j, const ShaderFile& f) {
+  j = Json{{"source", f.source}, {"origin", f.own ? "room" : "lecture"}};
+}
+
+// The document of GET /api/rooms/{room}/shader: the message without its type.
+inline Json shader_document(const ShaderMessage& m) {
+  return Json{{"lighting", m.lighting}, {"deform", m.deform}, {"version", m.version}};
+}
+
+inline void to_json(Json& j, const ShaderMessage& m) {
+  j = Json{{"type", m.kType}};
+  for (const auto& [key, value] : shader_document(m).items()) j[key] = value;
 }
 
 inline void to_json(Json& j, const StatsMessage& m) {

@@ -63,8 +63,8 @@ struct Renderer::Impl {
       room_programs.splice(room_programs.begin(), room_programs, found);  // most recent first
     } else {
       SceneSources sources = lecture;
-      sources.lighting.text = shader.lighting;
-      sources.deform.text = shader.deform;
+      if (shader.lighting) sources.lighting = {"lighting.glsl", *shader.lighting};
+      if (shader.deform) sources.deform = {"deform.glsl", *shader.deform};
       room_programs.push_front({shader, std::make_unique<SceneProgram>(sources, table, false)});
       if (room_programs.size() > kRoomPrograms) room_programs.pop_back();
     }
@@ -115,6 +115,7 @@ void Renderer::render(const params::Params& params, double t, RgbaFrame& out,
   const auto start = Clock::now();
   const int width = params.stream.width, height = params.stream.height;
   const GLuint texture = r.textures.get(params.texture);  // may throw before any GL state changes
+  if (shader && !shader->own()) shader = nullptr;
   SceneProgram& program = shader ? r.room_program(*shader) : r.scene_program;
   if (shader) {
     try {  // before any GL state changes, as the texture

@@ -5,10 +5,12 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "params/params.hpp"
+#include "shader/scene_shader.hpp"
 
 namespace litstream::render {
 
@@ -26,13 +28,7 @@ struct RenderStageTimes {
   double readback_ms = 0.0;
 };
 
-// A room's own lighting.glsl and deform.glsl texts, in place of the lecture's (checked before
-// they get here: shader/shader_check.hpp).
-struct SceneShader {
-  std::string lighting;
-  std::string deform;
-  bool operator==(const SceneShader&) const = default;
-};
+using shader::SceneShader;  // a room's own shader texts (shader/scene_shader.hpp)
 
 // An EGL display, opaque here (EGLDisplay): which one a renderer draws on.
 using DisplayId = void*;
@@ -68,8 +64,8 @@ class Renderer {
   // Throws (render_errors.hpp) FrameInputError for a texture that cannot be loaded (the
   // renderer stays usable), ContextLostError when the context was reset or lost (the renderer
   // is unusable: make a new one), std::runtime_error for another GL error.
-  // `shader`: a room's own texts (null: the lecture's); its program is built on first use and
-  // kept for the next frames; one that does not build throws FrameInputError.
+  // `shader`: a room's own texts (null or none own: the lecture's); its program is built on first
+  // use and kept for the next frames; one that does not build throws FrameInputError.
   void render(const params::Params& params, double t, RgbaFrame& out,
               const SceneShader* shader = nullptr);
   // Builds `shader`'s program variant `variant` (render/scene_program.hpp: 0..3) now, as

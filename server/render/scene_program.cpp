@@ -47,13 +47,6 @@ SceneSources SceneSources::from_dir(const std::filesystem::path& dir) {
   return {file("scene.vert"), file("scene.frag"), file("lighting.glsl"), file("deform.glsl")};
 }
 
-std::vector<std::string> variant_defines(std::size_t variant) {
-  std::vector<std::string> defines;
-  if (variant & 2) defines.emplace_back("PER_FRAGMENT");
-  if (variant & 1) defines.emplace_back("BLINN");
-  return defines;
-}
-
 std::size_t variant_of(const params::Params& params) {
   const bool per_fragment = params.shading == "fragment";
   const bool blinn = params.material.specular_model == "blinn";

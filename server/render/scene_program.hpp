@@ -30,9 +30,9 @@ struct SceneSources {
   static SceneSources from_dir(const std::filesystem::path& shader_dir);
 };
 
-// The variants, by index (per_fragment * 2 + blinn), and their #defines.
-inline constexpr std::size_t kSceneVariants = 4;
-std::vector<std::string> variant_defines(std::size_t variant);
+// The variants (shader/scene_shader.hpp), and the one a frame of `params` draws with.
+using shader::kSceneVariants;
+using shader::variant_defines;
 std::size_t variant_of(const params::Params& params);
 
 class SceneProgram {

@@ -59,17 +59,12 @@ GlShader compile(GLenum type, const ShaderText& shader, const ShaderSplice& spli
     const auto at = first_position(log);
     const bool in_include = at && at->source >= 1 && at->source <= splice.includes.size();
     const auto& culprit = in_include ? splice.includes[at->source - 1].name : shader.name;
-    throw ShaderCompileError(culprit, at ? std::stoi(at->line) : 0, log);
+    throw ShaderCompileError(culprit, at ? std::stoi(at->line) : 0, log, type == GL_VERTEX_SHADER);
   }
   return object;
 }
 
 }  // namespace
-
-ShaderCompileError::ShaderCompileError(std::string file, int line, std::string log)
-    : std::runtime_error(file + ":" + (line > 0 ? std::to_string(line) : "?") +
-                         ": shader compile error:\n" + log),
-      file_(std::move(file)), line_(line), log_(std::move(log)) {}
 
 std::string read_shader_file(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);

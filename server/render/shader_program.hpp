@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "render/gl_handles.hpp"
+#include "shader/scene_shader.hpp"
 #include "shader/splice.hpp"
 
 namespace litstream::render {
@@ -18,20 +19,7 @@ using shader::ShaderSplice;
 using shader::ShaderText;
 using shader::spliced_source;
 
-// A driver's compile error: which text it is in (the shader's or an include's name), the
-// line there (0: the log names none) and the whole log.
-class ShaderCompileError : public std::runtime_error {
- public:
-  ShaderCompileError(std::string file, int line, std::string log);
-  const std::string& file() const { return file_; }
-  int line() const { return line_; }
-  const std::string& log() const { return log_; }
-
- private:
-  std::string file_;
-  int line_;
-  std::string log_;
-};
+using shader::ShaderCompileError;  // shader/scene_shader.hpp
 
 // The text of a shader file; throws std::runtime_error naming a file that cannot be read.
 std::string read_shader_file(const std::filesystem::path& file);

@@ -228,6 +228,30 @@ std::vector<CompilerMessage> glslang_errors(std::string_view output) {
   return out;
 }
 
+std::vector<CompilerMessage> driver_errors(std::string_view log) {
+  std::vector<CompilerMessage> out = glslang_errors(log);
+  for (std::string_view line : lines_of(log)) {
+    CompilerMessage m;
+    std::string_view rest = line;
+    if (!read_position(rest, m.source, m.line) || !rest.starts_with("(")) continue;
+    rest.remove_prefix(1);
+    auto [p, ec] = std::from_chars(rest.data(), rest.data() + rest.size(), m.column);
+    if (ec != std::errc() || !std::string_view(p, rest.data() + rest.size()).starts_with("): "))
+      continue;
+    rest = std::string_view(p + 3, std::size_t(rest.data() + rest.size() - p - 3));
+    if (!rest.starts_with("error: ")) continue;  // warnings are not refusals
+    rest.remove_prefix(7);
+    m.text = std::string(rest);
+    out.push_back(std::move(m));
+  }
+  if (out.empty()) {
+    std::string_view whole = log;
+    while (!whole.empty() && (whole.back() == '\n' || whole.back() == ' ')) whole.remove_suffix(1);
+    out.push_back({-1, 0, std::string(whole.substr(0, 500))});
+  }
+  return out;
+}
+
 std::vector<CompilerMessage> loop_problems(std::string_view tree, long limit) {
   const std::vector<Node> nodes = parse_tree(tree);
   std::map<std::string, std::size_t> functions;  // key → its definition node

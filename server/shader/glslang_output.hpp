@@ -15,12 +15,17 @@ struct CompilerMessage {
   int source = -1;
   int line = 0;
   std::string text;
+  int column = 0;  // from 1, where the compiler names one (Mesa does, glslang does not)
   bool operator==(const CompilerMessage&) const = default;
 };
 
 // The errors of glslang's output ("ERROR: 1:12: 'x' : undeclared identifier"), without its
 // closing lines ("compilation terminated", "N compilation errors").
 std::vector<CompilerMessage> glslang_errors(std::string_view output);
+
+// The errors of a GL driver's info log: Mesa's "0:12(5): error: `x' undeclared" (with a
+// column) and the "ERROR: 0:12: ..." of others; a log with neither is one message.
+std::vector<CompilerMessage> driver_errors(std::string_view log);
 
 // The for loops of a syntax tree (glslangValidator -i) that run more than `limit` times, or
 // whose nested loops (their bodies, and the functions called there) run more than `limit`

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "shader/glslang_runner.hpp"
+#include "shader/scene_shader.hpp"
 #include "shader/source_rules.hpp"
 #include "shader/splice.hpp"
 
@@ -57,9 +58,10 @@ int column_of(std::string_view line, std::string_view token) {
   return 0;
 }
 
-// The first 'quoted' token of a compiler message ("'foo' : undeclared identifier").
+// The first 'quoted' token of a compiler message ("'foo' : undeclared identifier", Mesa's
+// "`foo' undeclared").
 std::string_view quoted_token(std::string_view text) {
-  const auto a = text.find('\'');
+  const auto a = text.find_first_of("'`");
   if (a == std::string_view::npos) return {};
   const auto b = text.find('\'', a + 1);
   if (b == std::string_view::npos) return {};
@@ -80,8 +82,7 @@ std::string_view stage_file(Stage stage) {
 // The splice of variant `v` of `stage`, with `set`'s texts.
 ShaderSplice splice_of(Stage stage, std::size_t v, const ShaderSet& set) {
   ShaderSplice s;
-  if (v & 2) s.defines.emplace_back("PER_FRAGMENT");
-  if (v & 1) s.defines.emplace_back("BLINN");
+  s.defines = variant_defines(v);
   s.includes.push_back({"lighting.glsl", set.lighting});
   if (stage == Stage::Vertex) s.includes.push_back({"deform.glsl", set.deform});
   return s;
@@ -124,7 +125,9 @@ Diagnostic map_position(const CompilerMessage& m, Stage stage, const ShaderSet& 
   if (in && set.edited.contains(*in)) {
     const std::string& text = set.text(*in);
     const int line = std::clamp(m.line, 1, std::max(1, line_count(text)));
-    return {*in, line, column_of(line_of(text, line), quoted_token(m.text)), m.text};
+    const int column =
+        m.column > 0 ? m.column : column_of(line_of(text, line), quoted_token(m.text));
+    return {*in, line, column, m.text};
   }
   // In the lecture's text: the student's file the lecture calls into is the suspect.
   File to = set.edited.contains(File::Lighting) ? File::Lighting : File::Deform;
@@ -189,7 +192,7 @@ CheckResult ShaderChecker::check(const ShaderSet& set) const {
     Stage stage;
   };
   std::vector<Unit> units;
-  for (std::size_t v = 0; v < 4; ++v) {
+  for (std::size_t v = 0; v < kSceneVariants; ++v) {
     for (Stage stage : {Stage::Vertex, Stage::Fragment}) {
       const bool vertex = stage == Stage::Vertex;
       Unit u{std::string(vertex ? "v" : "f") + std::to_string(v) + (vertex ? ".vert" : ".frag"),

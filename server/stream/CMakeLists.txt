@@ -8,5 +8,5 @@ add_library(litstream_stream STATIC metrics.cpp room.cpp room_registry.cpp rende
             class_renders.cpp
             spotlights.cpp tile_feed.cpp link_meter.cpp link_summary.cpp)
 litstream_expose(litstream_stream stream PUBLIC)
-target_link_libraries(litstream_stream PUBLIC litstream_params litstream_protocol litstream_common Threads::Threads
+target_link_libraries(litstream_stream PUBLIC litstream_params litstream_protocol litstream_shader litstream_common Threads::Threads
                       PRIVATE litstream_render litstream_encode)

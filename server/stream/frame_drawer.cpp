@@ -27,7 +27,8 @@ void FrameDrawer::draw(RendererSlot& slot, int buffer, std::shared_ptr<Room> roo
   std::string error;
   auto& rgba = scheduler_.pixels(buffer);
   try {
-    slot.renderer->render(job.state->params, job.time, rgba);
+    slot.renderer->render(job.state->params, job.time, rgba,
+                          job.shader ? &job.shader->sources : nullptr);
     if (repair_.inject_context_loss())  // test only: handled exactly as a real loss
       throw render::ContextLostError(std::string("GL context lost (injected by ") +
                                      kFaultInjectEnv + ")");
@@ -57,6 +58,16 @@ void FrameDrawer::draw(RendererSlot& slot, int buffer, std::shared_ptr<Room> roo
   }
   encoders_.push(
       EncodeJob{std::move(room), std::move(done), std::move(job), buffer, &rgba, start, encoding});
+}
+
+void FrameDrawer::try_shader(RendererSlot& slot, const ShaderTrial& trial) {
+  std::exception_ptr error;
+  try {
+    slot.renderer->prepare_shader(*trial.shader, trial.variant);
+  } catch (...) {
+    error = std::current_exception();
+  }
+  trial.built(error);
 }
 
 void FrameDrawer::send_frame_state(Room& room, const RenderJob& job) {

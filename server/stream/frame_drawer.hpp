@@ -30,6 +30,8 @@ class FrameDrawer {
   // counts the failure and gives the buffer back.
   void draw(RendererSlot& slot, int buffer, std::shared_ptr<Room> room, RenderJob job,
             SnapshotDone done, ImageEncoding encoding = ImageEncoding::Jpeg);
+  // Builds the trial's shader variant with the slot's renderer and tells `trial.built`.
+  void try_shader(RendererSlot& slot, const ShaderTrial& trial);
   // The frame state of `job` to the room's browser-mode viewers (no GL: it is computed).
   void send_frame_state(Room& room, const RenderJob& job);
 

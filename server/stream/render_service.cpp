@@ -103,6 +103,18 @@ std::future<FramePtr> RenderService::snapshot(std::shared_ptr<Room> room, std::o
   return future;
 }
 
+bool RenderService::try_shader(std::shared_ptr<Room> room,
+                               std::shared_ptr<const shader::SceneShader> shader,
+                               std::size_t variant, std::function<void(std::exception_ptr)> built) {
+  // A refusal (renderer being rebuilt, shutting down) comes through `done`, as for a frame.
+  SnapshotDone refused = [built](FramePtr, const std::string& why) {
+    built(std::make_exception_ptr(std::runtime_error(why)));
+  };
+  return parts_->scheduler.queue_snapshot(
+      Snapshot{std::move(room), std::nullopt, std::move(refused), ImageEncoding::Jpeg,
+               ShaderTrial{std::move(shader), variant, std::move(built)}});
+}
+
 RendererInfo RenderService::info() const { return parts_->lifecycle.info(); }
 
 RendererHealth RenderService::health() const { return parts_->repair.health(); }

@@ -50,6 +50,13 @@ class RenderService {
   std::future<FramePtr> snapshot(std::shared_ptr<Room> room, std::optional<double> t,
                                  ImageEncoding encoding = ImageEncoding::Jpeg);
 
+  // Builds variant `variant` of `shader` on the first render thread, between frames as a
+  // snapshot is drawn (render_types.hpp, ShaderTrial); false (and `built` is never called)
+  // when too many snapshots are queued. `built` is called on that thread, or with the reason
+  // when the renderer is being rebuilt or the service stops.
+  bool try_shader(std::shared_ptr<Room> room, std::shared_ptr<const shader::SceneShader> shader,
+                  std::size_t variant, std::function<void(std::exception_ptr)> built);
+
   RendererInfo info() const;  // of the current renderer (it may have been rebuilt)
   // The textures a renderer can show with textures from `texture_dir`: built-in, then files.
   static std::vector<std::string> texture_names(const std::filesystem::path& texture_dir);

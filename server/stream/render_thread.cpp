@@ -155,6 +155,12 @@ void RenderThread::draw_snapshot(Lock& lock, Claim& claim) {
   Snapshot& s = claim.snapshot;
   const Room* room = s.room.get();
   lock.unlock();
+  if (s.trial) {  // a shader to build, no frame: the buffer goes back unused
+    parts_.drawer.try_shader(slot_, *s.trial);
+    lock.lock();
+    parts_.scheduler.finish(lock, room, claim.buffer);
+    return;
+  }
   RenderJob job = s.room->snapshot_job(s.t);
   parts_.drawer.draw(slot_, claim.buffer, std::move(s.room), std::move(job), std::move(s.done),
                      s.encoding);

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstddef>
+#include <exception>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -11,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "shader/scene_shader.hpp"
 #include "stream/frame.hpp"
 #include "stream/render_recovery.hpp"
 
@@ -61,12 +63,23 @@ using SnapshotDone = std::function<void(FramePtr frame, const std::string& error
 // service and exits with kExitRendererGaveUp (within kGiveUpGrace, or the process exits).
 using GiveUp = std::function<void(const std::string& why)>;
 
-// One frame of a room at animation time `t` (now when nullopt), asked outside the schedule.
+// A room's new shader tried on the primary render thread before it goes live: one program
+// variant built (render::Renderer::prepare_shader) in its renderer, as a frame would build it.
+// `built` gets null, or why it does not build (shader::ShaderCompileError for a compile error).
+struct ShaderTrial {
+  std::shared_ptr<const shader::SceneShader> shader;
+  std::size_t variant = 0;
+  std::function<void(std::exception_ptr error)> built;
+};
+
+// One frame of a room at animation time `t` (now when nullopt), asked outside the schedule;
+// or, with `trial`, no frame but a shader variant built (then `done` only answers a refusal).
 struct Snapshot {
   std::shared_ptr<Room> room;
   std::optional<double> t;
   SnapshotDone done;
   ImageEncoding encoding = ImageEncoding::Jpeg;
+  std::optional<ShaderTrial> trial;
 };
 
 }  // namespace litstream::stream

@@ -19,6 +19,8 @@ Room::Room(std::string name, const params::ParamTable& table, Metrics& metrics, 
       token_(std::move(init.token)), on_change_(std::move(init.on_change)), locked_(init.locked) {
   const auto now = Clock::now();
   state_ = make_state(std::max<std::uint64_t>(1, init.version), initial);
+  init.shader.version = std::max<std::uint64_t>(1, init.shader.version);
+  shader_ = std::make_shared<const ShaderState>(std::move(init.shader));
   clock_ = AnimationClock(now);
   clock_.set(initial.animation.playing, initial.animation.speed, now);
   dirty_since_ = now;
@@ -92,6 +94,28 @@ ParamsStatePtr Room::update(const std::function<params::Params(const params::Par
   }
   metrics_.params_changes.fetch_add(1, std::memory_order_relaxed);
   for (const auto& s : targets) s->on_params(next);
+  if (wake_) wake_();
+  if (on_change_) on_change_();
+  return next;
+}
+
+ShaderStatePtr Room::shader() const {
+  std::lock_guard lock(mutex_);
+  return shader_;
+}
+
+ShaderStatePtr Room::set_shader(shader::SceneShader sources) {
+  ShaderStatePtr next;
+  std::vector<std::shared_ptr<Subscriber>> targets;
+  {
+    std::lock_guard lock(mutex_);
+    next =
+        std::make_shared<const ShaderState>(ShaderState{shader_->version + 1, std::move(sources)});
+    shader_ = next;
+    mark_dirty_locked(Clock::now());
+    live_viewers_locked(targets);
+  }
+  for (const auto& s : targets) s->on_shader(next);
   if (wake_) wake_();
   if (on_change_) on_change_();
   return next;
@@ -202,11 +226,13 @@ void Room::subscribe(const std::shared_ptr<Subscriber>& viewer) {
   bool closed = false;
   FramePtr current;
   ParamsStatePtr state;
+  ShaderStatePtr shader;
   std::string render_error;
   ClassState held;
   {
     std::lock_guard lock(mutex_);
     std::erase_if(viewers_, [](const std::weak_ptr<Subscriber>& w) { return w.expired(); });
+    shader = shader_;
     held = class_state_locked();
     if (closed_) {
       closed = true;
@@ -223,6 +249,7 @@ void Room::subscribe(const std::shared_ptr<Subscriber>& viewer) {
   }
   if (closed) return viewer->on_room_closed();
   viewer->on_params(state);
+  if (shader->sources.own()) viewer->on_shader(shader);  // the lecture's goes without saying
   if (current) viewer->on_frame(current);
   if (!render_error.empty()) viewer->on_render_error("render failed: " + render_error);
   if (held != ClassState{}) viewer->on_class_state(held);
@@ -315,7 +342,7 @@ std::optional<RenderJob> Room::begin_render(Clock::time_point now) {
   const auto cadence = last_render_ + period;
   last_render_ = (!dirty_ && now >= cadence && now - cadence < period) ? cadence : now;
   dirty_ = false;
-  RenderJob job{state_, clock_.time(now), next_seq_++, false, false, false};
+  RenderJob job{state_, clock_.time(now), next_seq_++, false, false, false, shader_};
   for (const auto& w : viewers_) {
     const auto viewer = w.lock();
     if (!viewer) continue;
@@ -329,7 +356,9 @@ std::optional<RenderJob> Room::begin_render(Clock::time_point now) {
 
 RenderJob Room::snapshot_job(std::optional<double> t) const {
   std::lock_guard lock(mutex_);
-  return RenderJob{state_, t ? *t : clock_.time(Clock::now()), 0};
+  RenderJob job{state_, t ? *t : clock_.time(Clock::now()), 0};
+  job.shader = shader_;
+  return job;
 }
 
 void Room::publish(FramePtr frame) {

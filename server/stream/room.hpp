@@ -32,6 +32,7 @@ struct RenderJob {
   bool pixels = true;
   bool states = false;
   bool json_states = false;
+  ShaderStatePtr shader;  // the room's shader (null: the lecture's)
 };
 
 // What a room starts with besides its parameters (restored or created rooms).
@@ -43,6 +44,7 @@ struct RoomInit {
   std::function<void()> on_change;  // after every accepted parameter change (persistence)
   // Who the class's teacher wants to draw (ClassRenders).
   RenderChoice render = RenderChoice::Server;
+  ShaderState shader;  // its own shader texts, if any, and their version (restored rooms)
 };
 
 class Room {
@@ -95,8 +97,15 @@ class Room {
   // once and sends the new state to every viewer. Returns the new state.
   ParamsStatePtr update(const std::function<params::Params(const params::Params&)>& change);
 
-  // A viewer joins: it gets the current frame at once when one matching the current version
-  // exists; otherwise a render is scheduled now.
+  // The room's shader (never null), and a new one: its own texts (nullopt: the lecture's file),
+  // checked and built by the caller. Bumps the shader's version, re-renders at once, tells
+  // every viewer (Subscriber::on_shader) and saves. Returns the new state.
+  ShaderStatePtr shader() const;
+  ShaderStatePtr set_shader(shader::SceneShader sources);
+
+  // A viewer joins: it gets the parameters, the room's own shader if it has one, and the
+  // current frame at once when one matching the current version exists; otherwise a render
+  // is scheduled now.
   void subscribe(const std::shared_ptr<Subscriber>& viewer);
   void unsubscribe(const Subscriber* viewer);
   std::size_t viewers() const;
@@ -168,6 +177,7 @@ class Room {
   std::mutex publish_mutex_;
   mutable std::mutex mutex_;
   ParamsStatePtr state_;
+  ShaderStatePtr shader_;
   AnimationClock clock_;
   std::vector<std::weak_ptr<Subscriber>> viewers_;
   FramePtr last_frame_;

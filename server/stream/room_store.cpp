@@ -85,6 +85,21 @@ StoredState parse(const std::string& text) {
         throw std::runtime_error("room '" + s.name + "' has a \"locked\" that is not true/false");
       s.locked = r["locked"].get<bool>();
     }
+    if (r.contains("shader")) {  // absent in files from before the shader lab
+      const auto& sh = r["shader"];
+      const auto text = [&](const char* key) -> std::optional<std::string> {
+        if (!sh.contains(key)) return std::nullopt;
+        if (!sh[key].is_string())
+          throw std::runtime_error("room '" + s.name + "' has a shader \"" + key +
+                                   "\" that is not a string");
+        return sh[key].get<std::string>();
+      };
+      if (!sh.is_object() || !sh.contains("version") || !sh["version"].is_number_unsigned())
+        throw std::runtime_error("room '" + s.name + "' has a malformed \"shader\"");
+      s.shader_version = sh["version"].get<std::uint64_t>();
+      s.lighting = text("lighting");
+      s.deform = text("deform");
+    }
     out.rooms.push_back(std::move(s));
   }
   // Both absent in older files: from before the teacher's page, and the class render switch.
@@ -190,6 +205,12 @@ bool RoomStore::write(const StoredState& state) {
       entry["token"] = {{"salt", to_hex(r.token->salt.data(), r.token->salt.size())},
                         {"sha256", to_hex(r.token->hash.data(), r.token->hash.size())}};
     if (r.locked) entry["locked"] = true;
+    if (r.shader_version > 1 || r.lighting || r.deform) {
+      json shader{{"version", r.shader_version}};
+      if (r.lighting) shader["lighting"] = *r.lighting;
+      if (r.deform) shader["deform"] = *r.deform;
+      entry["shader"] = std::move(shader);
+    }
     list.push_back(std::move(entry));
   }
   json doc{{"format", kFormat}, {"rooms", list}};

@@ -1,7 +1,7 @@
-// Saves rooms (name, parameters, params version, salted token hash, lock), the teacher's
-// spotlights and the classes' render settings to DIR/rooms.json and loads
-// them at start. Writes are atomic (temp file + fsync + rename), debounced on a writer thread,
-// and flushed by stop(). A file that cannot be read is moved aside (rooms.json.corrupt-<time>).
+// Saves rooms (name, parameters, params version, salted token hash, lock, own shader), the
+// teacher's spotlights and the classes' render settings to DIR/rooms.json and loads them at start.
+// Writes are atomic (temp file + fsync + rename), debounced on a writer thread, and flushed by
+// stop(). A file that cannot be read is moved aside (rooms.json.corrupt-<time>).
 #pragma once
 
 #include <condition_variable>
@@ -25,6 +25,10 @@ struct StoredRoom {
   std::uint64_t version = 1;
   std::optional<TokenHash> token;
   bool locked = false;
+  // Its shader: its own lighting.glsl / deform.glsl (nullopt: the lecture's) and their version.
+  std::uint64_t shader_version = 1;
+  std::optional<std::string> lighting;
+  std::optional<std::string> deform;
 };
 
 // Everything saved: the rooms, and the spotlights (class name, "" for the whole server → the

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "params/params.hpp"
+#include "shader/scene_shader.hpp"
 #include "stream/frame.hpp"
 #include "stream/frame_state.hpp"
 #include "stream/render_choice.hpp"
@@ -23,6 +24,14 @@ struct ParamsState {
   std::string message;  // the "params" message of it (protocol::ParamsMessage), built once
 };
 using ParamsStatePtr = std::shared_ptr<const ParamsState>;
+
+// An immutable snapshot of a room's shader: its own lighting.glsl / deform.glsl texts
+// (nullopt: the lecture's file), versioned apart from the parameters.
+struct ShaderState {
+  std::uint64_t version = 1;
+  shader::SceneShader sources;
+};
+using ShaderStatePtr = std::shared_ptr<const ShaderState>;
 
 // How the teacher holds a room (docs/classroom.md): locked (only the admin may change its
 // parameters), the room whose scene its students are shown now (empty: their own) and who
@@ -42,6 +51,8 @@ class Subscriber {
   virtual void on_frame(FramePtr frame) = 0;               // in ViewMode::Server only
   virtual void on_frame_state(FrameStatePtr /*state*/) {}  // in the browser modes only
   virtual void on_params(ParamsStatePtr state) = 0;
+  // The room's shader changed (a new version: its own texts, or back to the lecture's).
+  virtual void on_shader(ShaderStatePtr /*state*/) {}
   // The room was deleted: end the connection (WebSocket close, end of the MJPEG stream).
   virtual void on_room_closed() {}
   // The room's frames stopped rendering ("render failed: why"): told once when that starts,

@@ -7,6 +7,7 @@
 export const FromServer = Object.freeze({
   frame: 'frame',    // the next binary message is its JPEG
   params: 'params',  // the room's whole parameter document
+  shader: 'shader',  // the room's shader: lighting and deform sources, their origin, the version
   stats: 'stats',
   error: 'error',
   auth: 'auth',      // the answer to an auth message

@@ -1,0 +1,225 @@
+#include "net/shader_api.hpp"
+
+#include <mutex>
+#include <nlohmann/json.hpp>
+
+#include "log.hpp"
+#include "net/request_auth.hpp"
+#include "net/responses.hpp"
+#include "params/param_json.hpp"
+#include "protocol/messages.hpp"
+#include "shader/scene_shader.hpp"
+
+namespace litstream::net {
+
+namespace {
+
+using nlohmann::json;
+using shader::Diagnostic;
+using shader::File;
+using Send = std::function<void(Response&&)>;
+
+protocol::ShaderMessage message_of(const ServerState& state, const stream::ShaderState& s) {
+  const shader::LectureShaders* lecture =
+      state.shader_checker() ? &state.shader_checker()->lecture() : nullptr;
+  const auto file = [&](const std::optional<std::string>& own, File f) {
+    return protocol::ShaderFile{own ? *own : lecture ? lecture->text(f) : std::string(), bool(own)};
+  };
+  return {s.version, file(s.sources.lighting, File::Lighting),
+          file(s.sources.deform, File::Deform)};
+}
+
+json errors_json(const std::vector<Diagnostic>& errors) {
+  json list = json::array();
+  for (const auto& e : errors)
+    list.push_back({{"file", shader::file_key(e.file)},
+                    {"line", e.line},
+                    {"column", e.column},
+                    {"message", e.message}});
+  return list;
+}
+
+Response refused(ReplyTo to, const std::vector<Diagnostic>& errors) {
+  return json_response(to, http::status::bad_request,
+                       {{"error", "the shader was not applied: " + shader::summary(errors)},
+                        {"errors", errors_json(errors)}});
+}
+
+// A driver's refusal of one variant, as the student's errors.
+std::vector<Diagnostic> driver_diagnostics(std::exception_ptr error, const shader::ShaderSet& set) {
+  std::vector<Diagnostic> out;
+  const File first = set.edited.empty() ? File::Lighting : *set.edited.begin();
+  try {
+    std::rethrow_exception(error);
+  } catch (const shader::ShaderCompileError& e) {
+    const auto stage = e.vertex() ? shader::Stage::Vertex : shader::Stage::Fragment;
+    for (const auto& m : shader::driver_errors(e.log())) {
+      auto d = shader::map_position(m, stage, set);
+      if (m.source < 0) d = {first, 0, 0, "the GL driver: " + m.text};
+      if (std::find(out.begin(), out.end(), d) == out.end()) out.push_back(std::move(d));
+    }
+  } catch (const std::exception& e) {  // a link error
+    out.push_back({first, 0, 0, std::string("the GL driver: ") + e.what()});
+  }
+  return out;
+}
+
+// The four variants' trials of one PUT: the answer goes once every one has told.
+struct Trials {
+  std::mutex mutex;  // guards the rest
+  std::size_t left = shader::kSceneVariants;
+  std::vector<Diagnostic> errors;
+  std::optional<std::string> unavailable;  // the renderer could not try (rebuilt, stopping)
+};
+
+void apply(ServerState& state, stream::Room& room, shader::SceneShader next, ReplyTo to,
+           const Send& send) {
+  const auto applied = room.set_shader(std::move(next));
+  log::info("shader", "room " + room.name() + ": shader version " +
+                          std::to_string(applied->version) +
+                          (applied->sources.own() ? " (its own)" : " (the lecture's)"));
+  send(json_response(to, http::status::ok, shader_json(state, *applied)));
+}
+
+// On the worker: check, then try every variant on the render thread, then apply.
+void check_and_apply(ServerState& state, std::shared_ptr<stream::Room> room,
+                     shader::SceneShader next, shader::ShaderSet set, ReplyTo to, Send send) {
+  const auto checked = state.shader_checker()->check(set);
+  if (checked.unavailable) {
+    log::error("shader",
+               "room " + room->name() + ": the checker could not run: " + *checked.unavailable);
+    return send(json_error(to, http::status::service_unavailable,
+                           "the shader checker could not run: " + *checked.unavailable));
+  }
+  if (!checked.errors.empty()) return send(refused(to, checked.errors));
+  auto shader = std::make_shared<const shader::SceneShader>(next);
+  auto trials = std::make_shared<Trials>();
+  for (std::size_t v = 0; v < shader::kSceneVariants; ++v) {
+    auto built = [&state, room, next, set, to, send, trials](std::exception_ptr error) {
+      std::unique_lock lock(trials->mutex);
+      if (error) {
+        try {
+          std::rethrow_exception(error);
+        } catch (const shader::ShaderCompileError&) {
+          for (auto& d : driver_diagnostics(error, set))
+            if (std::find(trials->errors.begin(), trials->errors.end(), d) == trials->errors.end())
+              trials->errors.push_back(std::move(d));
+        } catch (const std::exception& e) {
+          const std::string what = e.what();
+          // A refusal of the service comes as "render failed: ..." (RenderService::try_shader).
+          if (what.starts_with("render failed") || what.find("shutting down") != what.npos)
+            trials->unavailable = what;
+          else
+            for (auto& d : driver_diagnostics(error, set)) trials->errors.push_back(std::move(d));
+        }
+      }
+      if (--trials->left > 0) return;
+      lock.unlock();
+      if (trials->unavailable)
+        return send(json_error(to, http::status::service_unavailable,
+                               "the shader could not be tried: " + *trials->unavailable));
+      if (!trials->errors.empty()) return send(refused(to, trials->errors));
+      apply(state, *room, next, to, send);
+    };
+    if (!state.try_shader(room, shader, v, built)) {
+      // The variants queued before this one still answer into `trials`: count this and the
+      // rest as not tried.
+      std::unique_lock lock(trials->mutex);
+      trials->unavailable = "too many frames and shaders are queued; retry shortly";
+      const std::size_t untried = shader::kSceneVariants - v;
+      trials->left -= untried;
+      if (trials->left > 0) return;
+      lock.unlock();
+      return send(json_error(to, http::status::service_unavailable, *trials->unavailable));
+    }
+  }
+}
+
+// The body of a PUT: {"lighting": "..."|null, "deform": "..."|null}, either or both; throws
+// std::runtime_error saying what is wrong.
+struct PutBody {
+  std::optional<std::optional<std::string>> lighting, deform;  // absent / null / a source
+};
+PutBody put_body(const std::string& text) {
+  const json doc = params::parse_json_text(text);
+  if (!doc.is_object())
+    throw std::runtime_error(
+        "the body is a JSON object {\"lighting\": \"...\", \"deform\": \"...\"} (either or both)");
+  PutBody body;
+  for (const auto& [key, value] : doc.items()) {
+    if (key != "lighting" && key != "deform")
+      throw std::runtime_error("unknown field '" + key +
+                               "'; a shader has \"lighting\" and \"deform\"");
+    if (!value.is_string() && !value.is_null())
+      throw std::runtime_error("\"" + key +
+                               "\" is the GLSL source as a string, or null for the lecture's");
+    auto& slot = key == "lighting" ? body.lighting : body.deform;
+    slot = value.is_null() ? std::optional<std::string>() : value.get<std::string>();
+  }
+  if (!body.lighting && !body.deform)
+    throw std::runtime_error("give \"lighting\", \"deform\" or both");
+  return body;
+}
+
+}  // namespace
+
+json shader_json(const ServerState& state, const stream::ShaderState& shader) {
+  return protocol::shader_document(message_of(state, shader));
+}
+
+std::string shader_message(const ServerState& state, const stream::ShaderState& shader) {
+  return protocol::wire_text(message_of(state, shader));
+}
+
+void handle_shader(ServerState& state, std::shared_ptr<stream::Room> room, const Request& req,
+                   Send send, std::string_view client) {
+  const auto method = req.method();
+  const ReplyTo to = reply_to(req);
+  if (method == http::verb::get)
+    return send(json_response(to, http::status::ok, shader_json(state, *room->shader())));
+  if (method != http::verb::put && method != http::verb::delete_)
+    return send(method_not_allowed(req, "GET, PUT, DELETE"));
+  if (auto refusal = check_write(state, *room, req, client)) return send(std::move(*refusal));
+  if (!state.shader_checker())
+    return send(json_error(to, http::status::service_unavailable,
+                           "rooms cannot have their own shaders: the lecture's shaders could not "
+                           "be read at start (see the server's log)"));
+  if (method == http::verb::delete_) {
+    if (!room->shader()->sources.own())
+      return send(json_response(to, http::status::ok, shader_json(state, *room->shader())));
+    return apply(state, *room, {}, to, send);
+  }
+  if (media_type(req) != "application/json")
+    return send(json_error(to, http::status::unsupported_media_type,
+                           "PUT needs Content-Type application/json"));
+  PutBody body;
+  try {
+    body = put_body(req.body());
+  } catch (const std::exception& e) {
+    return send(json_error(to, http::status::bad_request, e.what()));
+  }
+  shader::SceneShader next = room->shader()->sources;
+  shader::ShaderSet set;
+  const auto& lecture = state.shader_checker()->lecture();
+  if (body.lighting) next.lighting = *body.lighting;
+  if (body.deform) next.deform = *body.deform;
+  set.lighting = next.lighting.value_or(lecture.lighting);
+  set.deform = next.deform.value_or(lecture.deform);
+  if (body.lighting && *body.lighting) set.edited.insert(File::Lighting);
+  if (body.deform && *body.deform) set.edited.insert(File::Deform);
+  if (set.edited.empty()) return apply(state, *room, next, to, send);  // back to the lecture's
+  // Another own file of the room's (not in this PUT) was checked when it was applied; errors
+  // in it are told as in it, all the same.
+  if (next.lighting) set.edited.insert(File::Lighting);
+  if (next.deform) set.edited.insert(File::Deform);
+  const bool queued = state.post_shader_check(
+      [&state, room, next, set, to, send] { check_and_apply(state, room, next, set, to, send); });
+  if (!queued) {
+    Response res = json_error(to, http::status::service_unavailable,
+                              "too many shaders are being checked; retry shortly");
+    res.set(http::field::retry_after, "1");
+    send(std::move(res));
+  }
+}
+
+}  // namespace litstream::net

@@ -1,0 +1,25 @@
+// GET, PUT and DELETE /api/rooms/{room}/shader (and /api/shader): a room's own lighting.glsl
+// and deform.glsl. PUT checks the new source (shader/shader_check.hpp, on a worker thread),
+// builds every program variant on the first render thread between frames, and only then
+// applies it; any error answers 400 with each error at the student's own line, and nothing
+// changes. The same write rules as the parameters (token, lock, --patch-rate, origin).
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string_view>
+
+#include "net/http_types.hpp"
+#include "net/server_state.hpp"
+
+namespace litstream::net {
+
+// The shader document of `room` (GET's body, and the "shader" WebSocket message's keys).
+nlohmann::json shader_json(const ServerState& state, const stream::ShaderState& shader);
+// The "shader" WebSocket message of `shader`, as text.
+std::string shader_message(const ServerState& state, const stream::ShaderState& shader);
+
+void handle_shader(ServerState& state, std::shared_ptr<stream::Room> room, const Request& req,
+                   std::function<void(Response&&)> send, std::string_view client);
+
+}  // namespace litstream::net
