@@ -163,7 +163,8 @@ inline Json shader_document(const ShaderMessage& m) {
 
 inline void to_json(Json& j, const ShaderMessage& m) {
   j = Json{{"type", m.kType}};
-  for (const auto& [key, value] : shader_document(m).items()) j[key] = value;
+  const Json document = shader_document(m);  // alive through the loop
+  for (const auto& [key, value] : document.items()) j[key] = value;
 }
 
 inline void to_json(Json& j, const StatsMessage& m) {

@@ -40,8 +40,9 @@ std::array<GpuMesh, sizeof...(Kind)> make_meshes(std::index_sequence<Kind...>) {
   return {GpuMesh(mesh_data(MeshKind(Kind)))...};
 }
 
-// How many rooms' own programs a renderer keeps built (least recently used goes first).
-constexpr std::size_t kRoomPrograms = 16;
+// How many rooms' own programs a renderer keeps built (least recently used goes first):
+// more than the rooms a server holds by default (--max-rooms 16), so none is rebuilt per frame.
+constexpr std::size_t kRoomPrograms = 64;
 
 }  // namespace
 

@@ -79,7 +79,7 @@ struct Snapshot {
   std::optional<double> t;
   SnapshotDone done;
   ImageEncoding encoding = ImageEncoding::Jpeg;
-  std::optional<ShaderTrial> trial;
+  std::optional<ShaderTrial> trial{};
 };
 
 }  // namespace litstream::stream

@@ -32,7 +32,7 @@ struct RenderJob {
   bool pixels = true;
   bool states = false;
   bool json_states = false;
-  ShaderStatePtr shader;  // the room's shader (null: the lecture's)
+  ShaderStatePtr shader{};  // the room's shader (null: the lecture's)
 };
 
 // What a room starts with besides its parameters (restored or created rooms).
