@@ -1,5 +1,6 @@
 #include "shader/glslang_output.hpp"
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -250,6 +251,46 @@ std::vector<CompilerMessage> driver_errors(std::string_view log) {
     out.push_back({-1, 0, std::string(whole.substr(0, 500))});
   }
   return out;
+}
+
+std::vector<CompilerMessage> array_problems(std::string_view tree, long per_array, long total) {
+  std::vector<CompilerMessage> problems;
+  std::map<std::string, long> sizes;  // array name → elements
+  std::vector<std::pair<std::string, const Node*>> first_seen;
+  const std::vector<Node> nodes = parse_tree(tree);
+  for (const Node& n : nodes) {
+    constexpr std::string_view kArray = "-element array of";
+    const auto at = n.text.find(kArray);
+    if (at == std::string_view::npos) continue;
+    auto start = at;
+    while (start > 0 && std::isdigit(static_cast<unsigned char>(n.text[start - 1]))) --start;
+    long elements = 0;
+    const auto [p, ec] = std::from_chars(n.text.data() + start, n.text.data() + at, elements);
+    if (ec == std::errc::result_out_of_range) elements = per_array + 1;
+    else if (ec != std::errc() || p != n.text.data() + at) continue;
+    const std::string name(symbol(n.text).value_or(std::string_view("(an unnamed array)")));
+    auto [it, inserted] = sizes.emplace(name, elements);
+    if (!inserted) {
+      it->second = std::max(it->second, elements);
+      continue;
+    }
+    first_seen.emplace_back(name, &n);
+    if (elements > per_array)
+      problems.push_back({n.source, n.line,
+                          "'" + name + "' : an array of " + std::to_string(elements) +
+                              " elements; at most " + std::to_string(per_array)});
+  }
+  long sum = 0;
+  for (const auto& [name, node] : first_seen) {
+    sum += std::min(sizes[name], per_array + 1);
+    if (sum > total && problems.empty()) {
+      problems.push_back({node->source, node->line,
+                          "'" + name + "' : the arrays have more than " + std::to_string(total) +
+                              " elements in all; at most " + std::to_string(total)});
+      break;
+    }
+  }
+  return problems;
 }
 
 std::vector<CompilerMessage> loop_problems(std::string_view tree, long limit) {

@@ -35,4 +35,11 @@ std::vector<CompilerMessage> driver_errors(std::string_view log);
 // start, end and step are constants.
 std::vector<CompilerMessage> loop_problems(std::string_view tree, long limit);
 
+// Arrays of a syntax tree with more than `per_array` elements, or more than `total` elements
+// in all (each array counted once, by its name): one message each, at the first node that
+// shows it (a global's position is the Linker Objects' "?": line 0, and the message quotes its
+// name). A driver can take minutes over, or crash on, an array of 100,000 elements indexed
+// by a varying value (Mesa 22 llvmpipe did).
+std::vector<CompilerMessage> array_problems(std::string_view tree, long per_array, long total);
+
 }  // namespace litstream::shader

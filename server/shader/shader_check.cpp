@@ -122,6 +122,17 @@ std::optional<File> file_of_source(Stage stage, int source) {
 
 Diagnostic map_position(const CompilerMessage& m, Stage stage, const ShaderSet& set) {
   const auto in = file_of_source(stage, m.source);
+  if (m.line == 0 && m.source == 0 && !quoted_token(m.text).empty()) {
+    // A position the compiler does not know (a global of glslang's Linker Objects): the first
+    // line of a student's file that names the quoted token.
+    for (File f : kFiles) {
+      if (!set.edited.contains(f)) continue;
+      const std::string& text = set.text(f);
+      for (int n = 1; n <= line_count(text); ++n)
+        if (const int column = column_of(line_of(text, n), quoted_token(m.text)); column > 0)
+          return {f, n, column, m.text};
+    }
+  }
   if (in && set.edited.contains(*in)) {
     const std::string& text = set.text(*in);
     const int line = std::clamp(m.line, 1, std::max(1, line_count(text)));
@@ -235,7 +246,13 @@ CheckResult ShaderChecker::check(const ShaderSet& set) const {
     const auto errors = glslang_errors(messages);
     for (const auto& e : errors) add(map_position(e, units[k].stage, set));
     if (!errors.empty() || tree_at == std::string_view::npos) continue;
-    for (const auto& p : loop_problems(section.substr(tree_at), kMaxLoopRuns))
+    const std::string_view tree = section.substr(tree_at);
+    for (const auto& p : loop_problems(tree, kMaxLoopRuns)) {
+      Diagnostic d = map_position(p, units[k].stage, set);
+      if (d.column == 0) d.column = column_of(line_of(set.text(d.file), d.line), "for");
+      add(d);
+    }
+    for (const auto& p : array_problems(tree, kMaxArrayElements, kMaxArrayTotal))
       add(map_position(p, units[k].stage, set));
   }
   if (found == 0 && run.exit_code != 0)

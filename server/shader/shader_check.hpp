@@ -19,6 +19,8 @@
 namespace litstream::shader {
 
 inline constexpr long kMaxLoopRuns = 64;
+inline constexpr long kMaxArrayElements = 256;  // one array
+inline constexpr long kMaxArrayTotal = 1024;    // every array of the program together
 
 // The lecture's texts a room's files are spliced into or stand in for.
 struct LectureShaders {

@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <optional>
 
+#include "shader/splice.hpp"
+
 namespace litstream::shader {
 
 namespace {

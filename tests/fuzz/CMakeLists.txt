@@ -25,6 +25,10 @@ target_compile_definitions(fuzz_http PRIVATE LITSTREAM_SOURCE_DIR="${PROJECT_SOU
 # build instruments the library's objects (-fsanitize=fuzzer-no-link, below), none is rebuilt.
 litstream_fuzzer(fuzz_ws SOURCES fuzz_ws.cpp LIBS litstream_net
                  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/ws)
+# A student's shader source (server/shader/): the checker's text rules, compiler output and the
+# line mapping.
+litstream_fuzzer(fuzz_shader SOURCES fuzz_shader.cpp LIBS litstream_shader
+                 CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/shader)
 
 # Coverage instrumentation for the libraries the fuzzers run: the request handling, the
 # parameters, the rooms and what they reach (the scene export). The tests, the bench, the
@@ -32,9 +36,9 @@ litstream_fuzzer(fuzz_ws SOURCES fuzz_ws.cpp LIBS litstream_net
 # cost the ASan build about a third more CPU time for the tests' code (clang 14: the
 # integration tests' clients 15.8 -> 22.8 s).
 foreach(lib litstream_common litstream_params litstream_protocol litstream_stream litstream_render
-            litstream_net)
+            litstream_net litstream_shader)
   target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
 endforeach()
 
 # `litstream_fuzzers`: every fuzzer (scripts/sanitize.sh address builds them with the tests).
-add_custom_target(litstream_fuzzers DEPENDS fuzz_params fuzz_http fuzz_ws)
+add_custom_target(litstream_fuzzers DEPENDS fuzz_params fuzz_http fuzz_ws fuzz_shader)

@@ -1,0 +1,3 @@
+#ifdef BLINN
+/* あ */ while (x) { #define Y \
+}
