@@ -61,12 +61,18 @@ void FrameDrawer::draw(RendererSlot& slot, int buffer, std::shared_ptr<Room> roo
 }
 
 void FrameDrawer::try_shader(RendererSlot& slot, const ShaderTrial& trial) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
   std::exception_ptr error;
   try {
     slot.renderer->prepare_shader(*trial.shader, trial.variant);
   } catch (...) {
     error = std::current_exception();
   }
+  // How long the render thread was away from the frames: what a shader change costs the rooms.
+  log::debug("render", "shader variant " + std::to_string(trial.variant) +
+                           (error ? " refused" : " built") + " in " +
+                           seconds_text(Clock::now() - start, 3) + " s");
   trial.built(error);
 }
 
