@@ -3,6 +3,7 @@
 #include <chrono>
 #include <exception>
 #include <optional>
+#include <stdexcept>
 #include <utility>
 
 #include "log.hpp"
@@ -66,12 +67,23 @@ void FrameDrawer::try_shader(RendererSlot& slot, const ShaderTrial& trial) {
   std::exception_ptr error;
   try {
     slot.renderer->prepare_shader(*trial.shader, trial.variant);
+    // One small frame with it, so that what a driver does only when it first draws (llvmpipe
+    // compiles the shaders to machine code then) happens here, not in a room's frame.
+    params::Params p;  // the defaults: a built-in texture, no file
+    p.stream.width = 32;
+    p.stream.height = 32;
+    p.shading = trial.variant & 2 ? "fragment" : "vertex";
+    p.material.specular_model = trial.variant & 1 ? "blinn" : "phong";
+    slot.renderer->render(p, 1.0, slot.probe_frame, trial.shader.get());
+  } catch (const render::ContextLostError& e) {  // the renderer's failure, not the shader's
+    error = std::make_exception_ptr(std::runtime_error(std::string("render failed: ") + e.what()));
+    repair_.frame_failed(slot, FrameFailure::ContextLost, e.what());
   } catch (...) {
     error = std::current_exception();
   }
   // How long the render thread was away from the frames: what a shader change costs the rooms.
   log::debug("render", "shader variant " + std::to_string(trial.variant) +
-                           (error ? " refused" : " built") + " in " +
+                           (error ? " refused" : " built and drawn once") + " in " +
                            seconds_text(Clock::now() - start, 3) + " s");
   trial.built(error);
 }

@@ -64,7 +64,8 @@ using SnapshotDone = std::function<void(FramePtr frame, const std::string& error
 using GiveUp = std::function<void(const std::string& why)>;
 
 // A room's new shader tried on the primary render thread before it goes live: one program
-// variant built (render::Renderer::prepare_shader) in its renderer, as a frame would build it.
+// variant built (render::Renderer::prepare_shader) in its renderer, as a frame would build it,
+// and drawn once into a 32x32 frame of the default scene.
 // `built` gets null, or why it does not build (shader::ShaderCompileError for a compile error).
 struct ShaderTrial {
   std::shared_ptr<const shader::SceneShader> shader;
