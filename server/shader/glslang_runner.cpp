@@ -7,7 +7,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <sstream>
 
@@ -19,11 +21,33 @@ constexpr rlim_t kChildMemory = rlim_t(512) << 20;  // address space
 constexpr rlim_t kChildCpuSeconds = 10;
 constexpr std::size_t kMaxOutput = std::size_t(4) << 20;
 
+// The program's path on PATH, found before fork(): execvp() may allocate, which a child of a
+// multithreaded process must not do before exec.
+std::string find_on_path(const char* name) {
+  const char* path = std::getenv("PATH");
+  std::string dirs = path ? path : "/usr/local/bin:/usr/bin:/bin";
+  std::size_t start = 0;
+  while (start <= dirs.size()) {
+    const std::size_t end = std::min(dirs.find(':', start), dirs.size());
+    const std::string dir = dirs.substr(start, end - start);
+    const std::string candidate = (dir.empty() ? "." : dir) + "/" + name;
+    if (::access(candidate.c_str(), X_OK) == 0) return candidate;
+    start = end + 1;
+  }
+  return {};
+}
+
 }  // namespace
 
 GlslangRun run_glslang(const std::vector<std::string>& args, const std::filesystem::path& dir,
                        std::chrono::milliseconds deadline) {
   GlslangRun run;
+  const std::string program = find_on_path(kGlslangValidator);
+  if (program.empty()) {
+    run.output = std::string(kGlslangValidator) +
+                 " is not installed (Debian's package glslang-tools): the shader checker needs it";
+    return run;
+  }
   int pipe_fds[2];
   if (::pipe2(pipe_fds, O_CLOEXEC) != 0) {
     run.output = std::string("cannot make a pipe: ") + std::strerror(errno);
@@ -53,7 +77,7 @@ GlslangRun run_glslang(const std::vector<std::string>& args, const std::filesyst
     ::setrlimit(RLIMIT_AS, &memory);
     ::setrlimit(RLIMIT_CPU, &cpu);
     if (::chdir(cwd.c_str()) != 0) ::_exit(126);
-    ::execvp(argv[0], argv.data());
+    ::execv(program.c_str(), argv.data());
     ::_exit(127);
   }
   ::close(pipe_fds[1]);

@@ -195,6 +195,15 @@ TEST(Shader, OtherOriginsAndTheRateLimitApplyAsToTheParameters) {
   EXPECT_EQ(http(port, "GET", "/api/shader").json()["version"], 2);
 }
 
+TEST(Shader, WithoutGlslangAPutIsRefusedWith503AndNothingChanges) {
+  ServerProcess server({}, {{"PATH", "/nonexistent"}});
+  const auto r = put(server.port(), "/api/shader", {{"lighting", kAmbient}});
+  EXPECT_EQ(r.status, 503) << r.body;
+  EXPECT_NE(r.json()["error"].get<std::string>().find("glslang-tools"), std::string::npos);
+  EXPECT_EQ(http(server.port(), "GET", "/api/shader").json()["version"], 1);
+  EXPECT_EQ(http(server.port(), "DELETE", "/api/shader").status, 200) << "nothing to check";
+}
+
 TEST(Shader, ViewersAreToldAndAJoiningViewerGetsTheRoomsShader) {
   ServerProcess server;
   const auto port = server.port();
