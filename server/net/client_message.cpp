@@ -20,6 +20,7 @@ struct MessageContext {
   stream::Room& room;
   ClientAuth* auth;
   ClientView* view;
+  ClientShader* shader;
 };
 
 // The request a protocol parse function read, or its error thrown as the handlers' errors are.
@@ -45,18 +46,23 @@ void handle_auth(const json& msg, MessageContext& c) {
   c.auth->reply = protocol::wire_text(reply);
 }
 
-// {"type":"params","patch":{...}}: a merge patch of the room's parameters, all or nothing. A
-// locked or protected room says so before anything is read of the message.
-void handle_params(const json& msg, MessageContext& c) {
+// A locked or protected room says so before anything is read of a message that changes it;
+// `what`: "parameters" or "shader".
+void check_may_change(const MessageContext& c, const std::string& what) {
   if (c.room.locked() && !(c.auth && c.auth->admin))
-    throw params::ParamError("", "room '" + c.room.name() +
-                                     "' is locked by the teacher: its parameters cannot be "
-                                     "changed now (watching goes on)");
+    throw params::ParamError("", "room '" + c.room.name() + "' is locked by the teacher: its " +
+                                     what + " cannot be changed now (watching goes on)");
   if (c.room.is_protected() && !(c.auth && c.auth->may_write))
     throw params::ParamError(
         "", "room '" + c.room.name() +
                 "' is protected: send {\"type\":\"auth\",\"token\":\"...\"} with its "
-                "token first to change its parameters (watching needs none)");
+                "token first to change its " +
+                what + " (watching needs none)");
+}
+
+// {"type":"params","patch":{...}}: a merge patch of the room's parameters, all or nothing.
+void handle_params(const json& msg, MessageContext& c) {
+  check_may_change(c, "parameters");
   const auto request = parsed_or_throw(protocol::parse_params_request(msg));
   c.room.update([&](const params::Params& current) {
     return params::apply_merge_patch(c.table, current, request.patch);
@@ -73,6 +79,13 @@ void handle_view(const json& msg, MessageContext& c) {
                           : stream::ViewMode::Browser;
 }
 
+// {"type":"shader",...}: the room's own shader, checked and built later by the connection.
+void handle_shader(const json& msg, MessageContext& c) {
+  if (!c.shader) throw params::ParamError("/type", "shader is not available on this connection");
+  check_may_change(c, "shader");
+  c.shader->requested = parsed_or_throw(protocol::parse_shader_request(msg));
+}
+
 // Every message type a client may send, with its handler: one entry each, in the order of
 // protocol::kClientMessageTypes (checked below, so that a new message cannot go unhandled).
 struct Handler {
@@ -81,7 +94,8 @@ struct Handler {
 };
 constexpr std::array kHandlers{Handler{protocol::ParamsRequest::kType, handle_params},
                                Handler{protocol::AuthRequest::kType, handle_auth},
-                               Handler{protocol::ViewRequest::kType, handle_view}};
+                               Handler{protocol::ViewRequest::kType, handle_view},
+                               Handler{protocol::ShaderRequest::kType, handle_shader}};
 
 constexpr bool handles_every_client_message() {
   if (kHandlers.size() != protocol::kClientMessageTypes.size()) return false;
@@ -102,7 +116,8 @@ std::string known_types() {
 
 std::optional<ClientMessageError> handle_client_text(const params::ParamTable& table,
                                                      stream::Room& room, std::string_view text,
-                                                     ClientAuth* auth, ClientView* view) {
+                                                     ClientAuth* auth, ClientView* view,
+                                                     ClientShader* shader) {
   try {
     const json msg = params::parse_json_text(text);
     if (!msg.is_object())
@@ -110,7 +125,7 @@ std::optional<ClientMessageError> handle_client_text(const params::ParamTable& t
     const auto type = msg.find("type");
     if (type == msg.end() || !type->is_string())
       throw params::ParamError("/type", "a message needs a string \"type\"");
-    MessageContext context{table, room, auth, view};
+    MessageContext context{table, room, auth, view, shader};
     for (const auto& h : kHandlers) {
       if (type->get_ref<const std::string&>() != h.type) continue;
       h.handle(msg, context);

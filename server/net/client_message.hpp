@@ -1,7 +1,8 @@
 // What a WebSocket client's text message does, without a socket: reads its "type", parses it
 // with the protocol's parse function of that type (protocol/client_messages.hpp) and applies
 // {"type":"params","patch":{...}} to the room, {"type":"auth",...} and {"type":"view",...} to
-// the connection, or says what is wrong.
+// the connection, {"type":"shader",...} to the connection to start (it is checked and built
+// later, net/shader_api.hpp), or says what is wrong.
 // WebsocketSession calls it for every text message; the fuzzer calls it directly.
 #pragma once
 
@@ -47,6 +48,12 @@ struct ClientView {
   std::optional<stream::ViewMode> requested;
 };
 
+// {"type":"shader",...} asks for the room's own shader: `requested` gets it once the room may
+// be changed on this connection, for the connection to check and apply.
+struct ClientShader {
+  std::optional<protocol::ShaderRequest> requested;
+};
+
 // Applies the message; nullopt when it was understood and applied, else the error to send back.
 // Never throws; the room changes only when the whole message is valid. A protected room's
 // parameters change only after an accepted auth message (never without `auth`). A view
@@ -54,7 +61,8 @@ struct ClientView {
 std::optional<ClientMessageError> handle_client_text(const params::ParamTable& table,
                                                      stream::Room& room, std::string_view text,
                                                      ClientAuth* auth = nullptr,
-                                                     ClientView* view = nullptr);
+                                                     ClientView* view = nullptr,
+                                                     ClientShader* shader = nullptr);
 
 // The teacher's grid (/api/class/ws) understands one message, {"type":"auth","token":"..."}:
 // nullopt with `token` set, else the error to send back. Never throws.

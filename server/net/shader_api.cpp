@@ -7,6 +7,7 @@
 #include "net/request_auth.hpp"
 #include "net/responses.hpp"
 #include "params/param_json.hpp"
+#include "protocol/client_messages.hpp"
 #include "protocol/messages.hpp"
 #include "shader/scene_shader.hpp"
 
@@ -18,6 +19,9 @@ using nlohmann::json;
 using shader::Diagnostic;
 using shader::File;
 using Send = std::function<void(Response&&)>;
+using Reply = ShaderReply;
+
+json error_body(const std::string& message) { return {{"error", message}, {"path", ""}}; }
 
 protocol::ShaderMessage message_of(const ServerState& state, const stream::ShaderState& s) {
   const shader::LectureShaders* lecture =
@@ -39,10 +43,10 @@ json errors_json(const std::vector<Diagnostic>& errors) {
   return list;
 }
 
-Response refused(ReplyTo to, const std::vector<Diagnostic>& errors) {
-  return json_response(to, http::status::bad_request,
-                       {{"error", "the shader was not applied: " + shader::summary(errors)},
-                        {"errors", errors_json(errors)}});
+void refused(const Reply& reply, const std::vector<Diagnostic>& errors) {
+  reply(http::status::bad_request,
+        {{"error", "the shader was not applied: " + shader::summary(errors)},
+         {"errors", errors_json(errors)}});
 }
 
 // A driver's refusal of one variant, as the student's errors.
@@ -72,30 +76,29 @@ struct Trials {
   std::optional<std::string> unavailable;  // the renderer could not try (rebuilt, stopping)
 };
 
-void apply(ServerState& state, stream::Room& room, shader::SceneShader next, ReplyTo to,
-           const Send& send) {
+void apply(ServerState& state, stream::Room& room, shader::SceneShader next, const Reply& reply) {
   const auto applied = room.set_shader(std::move(next));
   log::info("shader", "room " + room.name() + ": shader version " +
                           std::to_string(applied->version) +
                           (applied->sources.own() ? " (its own)" : " (the lecture's)"));
-  send(json_response(to, http::status::ok, shader_json(state, *applied)));
+  reply(http::status::ok, shader_json(state, *applied));
 }
 
 // On the worker: check, then try every variant on the render thread, then apply.
 void check_and_apply(ServerState& state, std::shared_ptr<stream::Room> room,
-                     shader::SceneShader next, shader::ShaderSet set, ReplyTo to, Send send) {
+                     shader::SceneShader next, shader::ShaderSet set, Reply reply) {
   const auto checked = state.shader_checker()->check(set);
   if (checked.unavailable) {
     log::error("shader",
                "room " + room->name() + ": the checker could not run: " + *checked.unavailable);
-    return send(json_error(to, http::status::service_unavailable,
-                           "the shader checker could not run: " + *checked.unavailable));
+    return reply(http::status::service_unavailable,
+                 error_body("the shader checker could not run: " + *checked.unavailable));
   }
-  if (!checked.errors.empty()) return send(refused(to, checked.errors));
+  if (!checked.errors.empty()) return refused(reply, checked.errors);
   auto shader = std::make_shared<const shader::SceneShader>(next);
   auto trials = std::make_shared<Trials>();
   for (std::size_t v = 0; v < shader::kSceneVariants; ++v) {
-    auto built = [&state, room, next, set, to, send, trials](std::exception_ptr error) {
+    auto built = [&state, room, next, set, reply, trials](std::exception_ptr error) {
       std::unique_lock lock(trials->mutex);
       if (error) {
         try {
@@ -116,10 +119,10 @@ void check_and_apply(ServerState& state, std::shared_ptr<stream::Room> room,
       if (--trials->left > 0) return;
       lock.unlock();
       if (trials->unavailable)
-        return send(json_error(to, http::status::service_unavailable,
-                               "the shader could not be tried: " + *trials->unavailable));
-      if (!trials->errors.empty()) return send(refused(to, trials->errors));
-      apply(state, *room, next, to, send);
+        return reply(http::status::service_unavailable,
+                     error_body("the shader could not be tried: " + *trials->unavailable));
+      if (!trials->errors.empty()) return refused(reply, trials->errors);
+      apply(state, *room, next, reply);
     };
     if (!state.try_shader(room, shader, v, built)) {
       // The variants queued before this one still answer into `trials`: count this and the
@@ -130,35 +133,9 @@ void check_and_apply(ServerState& state, std::shared_ptr<stream::Room> room,
       trials->left -= untried;
       if (trials->left > 0) return;
       lock.unlock();
-      return send(json_error(to, http::status::service_unavailable, *trials->unavailable));
+      return reply(http::status::service_unavailable, error_body(*trials->unavailable));
     }
   }
-}
-
-// The body of a PUT: {"lighting": "..."|null, "deform": "..."|null}, either or both; throws
-// std::runtime_error saying what is wrong.
-struct PutBody {
-  std::optional<std::optional<std::string>> lighting, deform;  // absent / null / a source
-};
-PutBody put_body(const std::string& text) {
-  const json doc = params::parse_json_text(text);
-  if (!doc.is_object())
-    throw std::runtime_error(
-        "the body is a JSON object {\"lighting\": \"...\", \"deform\": \"...\"} (either or both)");
-  PutBody body;
-  for (const auto& [key, value] : doc.items()) {
-    if (key != "lighting" && key != "deform")
-      throw std::runtime_error("unknown field '" + key +
-                               "'; a shader has \"lighting\" and \"deform\"");
-    if (!value.is_string() && !value.is_null())
-      throw std::runtime_error("\"" + key +
-                               "\" is the GLSL source as a string, or null for the lecture's");
-    auto& slot = key == "lighting" ? body.lighting : body.deform;
-    slot = value.is_null() ? std::optional<std::string>() : value.get<std::string>();
-  }
-  if (!body.lighting && !body.deform)
-    throw std::runtime_error("give \"lighting\", \"deform\" or both");
-  return body;
 }
 
 }  // namespace
@@ -171,6 +148,33 @@ std::string shader_message(const ServerState& state, const stream::ShaderState& 
   return protocol::wire_text(message_of(state, shader));
 }
 
+void change_shader(ServerState& state, std::shared_ptr<stream::Room> room,
+                   const protocol::ShaderRequest& request, ShaderReply reply) {
+  if (!state.shader_checker())
+    return reply(http::status::service_unavailable,
+                 error_body("rooms cannot have their own shaders: the lecture's shaders could not "
+                            "be read at start (see the server's log)"));
+  shader::SceneShader next = room->shader()->sources;
+  const auto& lecture = state.shader_checker()->lecture();
+  if (request.lighting) next.lighting = *request.lighting;
+  if (request.deform) next.deform = *request.deform;
+  shader::ShaderSet set;
+  set.lighting = next.lighting.value_or(lecture.lighting);
+  set.deform = next.deform.value_or(lecture.deform);
+  if (request.lighting && *request.lighting) set.edited.insert(File::Lighting);
+  if (request.deform && *request.deform) set.edited.insert(File::Deform);
+  if (set.edited.empty()) return apply(state, *room, next, reply);  // back to the lecture's
+  // Another own file of the room's (not in this change) was checked when it was applied;
+  // errors in it are told as in it, all the same.
+  if (next.lighting) set.edited.insert(File::Lighting);
+  if (next.deform) set.edited.insert(File::Deform);
+  const bool queued = state.post_shader_check(
+      [&state, room, next, set, reply] { check_and_apply(state, room, next, set, reply); });
+  if (!queued)
+    reply(http::status::service_unavailable,
+          error_body("too many shaders are being checked; retry shortly"));
+}
+
 void handle_shader(ServerState& state, std::shared_ptr<stream::Room> room, const Request& req,
                    Send send, std::string_view client) {
   const auto method = req.method();
@@ -180,46 +184,29 @@ void handle_shader(ServerState& state, std::shared_ptr<stream::Room> room, const
   if (method != http::verb::put && method != http::verb::delete_)
     return send(method_not_allowed(req, "GET, PUT, DELETE"));
   if (auto refusal = check_write(state, *room, req, client)) return send(std::move(*refusal));
-  if (!state.shader_checker())
-    return send(json_error(to, http::status::service_unavailable,
-                           "rooms cannot have their own shaders: the lecture's shaders could not "
-                           "be read at start (see the server's log)"));
+  auto reply = [send, to](http::status status, const json& body) {
+    Response res = json_response(to, status, body);
+    if (status == http::status::service_unavailable) res.set(http::field::retry_after, "1");
+    send(std::move(res));
+  };
   if (method == http::verb::delete_) {
     if (!room->shader()->sources.own())
-      return send(json_response(to, http::status::ok, shader_json(state, *room->shader())));
-    return apply(state, *room, {}, to, send);
+      return reply(http::status::ok, shader_json(state, *room->shader()));
+    return change_shader(state, std::move(room),
+                         {std::optional<std::string>(), std::optional<std::string>()}, reply);
   }
   if (media_type(req) != "application/json")
     return send(json_error(to, http::status::unsupported_media_type,
                            "PUT needs Content-Type application/json"));
-  PutBody body;
+  protocol::Parsed<protocol::ShaderRequest> parsed = protocol::MessageError{};
   try {
-    body = put_body(req.body());
+    parsed = protocol::parse_shader_request(params::parse_json_text(req.body()), false);
   } catch (const std::exception& e) {
     return send(json_error(to, http::status::bad_request, e.what()));
   }
-  shader::SceneShader next = room->shader()->sources;
-  shader::ShaderSet set;
-  const auto& lecture = state.shader_checker()->lecture();
-  if (body.lighting) next.lighting = *body.lighting;
-  if (body.deform) next.deform = *body.deform;
-  set.lighting = next.lighting.value_or(lecture.lighting);
-  set.deform = next.deform.value_or(lecture.deform);
-  if (body.lighting && *body.lighting) set.edited.insert(File::Lighting);
-  if (body.deform && *body.deform) set.edited.insert(File::Deform);
-  if (set.edited.empty()) return apply(state, *room, next, to, send);  // back to the lecture's
-  // Another own file of the room's (not in this PUT) was checked when it was applied; errors
-  // in it are told as in it, all the same.
-  if (next.lighting) set.edited.insert(File::Lighting);
-  if (next.deform) set.edited.insert(File::Deform);
-  const bool queued = state.post_shader_check(
-      [&state, room, next, set, to, send] { check_and_apply(state, room, next, set, to, send); });
-  if (!queued) {
-    Response res = json_error(to, http::status::service_unavailable,
-                              "too many shaders are being checked; retry shortly");
-    res.set(http::field::retry_after, "1");
-    send(std::move(res));
-  }
+  if (const auto* e = std::get_if<protocol::MessageError>(&parsed))
+    return send(json_error(to, http::status::bad_request, e->message, e->path));
+  change_shader(state, std::move(room), std::get<protocol::ShaderRequest>(parsed), reply);
 }
 
 }  // namespace litstream::net

@@ -11,6 +11,7 @@
 
 #include "net/http_types.hpp"
 #include "net/server_state.hpp"
+#include "protocol/client_messages.hpp"
 
 namespace litstream::net {
 
@@ -18,6 +19,13 @@ namespace litstream::net {
 nlohmann::json shader_json(const ServerState& state, const stream::ShaderState& shader);
 // The "shader" WebSocket message of `shader`, as text.
 std::string shader_message(const ServerState& state, const stream::ShaderState& shader);
+
+// A change of `room`'s shader, from a PUT or a "shader" WebSocket message (the caller has
+// checked that it may change the room): checked, tried, then applied; `reply` gets the
+// answer's status and body (PUT's), at once or later on another thread.
+using ShaderReply = std::function<void(http::status, const nlohmann::json&)>;
+void change_shader(ServerState& state, std::shared_ptr<stream::Room> room,
+                   const protocol::ShaderRequest& request, ShaderReply reply);
 
 void handle_shader(ServerState& state, std::shared_ptr<stream::Room> room, const Request& req,
                    std::function<void(Response&&)> send, std::string_view client);

@@ -97,8 +97,20 @@ void WebsocketSession::handle_text(const std::string& text) {
     };
   const bool could_write = auth_.may_write;
   ClientView view;
-  auto err = handle_client_text(state_.table(), *room_, text, &auth_, &view);
+  ClientShader shader;
+  auto err = handle_client_text(state_.table(), *room_, text, &auth_, &view, &shader);
   if (view.requested) apply_view(*view.requested);
+  if (shader.requested) {
+    // Checked and built later: a refusal comes back as an error with the student's lines; a
+    // change reaches this viewer as every viewer, as a "shader" message.
+    change_shader(state_, room_, *shader.requested,
+                  [self = shared_from_this()](http::status status, const nlohmann::json& body) {
+                    if (status == http::status::ok) return;
+                    protocol::ErrorMessage e{body.value("error", std::string()), "", std::nullopt};
+                    if (body.contains("errors")) e.errors = body["errors"];
+                    self->queue_text(protocol::wire_text(e));
+                  });
+  }
   if (!auth_.reply.empty()) {
     if (!auth_.may_write && !auth_.retry_after) state_.metrics().refuse(stream::Refusal::Forbidden);
     if (auth_.may_write != could_write || !auth_.may_write)

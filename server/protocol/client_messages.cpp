@@ -49,4 +49,26 @@ Parsed<ViewRequest> parse_view_request(const json& msg) {
   return view;
 }
 
+Parsed<ShaderRequest> parse_shader_request(const json& msg, bool with_type) {
+  if (!msg.is_object())
+    return MessageError{
+        "a shader is a JSON object {\"lighting\": \"...\", \"deform\": \"...\"} (either or both)",
+        ""};
+  ShaderRequest request;
+  for (const auto& [key, value] : msg.items()) {
+    if (with_type && key == "type") continue;
+    if (key != "lighting" && key != "deform")
+      return MessageError{"unknown field '" + key + "'; a shader has \"lighting\" and \"deform\"",
+                          "/" + key};
+    if (!value.is_string() && !value.is_null())
+      return MessageError{
+          "\"" + key + "\" is the GLSL source as a string, or null for the lecture's", "/" + key};
+    auto& slot = key == "lighting" ? request.lighting : request.deform;
+    slot = value.is_null() ? std::optional<std::string>() : value.get<std::string>();
+  }
+  if (!request.lighting && !request.deform)
+    return MessageError{"give \"lighting\", \"deform\" or both", ""};
+  return request;
+}
+
 }  // namespace litstream::protocol

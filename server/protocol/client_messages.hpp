@@ -48,10 +48,22 @@ struct ViewRequest {
   std::optional<StateFormat> format;  // for Renderer::Browser only; absent: binary
 };
 
+// {"type":"shader","lighting":"..."|null,"deform":"..."|null}: the room's own shader files,
+// either or both (null: back to the lecture's file), as PUT /api/rooms/{room}/shader takes
+// them (whose body is the same without "type").
+struct ShaderRequest {
+  static constexpr std::string_view kType = "shader";
+  // Absent: unchanged; nullopt inside: the lecture's; else the source.
+  std::optional<std::optional<std::string>> lighting;
+  std::optional<std::optional<std::string>> deform;
+};
+
 // Each reads a message whose "type" the caller matched already. Never throws.
 Parsed<ParamsRequest> parse_params_request(const nlohmann::json& msg);
 Parsed<AuthRequest> parse_auth_request(const nlohmann::json& msg);
 Parsed<ViewRequest> parse_view_request(const nlohmann::json& msg);
+// `with_type`: a WebSocket message ("type" allowed); else PUT's body.
+Parsed<ShaderRequest> parse_shader_request(const nlohmann::json& msg, bool with_type = true);
 
 inline void to_json(Json& j, const ParamsRequest& m) {
   j = Json{{"type", m.kType}, {"patch", m.patch}};
@@ -59,6 +71,15 @@ inline void to_json(Json& j, const ParamsRequest& m) {
 
 inline void to_json(Json& j, const AuthRequest& m) {
   j = Json{{"type", m.kType}, {"token", m.token}};
+}
+
+inline void to_json(Json& j, const ShaderRequest& m) {
+  j = Json{{"type", m.kType}};
+  const auto file = [&](const char* key, const std::optional<std::optional<std::string>>& f) {
+    if (f) j[key] = *f ? Json(**f) : Json(nullptr);
+  };
+  file("lighting", m.lighting);
+  file("deform", m.deform);
 }
 
 inline void to_json(Json& j, const ViewRequest& m) {

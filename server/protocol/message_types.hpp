@@ -21,6 +21,7 @@ inline constexpr auto kServerMessageTypes =
              ClassMessage, StateMessage, ViewReply, RoomsMessage, TileMessage>;
 
 // What the server reads from a client.
-inline constexpr auto kClientMessageTypes = kTypesOf<ParamsRequest, AuthRequest, ViewRequest>;
+inline constexpr auto kClientMessageTypes =
+    kTypesOf<ParamsRequest, AuthRequest, ViewRequest, ShaderRequest>;
 
 }  // namespace litstream::protocol

@@ -70,6 +70,9 @@ struct ErrorMessage {
   std::string error;
   std::string path;
   std::optional<long long> retry_after_ms;  // over the message rate limit
+  // A refused shader: each error at the student's line, as PUT /api/rooms/{room}/shader has
+  // them ([{"file","line","column","message"}]).
+  std::optional<Json> errors{};
 };
 
 // The answer to an auth request.
@@ -181,6 +184,7 @@ inline void to_json(Json& j, const StatsMessage& m) {
 inline void to_json(Json& j, const ErrorMessage& m) {
   j = Json{{"type", m.kType}, {"error", m.error}, {"path", m.path}};
   if (m.retry_after_ms) j["retry_after_ms"] = *m.retry_after_ms;
+  if (m.errors) j["errors"] = *m.errors;
 }
 
 inline void to_json(Json& j, const AuthReply& m) {

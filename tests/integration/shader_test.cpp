@@ -52,6 +52,13 @@ const std::string kUndeclared =
     "  return positionEye * brightness;\n"
     "}\n";
 
+// Makes `room` in a server in admin mode, writable with `token` only.
+bool protected_room(std::uint16_t port, const std::string& room, const std::string& token) {
+  return http(port, "POST", "/api/rooms", json{{"name", room}, {"token", token}}.dump(),
+              bearer(kAdmin))
+             .status == 201;
+}
+
 HttpResult put(std::uint16_t port, const std::string& target, const json& body,
                const Headers& headers = kJson) {
   return http(port, "PUT", target, body.dump(), headers);
@@ -155,13 +162,10 @@ TEST(Shader, ErrorsAreAtTheStudentsLinesAndTheLastGoodShaderStays) {
 }
 
 TEST(Shader, AProtectedRoomNeedsItsTokenAndALockedOneTheAdmin) {
+  const std::string student = "student-Tok-41a9";
   ServerProcess server({}, {{"LITSTREAM_ADMIN_TOKEN", kAdmin}});
   const auto port = server.port();
-  const std::string student = "student-Tok-41a9";
-  ASSERT_EQ(http(port, "POST", "/api/rooms", json{{"name", "lab-01"}, {"token", student}}.dump(),
-                 bearer(kAdmin))
-                .status,
-            201);
+  ASSERT_TRUE(protected_room(port, "lab-01", student));
   const std::string target = "/api/rooms/lab-01/shader";
   EXPECT_EQ(http(port, "GET", target).status, 200) << "anyone may read it";
   EXPECT_EQ(put(port, target, {{"lighting", kAmbient}}).status, 401);
@@ -228,6 +232,45 @@ TEST(Shader, ViewersAreToldAndAJoiningViewerGetsTheRoomsShader) {
   EXPECT_EQ((*back)["version"], 3);
   EXPECT_EQ((*back)["lighting"]["origin"], "lecture");
   EXPECT_EQ((*back)["lighting"]["source"], file_text("lighting.glsl"));
+}
+
+TEST(Shader, AShaderMessageOnTheWebSocketDoesWhatAPutDoes) {
+  const std::string student = "student-Tok-77c2";
+  ServerProcess server({}, {{"LITSTREAM_ADMIN_TOKEN", kAdmin}});
+  const auto port = server.port();
+  ASSERT_TRUE(protected_room(port, "lab-02", student));
+  WsClient ws(port, "/api/rooms/lab-02/ws");
+  ASSERT_TRUE(ws.read_frame(10s));
+  // Protected: nothing without the room's token.
+  ASSERT_TRUE(ws.send_text(json{{"type", "shader"}, {"lighting", kAmbient}}.dump()));
+  const auto refused = ws.read_type("error", 5s);
+  ASSERT_TRUE(refused);
+  EXPECT_NE((*refused)["error"].get<std::string>().find("protected"), std::string::npos);
+  ws.send_text(json{{"type", "auth"}, {"token", student}}.dump());
+  ASSERT_EQ((*ws.read_type("auth", 5s))["ok"], true);
+  // A bad source: an error with the student's lines; nothing changes.
+  ASSERT_TRUE(ws.send_text(json{{"type", "shader"}, {"lighting", kUndeclared}}.dump()));
+  const auto bad = ws.read_type("error", 5s);
+  ASSERT_TRUE(bad);
+  ASSERT_TRUE((*bad)["errors"].is_array()) << bad->dump();
+  EXPECT_EQ((*bad)["errors"][0]["file"], "lighting");
+  EXPECT_EQ((*bad)["errors"][0]["line"], 4);
+  EXPECT_EQ(http(port, "GET", "/api/rooms/lab-02/shader").json()["version"], 1);
+  // A good one: applied, and told as to every viewer.
+  ASSERT_TRUE(ws.send_text(json{{"type", "shader"}, {"lighting", kAmbient}}.dump()));
+  const auto told = ws.read_type("shader", 5s);
+  ASSERT_TRUE(told);
+  EXPECT_EQ((*told)["version"], 2);
+  EXPECT_EQ((*told)["lighting"]["source"], kAmbient);
+  // Back to the lecture's with null; a malformed message is an error with its path.
+  ASSERT_TRUE(ws.send_text(json{{"type", "shader"}, {"lighting", nullptr}}.dump()));
+  const auto back = ws.read_type("shader", 5s);
+  ASSERT_TRUE(back);
+  EXPECT_EQ((*back)["lighting"]["origin"], "lecture");
+  ASSERT_TRUE(ws.send_text(json{{"type", "shader"}, {"vertex", "x"}}.dump()));
+  const auto odd = ws.read_type("error", 5s);
+  ASSERT_TRUE(odd);
+  EXPECT_EQ((*odd)["path"], "/vertex");
 }
 
 TEST(Shader, ARoomsShaderIsSavedAndRestored) {

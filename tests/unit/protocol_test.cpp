@@ -69,10 +69,10 @@ TEST(Protocol, EachTypeIsListedOnceEachWay) {
   const std::set<std::string_view> client(kClientMessageTypes.begin(), kClientMessageTypes.end());
   EXPECT_EQ(server.size(), kServerMessageTypes.size());
   EXPECT_EQ(client.size(), kClientMessageTypes.size());
-  for (const auto type :
-       {"frame", "params", "stats", "error", "auth", "class", "state", "view", "rooms", "tile"})
+  for (const auto type : {"frame", "params", "shader", "stats", "error", "auth", "class", "state",
+                          "view", "rooms", "tile"})
     EXPECT_TRUE(server.contains(type)) << type;
-  EXPECT_EQ(client, (std::set<std::string_view>{"params", "auth", "view"}));
+  EXPECT_EQ(client, (std::set<std::string_view>{"params", "auth", "view", "shader"}));
 }
 
 TEST(Protocol, TheTeachersGridGetsTheListingAfterItsTypeAndEachTileAsDocumented) {
@@ -106,6 +106,23 @@ TEST(Protocol, ClientMessagesAreBuiltAsTheServerReadsThem) {
     EXPECT_EQ(back.render, v.render);
     EXPECT_EQ(back.format, v.format);
   }
+  ShaderRequest shader;
+  shader.lighting = std::optional<std::string>("vec3 lightWeighting(vec3 p, vec3 n);");
+  shader.deform = std::optional<std::string>();
+  EXPECT_EQ(wire_text(shader),
+            R"({"type":"shader","lighting":"vec3 lightWeighting(vec3 p, vec3 n);","deform":null})");
+  const auto back = std::get<ShaderRequest>(parse_shader_request(read(shader)));
+  EXPECT_EQ(back.lighting, shader.lighting);
+  EXPECT_EQ(back.deform, shader.deform);
+  // PUT's body: the same without "type"; the type is then an unknown field.
+  EXPECT_TRUE(std::holds_alternative<ShaderRequest>(
+      parse_shader_request(nlohmann::json{{"deform", "x"}}, false)));
+  EXPECT_EQ(std::get<MessageError>(parse_shader_request(read(shader), false)).path, "/type");
+  EXPECT_EQ(
+      std::get<MessageError>(parse_shader_request(nlohmann::json{{"type", "shader"}})).message,
+      "give \"lighting\", \"deform\" or both");
+  EXPECT_EQ(std::get<MessageError>(parse_shader_request(nlohmann::json{{"lighting", 3}})).path,
+            "/lighting");
 }
 
 // What the server answers to a malformed client message: these texts and paths are what

@@ -23,11 +23,24 @@ export const ToServer = Object.freeze({
   params: 'params',
   auth: 'auth',
   view: 'view',
+  shader: 'shader',
 });
 
 /** {"type":"params","patch":…}: a JSON merge patch of the room's parameters. */
 export function paramsMessage(patch) {
   return { type: ToServer.params, patch };
+}
+
+/**
+ * {"type":"shader","lighting":…,"deform":…}: the room's own shader files, either or both
+ * (null: back to the lecture's). The answer is a "shader" message to every viewer, or an
+ * "error" with "errors" at the student's lines.
+ */
+export function shaderMessage({ lighting, deform } = {}) {
+  const m = { type: ToServer.shader };
+  if (lighting !== undefined) m.lighting = lighting;
+  if (deform !== undefined) m.deform = deform;
+  return m;
 }
 
 /** {"type":"auth","token":…}: write permission for a protected room (the grid: the admin token). */

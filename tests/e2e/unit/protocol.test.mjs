@@ -9,7 +9,7 @@ import { execFileSync } from 'node:child_process';
 import { readFile, readdir } from 'node:fs/promises';
 
 const web = new URL('../../../web_client/js/', import.meta.url);
-const { FromServer, ToServer, paramsMessage, authMessage, viewMessage } = await import(new URL('messages.js', web).href);
+const { FromServer, ToServer, paramsMessage, authMessage, viewMessage, shaderMessage } = await import(new URL('messages.js', web).href);
 
 const tool = process.env.LITSTREAM_PROTOCOL_TYPES;
 const sorted = (list) => [...new Set(list)].sort();
@@ -32,6 +32,8 @@ test('the builders make the messages the server reads, "type" first', () => {
   assert.equal(JSON.stringify(authMessage('s3cret')), '{"type":"auth","token":"s3cret"}');
   assert.equal(JSON.stringify(viewMessage('browser')), '{"type":"view","render":"browser"}');
   assert.equal(JSON.stringify(viewMessage('browser', 'json')), '{"type":"view","render":"browser","format":"json"}');
+  assert.equal(JSON.stringify(shaderMessage({ lighting: 'vec3 x;' })), '{"type":"shader","lighting":"vec3 x;"}');
+  assert.equal(JSON.stringify(shaderMessage({ deform: null })), '{"type":"shader","deform":null}', 'null: the lecture\'s');
 });
 
 async function modules(dir) {
