@@ -161,6 +161,25 @@ TEST(Shader, ErrorsAreAtTheStudentsLinesAndTheLastGoodShaderStays) {
   EXPECT_EQ(http(port, "GET", "/api/shader").json()["version"], 2);
 }
 
+TEST(Shader, WhatOnlyTheDriverRefusesIsToldAsTheStudentsErrorToo) {
+  // Recursion passes glslang's compile (it is found at link time, which the checker does not
+  // run) and is refused by the GL driver when the render thread builds the variants.
+  ServerProcess server;
+  const std::string recursive =
+      "precision highp float;\n"
+      "float r(float x) { return x < 1.0 ? x : r(x - 1.0); }\n"
+      "vec3 lightWeighting(vec3 positionEye, vec3 normalEye) {\n"
+      "  return vec3(r(3.0));\n"
+      "}\n";
+  const auto r = put(server.port(), "/api/shader", {{"lighting", recursive}});
+  ASSERT_EQ(r.status, 400) << r.body;
+  const json e = r.json()["errors"][0];
+  EXPECT_EQ(e["file"], "lighting");
+  EXPECT_GE(e["line"].get<int>(), 1);
+  EXPECT_NE(e["message"].get<std::string>().find("recursion"), std::string::npos) << e;
+  EXPECT_EQ(http(server.port(), "GET", "/api/shader").json()["version"], 1);
+}
+
 TEST(Shader, AProtectedRoomNeedsItsTokenAndALockedOneTheAdmin) {
   const std::string student = "student-Tok-41a9";
   ServerProcess server({}, {{"LITSTREAM_ADMIN_TOKEN", kAdmin}});
