@@ -35,7 +35,7 @@ add_subdirectory(net)
 add_subdirectory(bench)
 
 add_executable(litstream main.cpp cli/data_dir.cpp cli/render_command.cpp cli/serve_command.cpp
-               cli/bench_command.cpp cli/option_list.cpp cli/read_options.cpp)
+               cli/bench_command.cpp cli/shader_probe_command.cpp cli/option_list.cpp cli/read_options.cpp)
 litstream_expose(litstream cli PRIVATE)
 # Only the file that reads it: the other files' objects do not depend on where the checkout is
 # (so a ccache serves them to another checkout, the image's build included).

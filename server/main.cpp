@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   if (command == "serve") return litstream::cli::run_serve(argc - 1, argv + 1);
   if (command == "render") return litstream::cli::run_render(argc - 1, argv + 1);
   if (command == "bench") return litstream::cli::run_bench(argc - 1, argv + 1);
+  if (command == "shader-probe") return litstream::cli::run_shader_probe(argc - 1, argv + 1);
   if (command == "--help" || command == "-h" || command == "help") {
     usage(std::cout);
     return 0;

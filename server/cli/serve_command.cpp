@@ -181,6 +181,7 @@ int run_serve(int argc, char** argv) {
   std::string proxy_header = "x-forwarded-for";
   int port = 8080;
   double ping_interval_s = 2.0;
+  double probe_timeout_s = 5.0;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   po::options_description desc(
       "litstream serve: stream the lit, animated scene over HTTP and WebSocket.\n"
@@ -238,7 +239,14 @@ int run_serve(int argc, char** argv) {
       "7239); the other one is ignored, as the proxy passes it on from the client unchecked")(
       "ping-interval", po::value(&ping_interval_s)->default_value(2.0),
       "seconds between pings to a WebSocket viewer (its round-trip time); one that misses 3 "
-      "pongs in a row is closed");
+      "pongs in a row is closed")(
+      "shader-cost-factor",
+      po::value(&cfg.shader_cost_factor)->default_value(cfg.shader_cost_factor),
+      "a room's new shader is refused when a 64x64 probe frame takes more than this many times "
+      "as long with it as with the lecture's (0: no cost check)")(
+      "shader-probe-timeout", po::value(&probe_timeout_s)->default_value(probe_timeout_s),
+      "seconds a room's new shader may take to compile and draw its probe in a child process "
+      "before it is killed and the shader refused");
   if (auto exit_code = parse_options(desc, argc, argv, cfg.admin_token)) return *exit_code;
   if (auto exit_code = out_of_range(cfg, port)) return *exit_code;
   if (!(ping_interval_s >= 0.1 && ping_interval_s <= 3600.0)) {
@@ -246,6 +254,13 @@ int run_serve(int argc, char** argv) {
     return 2;
   }
   cfg.ping_interval = std::chrono::milliseconds(std::llround(ping_interval_s * 1000.0));
+  if (!(cfg.shader_cost_factor >= 0.0 && cfg.shader_cost_factor < 1e6) ||
+      !(probe_timeout_s >= 0.1 && probe_timeout_s <= 600.0)) {
+    std::cerr << "litstream serve: --shader-cost-factor must be 0 (none) or a positive number, "
+                 "--shader-probe-timeout 0.1 to 600 seconds\n";
+    return 2;
+  }
+  cfg.shader_probe_timeout = std::chrono::milliseconds(std::llround(probe_timeout_s * 1000.0));
   try {
     cfg.origins = net::OriginPolicy(split_list(allow_origin));
     cfg.trusted_proxies =

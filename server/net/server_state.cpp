@@ -87,6 +87,13 @@ ServerState::ServerState(ServeConfig cfg)
   } catch (const std::exception& e) {
     log::warn("shader", std::string("rooms cannot have their own shaders: ") + e.what());
   }
+  // The probe child is this very binary (`litstream shader-probe`), found now, not at exec.
+  shader::ProbeOptions probe;
+  std::error_code ec;
+  probe.program = std::filesystem::read_symlink("/proc/self/exe", ec);
+  probe.shader_dir = std::filesystem::absolute(config_.shader_dir, ec);
+  probe.deadline = config_.shader_probe_timeout;
+  prober_ = std::make_unique<shader::Prober>(std::move(probe));
   restore_saved();
   store_.start([this] {
     std::vector<std::shared_ptr<stream::Room>> list;

@@ -21,6 +21,7 @@
 #include "net/process_cpu.hpp"
 #include "net/shader_jobs.hpp"
 #include "params/param_table.hpp"
+#include "shader/probe_child.hpp"
 #include "shader/shader_check.hpp"
 #include "stream/class_renders.hpp"
 #include "stream/metrics.hpp"
@@ -62,6 +63,10 @@ struct ServeConfig {
   TrustedProxies trusted_proxies;
   // between pings to a WebSocket viewer; 3 missed pongs in a row close it (ws/ping_tracker.hpp)
   std::chrono::milliseconds ping_interval = ws::PingTracker::kInterval;
+  // A room's new shader (shader/probe_child.hpp): refused when it draws more than this many
+  // times slower than the lecture's (0: no cost check), or when its probe takes longer.
+  double shader_cost_factor = shader::kCostFactor;
+  std::chrono::milliseconds shader_probe_timeout{5000};
 };
 
 // A session that can be told to end (server shutdown).
@@ -174,6 +179,8 @@ class ServerState {
   // could not be read at start), its worker thread (false: too many checks queued), and a
   // program variant built on the first render thread (see RenderService::try_shader).
   const shader::ShaderChecker* shader_checker() const { return checker_.get(); }
+  // The probe child (this binary, the lecture's shaders, the deadline), one warm ahead.
+  shader::Prober& prober() const { return *prober_; }
   bool post_shader_check(std::function<void()> job) { return shader_jobs_.post(std::move(job)); }
   bool try_shader(std::shared_ptr<stream::Room> room,
                   std::shared_ptr<const shader::SceneShader> shader, std::size_t variant,
@@ -218,6 +225,7 @@ class ServerState {
   ClientRates proxied_rates_;
   stream::RoomRegistry rooms_;
   std::unique_ptr<const shader::ShaderChecker> checker_;
+  std::unique_ptr<shader::Prober> prober_;
   ShaderJobs shader_jobs_;  // after rooms_ and render_: its jobs use them, and it ends first
   SessionSet sessions_;
   std::atomic<bool> stopping_{false};

@@ -29,8 +29,8 @@ protocol::ShaderMessage message_of(const ServerState& state, const stream::Shade
   const auto file = [&](const std::optional<std::string>& own, File f) {
     return protocol::ShaderFile{own ? *own : lecture ? lecture->text(f) : std::string(), bool(own)};
   };
-  return {s.version, file(s.sources.lighting, File::Lighting),
-          file(s.sources.deform, File::Deform)};
+  return {s.version, file(s.sources.lighting, File::Lighting), file(s.sources.deform, File::Deform),
+          s.fallback};
 }
 
 json errors_json(const std::vector<Diagnostic>& errors) {
@@ -84,7 +84,48 @@ void apply(ServerState& state, stream::Room& room, shader::SceneShader next, con
   reply(http::status::ok, shader_json(state, *applied));
 }
 
-// On the worker: check, then try every variant on the render thread, then apply.
+// The probe child's verdict on what the checker passed (shader/probe_child.hpp): true when
+// the shader may go on to the render thread, else the answer is sent.
+bool probe_passes(const ServerState& state, const stream::Room& room,
+                  const shader::SceneShader& next, const shader::ShaderSet& set,
+                  const Reply& reply) {
+  using Outcome = shader::ProbeVerdict::Outcome;
+  const auto probed = state.prober().probe(next);
+  const File first = set.edited.empty() ? File::Lighting : *set.edited.begin();
+  const std::string took = " (probe " + std::to_string(probed.took.count()) + " ms)";
+  switch (probed.outcome) {
+    case Outcome::Drawn: {
+      const auto costly = shader::too_costly(probed, state.config().shader_cost_factor);
+      if (!costly) return true;
+      log::info("shader", "room " + room.name() + ": refused: " + *costly + took);
+      refused(reply, {{first, 0, 0, *costly}});
+      return false;
+    }
+    case Outcome::CompileError:
+      refused(reply, driver_diagnostics(std::make_exception_ptr(shader::ShaderCompileError(
+                                            probed.file, probed.line, probed.log, probed.vertex)),
+                                        set));
+      return false;
+    case Outcome::LinkError:
+      refused(reply,
+              driver_diagnostics(std::make_exception_ptr(std::runtime_error(probed.message)), set));
+      return false;
+    case Outcome::TimedOut:
+    case Outcome::Crashed:
+      log::warn("shader", "room " + room.name() + ": refused: " + probed.message + took);
+      refused(reply, {{first, 0, 0, probed.message}});
+      return false;
+    case Outcome::Unavailable: break;
+  }
+  log::error("shader",
+             "room " + room.name() + ": the shader probe could not run: " + probed.message);
+  reply(http::status::service_unavailable,
+        error_body("the shader probe could not run: " + probed.message));
+  return false;
+}
+
+// On the worker: check, probe in a child process, then build every variant on the render
+// thread (the programs the room's frames will use), then apply.
 void check_and_apply(ServerState& state, std::shared_ptr<stream::Room> room,
                      shader::SceneShader next, shader::ShaderSet set, Reply reply) {
   const auto checked = state.shader_checker()->check(set);
@@ -95,6 +136,7 @@ void check_and_apply(ServerState& state, std::shared_ptr<stream::Room> room,
                  error_body("the shader checker could not run: " + *checked.unavailable));
   }
   if (!checked.errors.empty()) return refused(reply, checked.errors);
+  if (!probe_passes(state, *room, next, set, reply)) return;
   auto shader = std::make_shared<const shader::SceneShader>(next);
   auto trials = std::make_shared<Trials>();
   for (std::size_t v = 0; v < shader::kSceneVariants; ++v) {

@@ -49,6 +49,7 @@ struct ShaderMessage {
   std::uint64_t version = 0;
   ShaderFile lighting;
   ShaderFile deform;
+  std::string fallback = {};  // why the room went back to the lecture's by itself ("": it did not)
 };
 
 // Once a second, for this viewer.
@@ -161,7 +162,9 @@ inline void to_json(Json& j, const ShaderFile& f) {
 
 // The document of GET /api/rooms/{room}/shader: the message without its type.
 inline Json shader_document(const ShaderMessage& m) {
-  return Json{{"lighting", m.lighting}, {"deform", m.deform}, {"version", m.version}};
+  Json doc{{"lighting", m.lighting}, {"deform", m.deform}, {"version", m.version}};
+  if (!m.fallback.empty()) doc["fallback"] = m.fallback;
+  return doc;
 }
 
 inline void to_json(Json& j, const ShaderMessage& m) {

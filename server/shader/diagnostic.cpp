@@ -19,8 +19,10 @@ std::string to_string(const Diagnostic& d) {
 
 std::string summary(const std::vector<Diagnostic>& errors) {
   if (errors.empty()) return "no errors";
-  std::string out = std::string(file_name(errors[0].file)) + " line " +
-                    std::to_string(errors[0].line) + ": " + errors[0].message;
+  // Line 0: the file as a whole (a probe's refusal: too slow, too costly, a crash).
+  std::string out = std::string(file_name(errors[0].file)) +
+                    (errors[0].line > 0 ? " line " + std::to_string(errors[0].line) : "") + ": " +
+                    errors[0].message;
   if (errors.size() > 1) out += " (and " + std::to_string(errors.size() - 1) + " more)";
   return out;
 }

@@ -1,5 +1,6 @@
 #include "stream/frame_drawer.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <exception>
 #include <optional>
@@ -49,7 +50,13 @@ void FrameDrawer::draw(RendererSlot& slot, int buffer, std::shared_ptr<Room> roo
     frame_failed(slot, *room, *failure, error);
     return;
   }
-  metrics_.render_seconds.observe(std::chrono::duration<double>(Clock::now() - start).count());
+  const double took = std::chrono::duration<double>(Clock::now() - start).count();
+  metrics_.render_seconds.observe(took);
+  if (job.shader && job.shader->sources.own()) {  // the watchdog (Room::shader_frame)
+    const double budget = 1.0 / std::max(1, job.state->params.stream.fps);
+    if (const auto back = room->shader_frame(job.shader->version, took, budget))
+      log::warn("shader", "room \"" + room->name() + "\": " + back->fallback);
+  }
   metrics_.frames_rendered.fetch_add(1, std::memory_order_relaxed);
   repair_.frame_ok(slot);
   if (const auto ended = room->render_ok()) {

@@ -1,6 +1,7 @@
 #include "stream/room.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <utility>
 
 #include "params/param_json.hpp"
@@ -105,16 +106,37 @@ ShaderStatePtr Room::shader() const {
 }
 
 ShaderStatePtr Room::set_shader(shader::SceneShader sources) {
-  ShaderStatePtr next;
-  std::vector<std::shared_ptr<Subscriber>> targets;
-  {
-    std::lock_guard lock(mutex_);
-    next =
-        std::make_shared<const ShaderState>(ShaderState{shader_->version + 1, std::move(sources)});
-    shader_ = next;
-    mark_dirty_locked(Clock::now());
-    live_viewers_locked(targets);
+  std::unique_lock lock(mutex_);
+  return replace_shader(lock, ShaderState{shader_->version + 1, std::move(sources)});
+}
+
+ShaderStatePtr Room::shader_frame(std::uint64_t version, double seconds, double budget) {
+  std::unique_lock lock(mutex_);
+  if (shader_->version != version || !shader_->sources.own()) return nullptr;
+  if (seconds <= kWatchdogFactor * budget) {
+    slow_frames_ = 0;
+    return nullptr;
   }
+  slow_fastest_ = slow_frames_ == 0 ? seconds : std::min(slow_fastest_, seconds);
+  if (++slow_frames_ < kWatchdogFrames) return nullptr;
+  char why[300];
+  std::snprintf(why, sizeof why,
+                "the room's shader made %d frames in a row take %.0f ms or more, over %gx the "
+                "room's frame budget (%.0f ms at %.0f fps): the room draws with the lecture's "
+                "shader again",
+                kWatchdogFrames, slow_fastest_ * 1000.0, kWatchdogFactor, budget * 1000.0,
+                1.0 / budget);
+  return replace_shader(lock, ShaderState{shader_->version + 1, {}, why});
+}
+
+ShaderStatePtr Room::replace_shader(std::unique_lock<std::mutex>& lock, ShaderState next_state) {
+  std::vector<std::shared_ptr<Subscriber>> targets;
+  auto next = std::make_shared<const ShaderState>(std::move(next_state));
+  shader_ = next;
+  slow_frames_ = 0;
+  mark_dirty_locked(Clock::now());
+  live_viewers_locked(targets);
+  lock.unlock();
   for (const auto& s : targets) s->on_shader(next);
   if (wake_) wake_();
   if (on_change_) on_change_();

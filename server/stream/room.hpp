@@ -102,6 +102,13 @@ class Room {
   // every viewer (Subscriber::on_shader) and saves. Returns the new state.
   ShaderStatePtr shader() const;
   ShaderStatePtr set_shader(shader::SceneShader sources);
+  // The watchdog, after each frame drawn with the room's own shader `version`: the frame took
+  // `seconds` against the room's budget (1 / stream.fps). After kWatchdogFrames frames in a
+  // row over kWatchdogFactor times the budget, the room goes back to the lecture's shader as
+  // set_shader({}) does, the new state's `fallback` saying why: that state, else null.
+  static constexpr double kWatchdogFactor = 4.0;
+  static constexpr int kWatchdogFrames = 3;
+  ShaderStatePtr shader_frame(std::uint64_t version, double seconds, double budget);
 
   // A viewer joins: it gets the parameters, the room's own shader if it has one, and the
   // current frame at once when one matching the current version exists; otherwise a render
@@ -160,6 +167,8 @@ class Room {
   double tokens_at(Clock::time_point now, double fps) const;  // the bucket refilled up to now
   ParamsStatePtr make_state(std::uint64_t version, const params::Params& p) const;
   double rate_locked() const;  // stream.fps, capped by the frame budget
+  // Installs `next` as the shader (under `lock`), then tells the viewers (unlocked).
+  ShaderStatePtr replace_shader(std::unique_lock<std::mutex>& lock, ShaderState next);
 
   const std::string name_;
   const params::ParamTable& table_;
@@ -178,6 +187,8 @@ class Room {
   mutable std::mutex mutex_;
   ParamsStatePtr state_;
   ShaderStatePtr shader_;
+  int slow_frames_ = 0;        // the watchdog's: frames in a row over its limit
+  double slow_fastest_ = 0.0;  // the quickest of them, seconds
   AnimationClock clock_;
   std::vector<std::weak_ptr<Subscriber>> viewers_;
   FramePtr last_frame_;

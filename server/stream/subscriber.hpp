@@ -30,6 +30,9 @@ using ParamsStatePtr = std::shared_ptr<const ParamsState>;
 struct ShaderState {
   std::uint64_t version = 1;
   shader::SceneShader sources;
+  // Why the room went back to the lecture's shader by itself (the watchdog, Room::shader_frame);
+  // "" when this state is what someone applied.
+  std::string fallback = {};
 };
 using ShaderStatePtr = std::shared_ptr<const ShaderState>;
 

@@ -1,16 +1,20 @@
 // The hostile-shader table (docs/reliability.md, "A student's shader"): sources a student
 // could send to hang, slow, crash or confuse the renderer, each with what it gets. The checker
-// runs for real (glslang), and what it lets through is built in all four variants on a real
-// renderer (llvmpipe here) and drawn, as PUT /api/rooms/{room}/shader would, within a bound.
+// runs for real (glslang), and what it lets through goes to the shader probe, as PUT
+// /api/rooms/{room}/shader sends it: a child process (the litstream binary) that builds all
+// four variants on a real renderer (llvmpipe here), draws them beside the lecture's and times
+// both, killed at a deadline; the cost check then compares the times.
 // LITSTREAM_HOSTILE_TABLE=1 prints the table as Markdown rows for the docs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
-#include "render/renderer.hpp"
+#include "shader/probe_child.hpp"
 #include "shader/shader_check.hpp"
 
 namespace litstream::shader {
@@ -18,7 +22,9 @@ namespace {
 
 const std::filesystem::path kSource(LITSTREAM_SOURCE_DIR);
 
-enum class Gets { Refused, RefusedByDriver, Drawn };
+// NearTheLimit: drawn, or refused by the cost check: its time is near kCostFactor times the
+// lecture's, so a loaded machine's timings decide.
+enum class Gets { Refused, RefusedByDriver, TooCostly, Drawn, NearTheLimit };
 
 struct Row {
   const char* kind;
@@ -111,10 +117,17 @@ std::vector<Row> table() {
        lighting("  return vec3(r(3.0));",
                 "float r(float x) { return x < 1.0 ? x : r(x - 1.0); }\n"),
        Gets::RefusedByDriver, "static recursion"},
-      {"loops", "64 iterations of pow and sin (allowed: the cost probe's to judge)", File::Lighting,
+      {"loops", "64 iterations of pow and sin (the cost probe's to judge)", File::Lighting,
        lighting("  float s = 0.0;\n  for (int i = 0; i < 64; i++) { s += pow(abs(sin(float(i) + "
                 "positionEye.x)), 8.0); }\n  return vec3(s / 64.0);"),
-       Gets::Drawn, ""},
+       Gets::NearTheLimit, ""},
+      {"loops", "64 iterations of sin, cos, pow, exp and normalize on a vec3", File::Lighting,
+       lighting(
+           "  vec3 c = normalEye;\n  for (int i = 0; i < 64; i++) {\n"
+           "    c = sin(c * 1.7 + vec3(float(i))) * cos(c.yzx * 2.3) + pow(abs(c), vec3(1.3));\n"
+           "    c = normalize(c + exp(-c * c)) * inversesqrt(dot(c, c) + 1.0);\n  }\n"
+           "  return 0.1 * c;"),
+       Gets::TooCostly, "the shader is too costly"},
       // --- deep nesting
       {"nesting", "300 nested parentheses", File::Lighting,
        lighting("  return vec3(" + nest_open + "0.5" + nest_close + ");"), Gets::Drawn, ""},
@@ -146,10 +159,11 @@ std::vector<Row> table() {
            "  float a[256], b[256], c[256], d[256], e[256];\n  a[0] = 0.1; b[0] = 0.1; c[0] = 0.1;"
            " d[0] = 0.1; e[0] = 0.1;\n  return vec3(a[0] + b[0] + c[0] + d[0] + e[0]);"),
        Gets::Refused, "in all"},
-      {"arrays", "an array of 256 indexed by position (allowed)", File::Lighting,
+      {"arrays", "an array of 256 indexed by position (allowed; the cost probe's to judge)",
+       File::Lighting,
        lighting("  vec4 a[256];\n  for (int i = 0; i < 64; i++) a[i] = vec4(float(i) / 64.0);\n"
                 "  return a[int(clamp(abs(positionEye.x) * 10.0, 0.0, 63.0))].rgb;"),
-       Gets::Drawn, ""},
+       Gets::NearTheLimit, ""},
       {"arrays", "a constant array indexed past its end", File::Lighting,
        lighting("  const float k[2] = float[2](0.1, 0.2);\n  return vec3(k[5]);"), Gets::Refused,
        "out of range"},
@@ -259,18 +273,19 @@ std::vector<Row> table() {
 
 const char* gets_name(Gets g) {
   return g == Gets::Refused           ? "refused by the checker"
-         : g == Gets::RefusedByDriver ? "refused by the GL driver"
-                                      : "built and drawn";
+         : g == Gets::RefusedByDriver ? "refused by the GL driver (in the probe)"
+         : g == Gets::TooCostly       ? "refused by the cost check"
+         : g == Gets::NearTheLimit    ? "drawn or refused by the cost check"
+                                      : "built and drawn (in the probe)";
 }
 
 TEST(HostileShaders, EachGetsWhatTheTableSays) {
   const auto rows = table();
   EXPECT_GE(rows.size(), 40u);
   const ShaderChecker checker(LectureShaders::from_dir(kSource / "shaders"));
-  render::Renderer renderer({kSource / "shaders", kSource / "textures"});
-  params::Params p;
-  p.stream.width = 64;
-  p.stream.height = 64;
+  ProbeOptions probe;
+  probe.program = LITSTREAM_BINARY;
+  probe.shader_dir = kSource / "shaders";
   const bool print = std::getenv("LITSTREAM_HOSTILE_TABLE") != nullptr;
   if (print) std::cout << "| kind | source | what it gets | first error |\n|---|---|---|---|\n";
   for (const Row& r : rows) {
@@ -283,31 +298,43 @@ TEST(HostileShaders, EachGetsWhatTheTableSays) {
     Gets got = Gets::Refused;
     std::string first = checked.errors.empty() ? "" : to_string(checked.errors[0]);
     if (checked.errors.empty()) {
-      render::SceneShader shader;
+      SceneShader shader;
       (r.file == File::Lighting ? shader.lighting : shader.deform) = r.source;
-      got = Gets::Drawn;
-      for (std::size_t v = 0; v < kSceneVariants && got == Gets::Drawn; ++v) {
-        try {
-          renderer.prepare_shader(shader, v);
-        } catch (const std::exception& e) {
-          got = Gets::RefusedByDriver;
-          first = e.what();
-          first = first.substr(0, first.find('\n', first.find('\n') + 1));
-        }
-      }
-      if (got == Gets::Drawn) {
-        render::RgbaFrame frame;
-        for (const char* shading : {"vertex", "fragment"}) {
-          p.shading = shading;
-          renderer.render(p, 1.0, frame, &shader);  // must not throw, crash or hang
-          EXPECT_EQ(frame.pixels.size(), 64u * 64u * 4u);
-        }
+      const auto verdict = run_probe(probe, shader);
+      using Outcome = ProbeVerdict::Outcome;
+      ASSERT_NE(verdict.outcome, Outcome::Unavailable) << verdict.message;
+      EXPECT_NE(verdict.outcome, Outcome::TimedOut) << verdict.message;
+      EXPECT_NE(verdict.outcome, Outcome::Crashed) << verdict.message;
+      if (verdict.outcome == Outcome::CompileError || verdict.outcome == Outcome::LinkError) {
+        got = Gets::RefusedByDriver;  // as the render thread's build would throw it
+        first = verdict.outcome == Outcome::LinkError
+                    ? verdict.message
+                    : ShaderCompileError(verdict.file, verdict.line, verdict.log, verdict.vertex)
+                          .what();
+        first = first.substr(0, first.find('\n', first.find('\n') + 1));
+      } else if (const auto costly = too_costly(verdict, kCostFactor)) {
+        got = Gets::TooCostly;
+        first = *costly;
+      } else if (verdict.outcome == Outcome::Drawn) {
+        got = Gets::Drawn;
+        EXPECT_EQ(verdict.timings.size(), kSceneVariants);
+        double worst = 0.0;
+        for (const auto& t : verdict.timings) worst = std::max(worst, t.own_ms / t.lecture_ms);
+        char text[64];
+        std::snprintf(text, sizeof text, "at most %.1fx the lecture's time", worst);
+        first = text;
+      } else {
+        first = verdict.message;
       }
     }
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    EXPECT_EQ(gets_name(got), std::string(gets_name(r.gets))) << first;
-    if (r.gets != Gets::Drawn) {
+    if (r.gets == Gets::NearTheLimit) {
+      EXPECT_TRUE(got == Gets::Drawn || got == Gets::TooCostly) << gets_name(got) << ": " << first;
+    } else {
+      EXPECT_EQ(gets_name(got), std::string(gets_name(r.gets))) << first;
+    }
+    if (r.gets != Gets::Drawn && r.gets != Gets::NearTheLimit) {
       EXPECT_NE(first.find(r.says), std::string::npos) << first;
       if (got == Gets::Refused) {
         EXPECT_EQ(checked.errors[0].file, r.file) << first;

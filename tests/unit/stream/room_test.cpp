@@ -72,6 +72,35 @@ TEST_F(RoomTest, UpdatesAreVersionedAtomicAndBroadcast) {
   EXPECT_GE(wakes, 2);
 }
 
+TEST_F(RoomTest, TheWatchdogFallsBackAfterThreeFarTooSlowFramesInARow) {
+  struct Told : Recorder {
+    std::vector<ShaderStatePtr> shaders;
+    void on_shader(ShaderStatePtr s) override { shaders.push_back(std::move(s)); }
+  };
+  auto viewer = std::make_shared<Told>();
+  room.subscribe(viewer);
+  const double budget = 1.0 / 30;  // 33 ms; "far too long": over 133 ms
+  EXPECT_FALSE(room.shader_frame(1, 1.0, budget)) << "the lecture's shader is not watched";
+  const auto own = room.set_shader({std::string("own"), std::nullopt});
+  ASSERT_EQ(own->version, 2u);
+  EXPECT_FALSE(room.shader_frame(2, 0.2, budget));
+  EXPECT_FALSE(room.shader_frame(2, 0.2, budget));
+  EXPECT_FALSE(room.shader_frame(2, 0.1, budget)) << "a frame in budget ends the run";
+  EXPECT_FALSE(room.shader_frame(1, 0.5, budget)) << "a frame of another version";
+  EXPECT_FALSE(room.shader_frame(2, 0.3, budget));
+  EXPECT_FALSE(room.shader_frame(2, 0.2, budget));
+  const auto back = room.shader_frame(2, 0.25, budget);
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->version, 3u);
+  EXPECT_FALSE(back->sources.own());
+  EXPECT_NE(back->fallback.find("3 frames in a row take 200 ms or more"), std::string::npos)
+      << back->fallback;
+  EXPECT_EQ(room.shader(), back);
+  ASSERT_EQ(viewer->shaders.size(), 2u);
+  EXPECT_EQ(viewer->shaders[1], back) << "the viewers are told";
+  EXPECT_FALSE(room.shader_frame(2, 1.0, budget)) << "once";
+}
+
 TEST_F(RoomTest, NothingIsDueWithoutViewers) {
   EXPECT_FALSE(room.next_due(Clock::now()));
   EXPECT_FALSE(room.begin_render(Clock::now()));

@@ -1,0 +1,141 @@
+// `litstream shader-probe --shaders DIR`: the child the server runs for a room's new shader
+// (shader/probe_child.hpp). Reads {"lighting","deform"} on stdin, makes its own renderer on
+// the EGL path the server's takes, and for every variant builds the program, draws it and the
+// lecture's at 64x64 and times both; prints its steps and a verdict as JSON lines on stdout.
+// Internal: not for people, not in the usage text.
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <iostream>
+#include <iterator>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cli/commands.hpp"
+#include "render/renderer.hpp"
+#include "shader/probe_child.hpp"
+
+namespace litstream::cli {
+
+namespace {
+
+using shader::ProbeVerdict;
+using Outcome = ProbeVerdict::Outcome;
+
+void step(const std::string& what) { std::cout << shader::probe_step_line(what) << std::flush; }
+
+// Test-only faults (kProbeFaultEnv): what a driver could do to the child.
+void injected_fault() {
+  const char* fault = std::getenv(shader::kProbeFaultEnv);
+  if (!fault) return;
+  const std::string f = fault;
+  if (f == "hang")
+    for (;;) std::this_thread::sleep_for(std::chrono::hours(1));
+  if (f == "crash") std::raise(SIGSEGV);
+  if (f == "memory") {
+    std::vector<std::vector<char>> hog;
+    for (;;) hog.emplace_back(std::size_t(64) << 20, char(1));  // until RLIMIT_AS: bad_alloc
+  }
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+params::Params probe_params(std::size_t variant) {
+  params::Params p;  // the defaults: a built-in texture, no file
+  p.stream.width = shader::kProbeSize;
+  p.stream.height = shader::kProbeSize;
+  p.shading = variant & 2 ? "fragment" : "vertex";
+  p.material.specular_model = variant & 1 ? "blinn" : "phong";
+  return p;
+}
+
+// The lecture's program of every variant, drawn once: compiled to machine code (llvmpipe),
+// the mesh and texture uploaded.
+void warm_up(render::Renderer& renderer) {
+  render::RgbaFrame frame;
+  for (std::size_t v = 0; v < shader::kSceneVariants; ++v)
+    renderer.render(probe_params(v), 1.0, frame, nullptr);
+}
+
+ProbeVerdict probe(render::Renderer& renderer, const shader::SceneShader& own) {
+  ProbeVerdict verdict;
+  render::RgbaFrame frame;
+  for (std::size_t v = 0; v < shader::kSceneVariants; ++v) {
+    verdict.variant = v;
+    step("building the " + shader::variant_name(v) + " variant");
+    try {
+      renderer.prepare_shader(own, v);
+    } catch (const shader::ShaderCompileError& e) {
+      verdict.outcome = Outcome::CompileError;
+      verdict.file = e.file();
+      verdict.line = e.line();
+      verdict.log = e.log();
+      verdict.vertex = e.vertex();
+      return verdict;
+    } catch (const std::exception& e) {
+      verdict.outcome = Outcome::LinkError;
+      verdict.message = e.what();
+      return verdict;
+    }
+    step("drawing the " + shader::variant_name(v) + " variant");
+    const params::Params p = probe_params(v);
+    std::vector<double> own_ms, lecture_ms;
+    try {
+      if (v == 0) injected_fault();
+      renderer.render(p, 1.0, frame, &own);  // its first frame compiles it (llvmpipe): not timed
+      for (int i = 0; i < shader::kProbeFrames; ++i) {  // interleaved: the same load for both
+        renderer.render(p, 1.0 + 0.1 * i, frame, &own);
+        own_ms.push_back(renderer.last_times().draw_ms);
+        renderer.render(p, 1.0 + 0.1 * i, frame, nullptr);
+        lecture_ms.push_back(renderer.last_times().draw_ms);
+      }
+    } catch (const std::exception& e) {  // e.g. std::bad_alloc at the memory limit
+      verdict.outcome = Outcome::Crashed;
+      verdict.message =
+          "the GL driver failed to draw the " + shader::variant_name(v) + " variant: " + e.what();
+      return verdict;
+    }
+    verdict.timings.push_back({v, median(lecture_ms), median(own_ms)});
+  }
+  verdict.outcome = Outcome::Drawn;
+  return verdict;
+}
+
+}  // namespace
+
+int run_shader_probe(int argc, char** argv) {
+  std::string shader_dir;
+  for (int i = 1; i + 1 < argc; ++i)
+    if (std::string(argv[i]) == "--shaders") shader_dir = argv[i + 1];
+  if (shader_dir.empty()) {
+    std::cerr << "litstream shader-probe: --shaders DIR is required (the server runs this)\n";
+    return 2;
+  }
+  ProbeVerdict verdict;
+  try {
+    // All that does not depend on the shader first: the server starts this child ahead of
+    // its shader, and the deadline counts from when it hands the shader over.
+    step("making a renderer");
+    render::Renderer renderer(render::RendererOptions{shader_dir, {}});
+    step("drawing the lecture's programs");
+    warm_up(renderer);
+    step("waiting for the shader");
+    const std::string input(std::istreambuf_iterator<char>(std::cin), {});
+    const auto own = shader::parse_probe_input(input);
+    verdict = probe(renderer, own);
+  } catch (const std::exception& e) {
+    verdict.outcome = Outcome::Unavailable;
+    verdict.message = e.what();
+  }
+  std::cout << shader::probe_verdict_line(verdict) << std::flush;
+  // What the driver's threads would do at exit is of no use here, and it may be slow.
+  std::_Exit(0);
+}
+
+}  // namespace litstream::cli

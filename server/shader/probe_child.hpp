@@ -1,0 +1,104 @@
+// The shader probe: a room's new shader compiled, linked and drawn in every variant the
+// renderer builds, beside the lecture's, in a child process (`litstream shader-probe`, the
+// server's own binary) that is killed at a deadline and capped in memory and CPU. A driver
+// that hangs, crashes or runs out of memory on a student's source takes only the child with
+// it. The child also times the new program against the lecture's (the cost check). This file:
+// the child's input and output format, the server's side that runs it, and the verdict.
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "shader/scene_shader.hpp"
+
+namespace litstream::shader {
+
+inline constexpr int kProbeSize = 64;     // the probe frame is kProbeSize x kProbeSize
+inline constexpr int kProbeFrames = 7;    // timed frames of each program, per variant (median)
+inline constexpr double kCostFactor = 4;  // the default refusal: over 4x the lecture's time
+// Test-only: "hang", "crash" or "memory" makes the child do that (docs/reliability.md).
+inline constexpr const char* kProbeFaultEnv = "LITSTREAM_PROBE_FAULT";
+
+// What the server runs the child with.
+struct ProbeOptions {
+  std::filesystem::path program;     // the litstream binary (/proc/self/exe)
+  std::filesystem::path shader_dir;  // the lecture's shaders, as the server's renderer has them
+  std::chrono::milliseconds deadline{5000};
+  std::size_t memory_bytes = std::size_t(1) << 30;  // address space: llvmpipe needed < 512 MiB
+  unsigned cpu_seconds = 20;                        // every thread of the child together
+};
+
+// One variant's timings: the median draw (to glFinish) of kProbeFrames frames, milliseconds.
+struct ProbeTiming {
+  std::size_t variant = 0;
+  double lecture_ms = 0.0;
+  double own_ms = 0.0;
+};
+
+struct ProbeVerdict {
+  enum class Outcome {
+    Drawn,         // every variant built and drawn: `timings`
+    CompileError,  // the driver refused variant `variant`: file/line/log/vertex
+    LinkError,     // the driver refused to link variant `variant`: `message`
+    TimedOut,      // killed at the deadline, during `step`
+    Crashed,       // ended by a signal or an unexpected exit, during `step`: `message`
+    Unavailable,   // the probe could not run at all (no renderer, no binary): `message`
+  };
+  Outcome outcome = Outcome::Unavailable;
+  std::size_t variant = 0;
+  std::string file;  // CompileError: ShaderCompileError's fields
+  int line = 0;
+  std::string log;
+  bool vertex = false;
+  std::string message;
+  std::string step;  // the child's last step ("building variant 2", ...)
+  std::vector<ProbeTiming> timings;
+  std::chrono::milliseconds took{0};
+};
+
+// A variant's name in messages: "per-vertex Phong", ..., "per-fragment Blinn".
+std::string variant_name(std::size_t variant);
+
+// The child's stdin: {"lighting": text|null, "deform": text|null}.
+std::string probe_input(const SceneShader& shader);
+SceneShader parse_probe_input(const std::string& text);  // throws std::exception
+// The child's stdout, one JSON object a line: steps as it goes, then the verdict.
+std::string probe_step_line(const std::string& step);
+std::string probe_verdict_line(const ProbeVerdict& verdict);
+// The verdict the child's output and end give (the last lines of the child).
+ProbeVerdict parse_probe_output(const std::string& output);
+
+// Runs a new child over `shader`. Blocks up to options.deadline.
+ProbeVerdict run_probe(const ProbeOptions& options, const SceneShader& shader);
+
+class Child;
+// The server's side: each probe is a child of its own (nothing a shader did to a driver is
+// left for the next), and the next one is started as soon as one is used, so that it makes its
+// renderer and draws the lecture's programs (some 300 ms on llvmpipe) while nobody waits; the
+// deadline counts from when it gets the shader. The first probe starts its child then.
+// Thread safe (one probe at a time).
+class Prober {
+ public:
+  explicit Prober(ProbeOptions options);
+  ~Prober();
+  const ProbeOptions& options() const { return options_; }
+  ProbeVerdict probe(const SceneShader& shader);
+
+ private:
+  const ProbeOptions options_;
+  std::mutex mutex_;  // guards next_, and one probe at a time
+  std::unique_ptr<Child> next_;
+};
+
+// Where the new program is too costly: the message, with the numbers, naming the variant
+// with the highest ratio of its time to the lecture's, when that ratio is over `factor`
+// (<= 0: no limit).
+std::optional<std::string> too_costly(const ProbeVerdict& verdict, double factor);
+
+}  // namespace litstream::shader

@@ -1,0 +1,232 @@
+// A student's shader must never hurt anyone else (docs/reliability.md, "A student's shader"),
+// through a real server: what passes the checker is compiled and drawn first in a child
+// process killed at a deadline (`litstream shader-probe`); a shader too costly against the
+// lecture's, one whose probe hangs, crashes or runs out of memory is refused with a clear
+// 400 while another room keeps its frame rate; and the watchdog puts a room whose frames take
+// far too long back on the lecture's shader, telling its viewers why.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <future>
+#include <thread>
+
+#include "clients.hpp"
+#include "server_process.hpp"
+#include "timing.hpp"
+
+namespace litstream::itest {
+namespace {
+
+using Headers = std::vector<std::pair<std::string, std::string>>;
+using nlohmann::json;
+
+const Headers kJson{{"Content-Type", "application/json"}};
+
+std::string lighting(const std::string& body, const std::string& globals = "") {
+  return "precision highp float;\nuniform vec3 uAmbientLightColor;\n" + globals +
+         "vec3 lightWeighting(vec3 positionEye, vec3 normalEye) {\n" + body + "\n}\n";
+}
+
+// Legal (64 runs of a loop; the checker allows 64) and many times the lecture's cost: each
+// run is transcendental functions on three components, `rounds` times over.
+std::string expensive(int rounds = 1) {
+  std::string body = "  vec3 c = normalEye;\n  for (int i = 0; i < 64; i++) {\n";
+  for (int r = 0; r < rounds; ++r)
+    body +=
+        "    c = sin(c * 1.7 + vec3(float(i))) * cos(c.yzx * 2.3) + pow(abs(c), vec3(1.3));\n"
+        "    c = normalize(c + exp(-c * c)) * inversesqrt(dot(c, c) + 1.0);\n";
+  return lighting(body + "  }\n  return uAmbientLightColor + 0.1 * c;");
+}
+
+// What once crashed the server (before the checker's array limits): 100,000 vec4 indexed by
+// a value that varies per vertex.
+const std::string kBigArray = lighting(
+    "  int i = int(abs(positionEye.x) * 1000.0);\n"
+    "  return uBig[i % 100000].xyz;",
+    "uniform vec4 uBig[100000];\n");
+const std::string kAmbient = lighting("  return uAmbientLightColor * 0.5;");
+
+HttpResult put_shader(std::uint16_t port, const std::string& room, const std::string& source) {
+  return http(port, "PUT", "/api/rooms/" + room + "/shader", json{{"lighting", source}}.dump(),
+              kJson, std::chrono::seconds(30));
+}
+
+std::string error_of(const HttpResult& r) {
+  const json body = json::parse(r.body, nullptr, false);
+  return body.is_object() && body.contains("error") ? body["error"].get<std::string>() : r.body;
+}
+
+// `room`'s rate on the server's clock over 2 s while `puts` run again and again on another
+// thread, beside its rate over 2 s before them: the first answer of each put comes back too.
+struct During {
+  ServerRate before, during;
+  std::vector<HttpResult> first;
+};
+During rate_during(WsClient& ws, const std::vector<std::function<HttpResult()>>& puts) {
+  During d;
+  d.before = server_frame_rate(ws, 2.0, scaled(30s));
+  std::atomic<bool> stop{false};
+  std::promise<std::vector<HttpResult>> first;
+  auto got = first.get_future();
+  std::thread putter([&] {
+    std::vector<HttpResult> results;
+    for (const auto& p : puts) results.push_back(p());
+    first.set_value(results);
+    while (!stop.load())
+      for (const auto& p : puts) p();
+  });
+  d.during = server_frame_rate(ws, 2.0, scaled(30s));
+  stop = true;
+  putter.join();
+  d.first = got.get();
+  return d;
+}
+
+void expect_rate_kept(const During& d) {
+  ASSERT_GE(d.before.span, 2.0) << d.before.read << " frames";
+  ASSERT_GE(d.during.span, 2.0) << d.during.read << " frames";
+  EXPECT_GE(d.during.fps, 0.75 * d.before.fps)
+      << "the other room: " << d.during.fps << " fps during the PUTs, " << d.before.fps
+      << " before";
+}
+
+TEST(ShaderProbe, ExpensiveAndHostileShadersAreRefusedWhileAnotherRoomKeepsItsRate) {
+  ServerProcess server;
+  const auto port = server.port();
+  WsClient other(port, "/api/rooms/other/ws");
+  ASSERT_TRUE(other.read_frame(10s));
+  const auto d = rate_during(other, {[&] { return put_shader(port, "lab", expensive()); },
+                                     [&] { return put_shader(port, "lab", kBigArray); }});
+  ASSERT_EQ(d.first.size(), 2u);
+  EXPECT_EQ(d.first[0].status, 400) << d.first[0].body;
+  const std::string costly = error_of(d.first[0]);
+  EXPECT_NE(costly.find("the shader is too costly: a 64x64 frame took"), std::string::npos)
+      << costly;
+  EXPECT_NE(costly.find("at most 4x is allowed"), std::string::npos) << costly;
+  EXPECT_EQ(d.first[1].status, 400) << d.first[1].body;
+  EXPECT_NE(error_of(d.first[1]).find("an array of 100000 elements; at most 256"),
+            std::string::npos)
+      << d.first[1].body;
+  expect_rate_kept(d);
+  EXPECT_EQ(http(port, "GET", "/api/rooms/lab/shader").json()["version"], 1) << "nothing applied";
+  // The cost check can be set: off, the same shader is applied.
+  ServerProcess lenient({"--shader-cost-factor", "0"});
+  EXPECT_EQ(put_shader(lenient.port(), "lab", expensive()).status, 200);
+}
+
+TEST(ShaderProbe, AProbeThatHangsIsKilledAtItsDeadlineAndTheServerCarriesOn) {
+  ServerProcess server({"--shader-probe-timeout", "1"}, {{"LITSTREAM_PROBE_FAULT", "hang"}});
+  const auto port = server.port();
+  WsClient other(port, "/api/rooms/other/ws");
+  ASSERT_TRUE(other.read_frame(10s));
+  const auto d = rate_during(other, {[&] { return put_shader(port, "lab", kAmbient); }});
+  ASSERT_EQ(d.first.size(), 1u);
+  EXPECT_EQ(d.first[0].status, 400) << d.first[0].body;
+  const std::string why = error_of(d.first[0]);
+  EXPECT_NE(why.find("the shader took longer than 1 s to compile and draw a 64x64 probe"),
+            std::string::npos)
+      << why;
+  const json e = d.first[0].json()["errors"][0];
+  EXPECT_EQ(e["file"], "lighting");
+  EXPECT_EQ(e["line"], 0) << "the file as a whole";
+  expect_rate_kept(d);
+  EXPECT_EQ(http(port, "GET", "/healthz").status, 200);
+  EXPECT_EQ(http(port, "GET", "/api/rooms/lab/shader").json()["version"], 1);
+}
+
+TEST(ShaderProbe, AProbeThatCrashesOrRunsOutOfMemoryIsRefusedAndTheServerCarriesOn) {
+  for (const auto& [fault, says] : std::vector<std::pair<std::string, std::string>>{
+           {"crash", "the shader crashed the GL driver in the probe process (signal 11"},
+           {"memory", "bad_alloc"}}) {
+    SCOPED_TRACE(fault);
+    ServerProcess server({}, {{"LITSTREAM_PROBE_FAULT", fault}});
+    const auto port = server.port();
+    WsClient other(port, "/api/rooms/other/ws");
+    ASSERT_TRUE(other.read_frame(10s));
+    const auto r = put_shader(port, "lab", kAmbient);
+    EXPECT_EQ(r.status, 400) << r.body;
+    EXPECT_NE(error_of(r).find(says), std::string::npos) << r.body;
+    EXPECT_TRUE(other.read_frame(10s)) << "the other room still streams";
+    EXPECT_EQ(http(port, "GET", "/healthz").status, 200);
+    EXPECT_EQ(http(port, "GET", "/api/rooms/lab/shader").json()["version"], 1);
+  }  // and each server exits 0 (ServerProcess checks)
+}
+
+TEST(ShaderProbe, TheWatchdogPutsARoomWhoseFramesTakeFarTooLongBackOnTheLecturesShader) {
+  // With the cost check off, a shader that costs ~100x the lecture's per pixel goes live; its
+  // 640x480 per-fragment frames then take far over 4x the room's budget (1/60 s).
+  ServerProcess server({"--shader-cost-factor", "0"});
+  const auto port = server.port();
+  ASSERT_EQ(http(port, "PATCH", "/api/rooms/slow/params",
+                 R"({"shading":"fragment","stream":{"fps":60,"width":640,"height":480}})", kJson)
+                .status,
+            200);
+  WsClient slow(port, "/api/rooms/slow/ws");
+  WsClient other(port, "/api/rooms/other/ws");
+  ASSERT_TRUE(slow.read_frame(10s));
+  ASSERT_TRUE(other.read_frame(10s));
+  const auto put = put_shader(port, "slow", expensive(4));
+  ASSERT_EQ(put.status, 200) << put.body;
+  const auto applied = slow.read_type("shader", 10s);
+  ASSERT_TRUE(applied);
+  EXPECT_EQ((*applied)["version"], 2);
+  EXPECT_EQ((*applied)["lighting"]["origin"], "room");
+  const auto back = slow.read_type("shader", scaled(60s));
+  ASSERT_TRUE(back) << "the watchdog never fell back";
+  EXPECT_EQ((*back)["version"], 3);
+  EXPECT_EQ((*back)["lighting"]["origin"], "lecture");
+  const std::string why = (*back).value("fallback", std::string());
+  EXPECT_NE(why.find("frames in a row take"), std::string::npos) << *back;
+  EXPECT_NE(why.find("the room draws with the lecture's shader again"), std::string::npos) << why;
+  const json now = http(port, "GET", "/api/rooms/slow/shader").json();
+  EXPECT_EQ(now["lighting"]["origin"], "lecture");
+  EXPECT_EQ(now["fallback"], why) << "GET says why too";
+  EXPECT_TRUE(slow.read_frame(10s)) << "the room streams again, with the lecture's shader";
+  EXPECT_TRUE(other.read_frame(10s));
+}
+
+// A measurement, not a check: LITSTREAM_SHADER_LATENCY=N applies N new shaders to a still
+// 640x480 room (each a new text, so every program is compiled anew) and prints how long from
+// the PUT to its answer and to the first frame drawn with it (docs/performance.md).
+TEST(ShaderProbe, ApplyToFirstFrameLatency) {
+  const char* runs_text = std::getenv("LITSTREAM_SHADER_LATENCY");
+  if (!runs_text) GTEST_SKIP() << "set LITSTREAM_SHADER_LATENCY=N to measure";
+  const int runs = std::max(1, std::atoi(runs_text));
+  ServerProcess server;
+  const auto port = server.port();
+  ASSERT_EQ(http(port, "PATCH", "/api/rooms/lab/params",
+                 R"({"animation":{"playing":false},"stream":{"width":640,"height":480}})", kJson)
+                .status,
+            200);
+  WsClient ws(port, "/api/rooms/lab/ws");
+  ASSERT_TRUE(ws.read_frame(10s));
+  std::vector<double> answered, drawn;
+  using Clock = std::chrono::steady_clock;
+  for (int i = 0; i < runs; ++i) {
+    while (ws.read(200ms)) {
+    }  // nothing left from the last one
+    const auto start = Clock::now();
+    const auto r = put_shader(port, "lab",
+                              lighting("  return uAmbientLightColor * " +
+                                       std::to_string(0.5 + 0.001 * i) + ";"));
+    ASSERT_EQ(r.status, 200) << r.body;
+    const auto answer = Clock::now();
+    const auto frame = ws.read_frame(10s);
+    ASSERT_TRUE(frame);
+    answered.push_back(std::chrono::duration<double, std::milli>(answer - start).count());
+    drawn.push_back(std::chrono::duration<double, std::milli>(frame->arrived - start).count());
+  }
+  const auto report = [](const char* what, std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    std::printf("%s: p50 %.0f ms, p90 %.0f ms, max %.0f ms (%zu runs)\n", what, v[v.size() / 2],
+                v[std::min(v.size() - 1, v.size() * 9 / 10)], v.back(), v.size());
+  };
+  report("PUT -> answer", answered);
+  report("PUT -> first frame with it", drawn);
+}
+
+}  // namespace
+}  // namespace litstream::itest
