@@ -6,6 +6,7 @@
 #include <boost/asio/signal_set.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <thread>
 #include <vector>
@@ -50,6 +51,7 @@ int serve(const ServeConfig& config) {
 
   asio::signal_set signals(ioc, SIGINT, SIGTERM);
   asio::steady_timer deadline(ioc);
+  asio::steady_timer hang_check(ioc);  // the stuck-frame monitor's, below
   // After a signal: poll until every session has gone, for at most a second.
   std::chrono::steady_clock::time_point give_up;
   std::function<void()> drain = [&] {
@@ -62,6 +64,7 @@ int serve(const ServeConfig& config) {
   };
   stop_serving = [&](const std::string& why) {
     if (!state.begin_stopping()) return;
+    hang_check.cancel();
     log::info("serve", why + ": closing viewers and stopping");
     listener->stop();
     state.close_sessions();
@@ -72,6 +75,26 @@ int serve(const ServeConfig& config) {
   signals.async_wait([&](beast::error_code ec, int signo) {
     if (!ec) stop_serving(std::string("got ") + (signo == SIGINT ? "SIGINT" : "SIGTERM"));
   });
+
+  // The stuck-frame monitor: a frame that hangs in the driver cannot be stopped, and its
+  // render thread cannot be joined; the room goes back to the lecture's shader, saved, and
+  // the process ends for its supervisor to start it again (docs/reliability.md).
+  std::function<void()> check_hangs = [&] {
+    hang_check.expires_after(std::chrono::seconds(1));
+    hang_check.async_wait([&](beast::error_code ec) {
+      if (ec) return;
+      if (const auto hung = state.fall_back_hung(stream::kRenderHangLimit)) {
+        log::error("serve", *hung + "; exiting with status " +
+                                std::to_string(stream::kExitRenderHung) +
+                                " for the supervisor to restart the server");
+        std::fflush(stdout);
+        std::fflush(stderr);
+        std::_Exit(stream::kExitRenderHung);
+      }
+      check_hangs();
+    });
+  };
+  check_hangs();
 
   std::printf("listening on http://%s:%u\n", host.c_str(), static_cast<unsigned>(bound.port()));
   std::fflush(stdout);

@@ -114,6 +114,25 @@ ServerState::ServerState(ServeConfig cfg)
 
 ServerState::~ServerState() { store_.stop(); }
 
+std::optional<std::string> ServerState::fall_back_hung(std::chrono::milliseconds limit) {
+  std::vector<std::shared_ptr<stream::Room>> list;
+  rooms_.list(list);
+  const auto now = std::chrono::steady_clock::now();
+  std::optional<std::string> hung;
+  for (const auto& room : list) {
+    const auto since = room->own_frame_since();
+    if (!since || now - *since < limit) continue;
+    const auto seconds = std::chrono::duration_cast<std::chrono::seconds>(now - *since).count();
+    const std::string why = "a frame with the room's shader has been in the GL driver for " +
+                            std::to_string(seconds) +
+                            " s: the room draws with the lecture's shader again";
+    room->fall_back(why);
+    hung = (hung ? *hung + "; " : std::string()) + "room \"" + room->name() + "\": " + why;
+  }
+  if (hung) store_.stop();  // written now: the process ends next
+  return hung;
+}
+
 void ServerState::restore_saved() {
   const stream::StoredState saved_state = store_.load();
   for (const auto& saved : saved_state.rooms) {

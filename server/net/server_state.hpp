@@ -188,6 +188,13 @@ class ServerState {
     return render_.try_shader(std::move(room), std::move(shader), variant, std::move(built));
   }
 
+  // The stuck-frame monitor (serve() calls it every second): every room whose frame with its
+  // own shader has been in the renderer longer than `limit` goes back to the lecture's shader
+  // and the rooms are saved now (--state-dir), so that a restart does not bring the shader
+  // back. What hung, when anything did: the caller then exits, as no thread inside a driver
+  // can be stopped or joined.
+  std::optional<std::string> fall_back_hung(std::chrono::milliseconds limit);
+
   // Sessions to be closed at shutdown: every add is undone by a remove in the destructor.
   void add_session(const std::shared_ptr<Closable>& session) { sessions_.add(session); }
   void remove_session(const Closable* session) { sessions_.remove(session); }

@@ -31,10 +31,11 @@ FaultInjection FaultInjection::parse(std::string_view spec) {
         colon == std::string_view::npos ? std::string_view() : item.substr(colon + 1);
     if (name == "context-lost-after") f.lose_after_ = count_of(item, value);
     else if (name == "recreate-fails") f.recreate_failures_ = count_of(item, value);
+    else if (item == "hang-own-shader") f.hang_own_shader_ = true;
     else
-      throw std::invalid_argument(std::string(kFaultInjectEnv) + ": unknown fault '" +
-                                  std::string(item) +
-                                  "'; known: context-lost-after:N, recreate-fails:M");
+      throw std::invalid_argument(
+          std::string(kFaultInjectEnv) + ": unknown fault '" + std::string(item) +
+          "'; known: context-lost-after:N, recreate-fails:M, hang-own-shader");
   }
   return f;
 }
@@ -46,6 +47,10 @@ std::string FaultInjection::describe() const {
   if (recreate_failures_ > 0) {
     if (!out.empty()) out += ", ";
     out += "the next " + std::to_string(recreate_failures_) + " renderer rebuilds fail";
+  }
+  if (hang_own_shader_) {
+    if (!out.empty()) out += ", ";
+    out += "frames drawn with a room's own shader hang";
   }
   return out.empty() ? "none" : out;
 }

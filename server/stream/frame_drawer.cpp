@@ -5,6 +5,7 @@
 #include <exception>
 #include <optional>
 #include <stdexcept>
+#include <thread>
 #include <utility>
 
 #include "log.hpp"
@@ -28,7 +29,11 @@ void FrameDrawer::draw(RendererSlot& slot, int buffer, std::shared_ptr<Room> roo
   std::optional<FrameFailure> failure;
   std::string error;
   auto& rgba = scheduler_.pixels(buffer);
+  const bool own = job.shader && job.shader->sources.own();
+  if (own) room->own_frame_begun(start);
   try {
+    if (own && repair_.inject_hang())  // test only: as if the driver never returned
+      for (;;) std::this_thread::sleep_for(std::chrono::hours(1));
     slot.renderer->render(job.state->params, job.time, rgba,
                           job.shader ? &job.shader->sources : nullptr);
     if (repair_.inject_context_loss())  // test only: handled exactly as a real loss
@@ -44,6 +49,7 @@ void FrameDrawer::draw(RendererSlot& slot, int buffer, std::shared_ptr<Room> roo
     failure = FrameFailure::Unexplained;
     error = e.what();
   }
+  if (own) room->own_frame_ended();
   if (failure) {
     scheduler_.release_buffer(buffer);
     if (done) done(nullptr, "render failed: " + error);

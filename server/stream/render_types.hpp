@@ -22,6 +22,10 @@ class Room;
 
 // The exit status of a server whose renderer could not be rebuilt (for its supervisor).
 inline constexpr int kExitRendererGaveUp = 3;
+// The exit status after a frame with a room's own shader hung in the driver for longer than
+// kRenderHangLimit (ServerState::fall_back_hung): the room was saved with the lecture's shader.
+inline constexpr int kExitRenderHung = 4;
+inline constexpr std::chrono::seconds kRenderHangLimit{10};
 // After giving up, how long the owner has to stop the service before the process exits anyway.
 inline constexpr std::chrono::seconds kGiveUpGrace{10};
 

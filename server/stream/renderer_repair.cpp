@@ -26,6 +26,11 @@ void RendererRepair::start(GiveUp give_up) {
   }
 }
 
+bool RendererRepair::inject_hang() {
+  std::lock_guard lock(faults_mutex_);
+  return faults_.hang_own_shader();
+}
+
 bool RendererRepair::inject_context_loss() {
   std::lock_guard lock(faults_mutex_);
   return faults_.lose_context_now();

@@ -33,6 +33,7 @@ class RendererRepair {
 
   // --- after each frame, on its render thread ---
   bool inject_context_loss();  // test only: true for the frame LITSTREAM_FAULT_INJECT loses
+  bool inject_hang();          // test only: frames with a room's own shader hang
   void frame_ok(const RendererSlot& slot);
   void frame_failed(RendererSlot& slot, FrameFailure failure, const std::string& error);
 

@@ -129,6 +129,23 @@ ShaderStatePtr Room::shader_frame(std::uint64_t version, double seconds, double 
   return replace_shader(lock, ShaderState{shader_->version + 1, {}, why});
 }
 
+ShaderStatePtr Room::fall_back(std::string why) {
+  std::unique_lock lock(mutex_);
+  return replace_shader(lock, ShaderState{shader_->version + 1, {}, std::move(why)});
+}
+
+void Room::own_frame_begun(Clock::time_point at) {
+  own_frame_since_.store(std::max<Clock::rep>(1, at.time_since_epoch().count()));
+}
+
+void Room::own_frame_ended() { own_frame_since_.store(0); }
+
+std::optional<Room::Clock::time_point> Room::own_frame_since() const {
+  const auto since = own_frame_since_.load();
+  if (since == 0) return std::nullopt;
+  return Clock::time_point(Clock::duration(since));
+}
+
 ShaderStatePtr Room::replace_shader(std::unique_lock<std::mutex>& lock, ShaderState next_state) {
   std::vector<std::shared_ptr<Subscriber>> targets;
   auto next = std::make_shared<const ShaderState>(std::move(next_state));

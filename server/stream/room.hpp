@@ -109,6 +109,13 @@ class Room {
   static constexpr double kWatchdogFactor = 4.0;
   static constexpr int kWatchdogFrames = 3;
   ShaderStatePtr shader_frame(std::uint64_t version, double seconds, double budget);
+  // Back to the lecture's shader as set_shader({}) does, `why` in the new state's `fallback`.
+  ShaderStatePtr fall_back(std::string why);
+  // A frame with the room's own shader is in the renderer since then (the stuck-frame
+  // monitor's: ServerState::fall_back_hung); nullopt: none.
+  void own_frame_begun(Clock::time_point at);
+  void own_frame_ended();
+  std::optional<Clock::time_point> own_frame_since() const;
 
   // A viewer joins: it gets the parameters, the room's own shader if it has one, and the
   // current frame at once when one matching the current version exists; otherwise a render
@@ -178,7 +185,8 @@ class Room {
   const std::function<void()> on_change_;
   std::atomic<double> fps_cap_{0.0};
   std::atomic<std::size_t> slots_{0};
-  std::atomic<bool> locked_{false};  // written under mutex_, read anywhere
+  std::atomic<bool> locked_{false};             // written under mutex_, read anywhere
+  std::atomic<Clock::rep> own_frame_since_{0};  // 0: no frame with its own shader in progress
 
   // Lock order: publish_mutex_, then mutex_, then a viewer's own. publish_mutex_ is held from
   // the stale check to the end of the hand-off, so that a frame cannot reach the viewers after

@@ -10,6 +10,7 @@
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <future>
 #include <thread>
 
@@ -186,6 +187,40 @@ TEST(ShaderProbe, TheWatchdogPutsARoomWhoseFramesTakeFarTooLongBackOnTheLectures
   EXPECT_EQ(now["fallback"], why) << "GET says why too";
   EXPECT_TRUE(slow.read_frame(10s)) << "the room streams again, with the lecture's shader";
   EXPECT_TRUE(other.read_frame(10s));
+}
+
+TEST(ShaderProbe, AFrameThatHangsInTheDriverPutsTheRoomBackAndEndsTheServerForItsSupervisor) {
+  // LITSTREAM_FAULT_INJECT=hang-own-shader: a frame drawn with a room's own shader never
+  // returns, as a driver that hangs would do. The other room goes on, drawn by the second
+  // render thread, until the monitor saves the room with the lecture's shader and exits.
+  ScratchDir dir("shader-hang");
+  ServerProcess server({"--state-dir", dir.path.string()},
+                       {{"LITSTREAM_FAULT_INJECT", "hang-own-shader"}});
+  const auto port = server.port();
+  WsClient other(port, "/api/rooms/other/ws");
+  WsClient lab(port, "/api/rooms/lab/ws");
+  ASSERT_TRUE(other.read_frame(10s));
+  ASSERT_TRUE(lab.read_frame(10s));
+  const ServerRate before = server_frame_rate(other, 2.0, scaled(30s));
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_EQ(put_shader(port, "lab", kAmbient).status, 200);
+  EXPECT_TRUE(lab.read_type("shader", 5s));
+  const ServerRate during = server_frame_rate(other, 3.0, scaled(30s));
+  EXPECT_GE(during.span, 3.0) << "the other room streams while the lab's frame hangs";
+  EXPECT_GE(during.fps, 0.75 * before.fps) << during.fps << " fps, " << before.fps << " before";
+  std::printf("the other room: %.1f fps before, %.1f fps while the lab's frame hung\n", before.fps,
+              during.fps);
+  const auto status = server.wait_exit(scaled(60s));
+  ASSERT_TRUE(status) << "the server never ended";
+  EXPECT_EQ(*status, 4);
+  const auto took = std::chrono::steady_clock::now() - start;
+  EXPECT_GE(took, 10s) << "the hang limit is 10 s";
+  ServerProcess again({"--state-dir", dir.path.string()});
+  const json restored = http(again.port(), "GET", "/api/rooms/lab/shader").json();
+  EXPECT_EQ(restored["lighting"]["origin"], "lecture") << "the hung shader is not restored";
+  EXPECT_EQ(restored["version"], 3);
+  WsClient back(again.port(), "/api/rooms/lab/ws");
+  EXPECT_TRUE(back.read_frame(10s));
 }
 
 // A measurement, not a check: LITSTREAM_SHADER_LATENCY=N applies N new shaders to a still
