@@ -79,7 +79,7 @@ std::unique_ptr<Child> Child::spawn(const std::string& program,
     ::dup2(in[1], 0);
     ::dup2(out[1], 1);
     ::dup2(merge_stderr ? out[1] : err[1], 2);
-    ::setrlimit(RLIMIT_AS, &memory);
+    if (memory.rlim_cur != 0) ::setrlimit(RLIMIT_AS, &memory);
     ::setrlimit(RLIMIT_CPU, &cpu);
     if (::chdir(cwd.c_str()) != 0) ::_exit(126);
     ::execv(program.c_str(), argv.data());

@@ -17,7 +17,7 @@
 namespace litstream::shader {
 
 struct ChildLimits {
-  std::size_t memory_bytes = std::size_t(512) << 20;  // RLIMIT_AS
+  std::size_t memory_bytes = std::size_t(512) << 20;  // RLIMIT_AS (0: none)
   unsigned cpu_seconds = 10;                          // RLIMIT_CPU, every thread together
   std::chrono::milliseconds deadline{5000};           // wall clock, then SIGKILL
 };

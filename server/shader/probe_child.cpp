@@ -146,8 +146,10 @@ ProbeVerdict verdict_of(const ProbeOptions& options, const ChildRun& run) {
                                                   ", " + ::strsignal(run.signal)
                                             : "exit status " + std::to_string(run.exit_code);
     v.message = "the shader crashed the GL driver in the probe process (" + how + ")" +
-                (v.step.empty() ? "" : " while " + v.step) + "; it may also have used more than " +
-                std::to_string(options.memory_bytes >> 20) + " MiB, the probe's limit";
+                (v.step.empty() ? "" : " while " + v.step);
+    if (options.memory_bytes != 0)
+      v.message += "; it may also have used more than " +
+                   std::to_string(options.memory_bytes >> 20) + " MiB, the probe's limit";
   }
   return v;
 }

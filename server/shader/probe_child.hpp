@@ -25,13 +25,29 @@ inline constexpr double kCostFactor = 4;  // the default refusal: over 4x the le
 // Test-only: "hang", "crash" or "memory" makes the child do that (docs/reliability.md).
 inline constexpr const char* kProbeFaultEnv = "LITSTREAM_PROBE_FAULT";
 
+// Sanitizer builds (CI's, scripts/sanitize.sh) reserve terabytes of address space for their
+// shadow memory at start: there the probe has no address-space limit (its deadline and CPU
+// limit still hold).
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+inline constexpr bool kSanitizedBuild = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+inline constexpr bool kSanitizedBuild = true;
+#else
+inline constexpr bool kSanitizedBuild = false;
+#endif
+#else
+inline constexpr bool kSanitizedBuild = false;
+#endif
+
 // What the server runs the child with.
 struct ProbeOptions {
   std::filesystem::path program;     // the litstream binary (/proc/self/exe)
   std::filesystem::path shader_dir;  // the lecture's shaders, as the server's renderer has them
   std::chrono::milliseconds deadline{5000};
-  std::size_t memory_bytes = std::size_t(1) << 30;  // address space: llvmpipe needed < 512 MiB
-  unsigned cpu_seconds = 20;                        // every thread of the child together
+  // Address space (0: no limit): llvmpipe needed under 512 MiB for these probes.
+  std::size_t memory_bytes = kSanitizedBuild ? 0 : std::size_t(1) << 30;
+  unsigned cpu_seconds = 20;  // every thread of the child together
 };
 
 // One variant's timings: the median draw (to glFinish) of kProbeFrames frames, milliseconds.

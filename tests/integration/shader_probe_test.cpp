@@ -143,6 +143,9 @@ TEST(ShaderProbe, AProbeThatCrashesOrRunsOutOfMemoryIsRefusedAndTheServerCarries
            {"crash", "the shader crashed the GL driver in the probe process (signal 11"},
            {"memory", "bad_alloc"}}) {
     SCOPED_TRACE(fault);
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+    if (fault == "memory") continue;  // a sanitizer build's probe has no memory limit
+#endif
     ServerProcess server({}, {{"LITSTREAM_PROBE_FAULT", fault}});
     const auto port = server.port();
     WsClient other(port, "/api/rooms/other/ws");

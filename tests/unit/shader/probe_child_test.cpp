@@ -122,6 +122,7 @@ TEST(ShaderProbe, ACrashingChildIsACrashNamedWithItsSignal) {
 }
 
 TEST(ShaderProbe, AChildOutOfMemoryIsRefusedAtItsLimit) {
+  if (kSanitizedBuild) GTEST_SKIP() << "a sanitizer build's probe has no memory limit";
   ScopedEnv fault(kProbeFaultEnv, "memory");
   const auto v = run_probe(options(), own_lighting("  return uAmbientLightColor;"));
   ASSERT_EQ(v.outcome, Outcome::Crashed) << v.message;
