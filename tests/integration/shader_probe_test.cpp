@@ -12,6 +12,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <future>
+#include <memory>
+#include <mutex>
 #include <thread>
 
 #include "clients.hpp"
@@ -264,6 +266,58 @@ TEST(ShaderProbe, ApplyToFirstFrameLatency) {
   };
   report("PUT -> answer", answered);
   report("PUT -> first frame with it", drawn);
+}
+
+// A measurement, not a check: LITSTREAM_SHADER_LOAD=S has 8 rooms (each with a viewer) apply
+// a new shader every 2 s for S seconds while another room is watched; prints that room's rate
+// on the server's clock and what the PUTs got (docs/performance.md).
+TEST(ShaderProbe, EightRoomsApplyingEveryTwoSeconds) {
+  const char* seconds_text = std::getenv("LITSTREAM_SHADER_LOAD");
+  if (!seconds_text) GTEST_SKIP() << "set LITSTREAM_SHADER_LOAD=SECONDS to measure";
+  const double seconds = std::max(4.0, std::atof(seconds_text));
+  ServerProcess server;
+  const auto port = server.port();
+  WsClient other(port, "/api/rooms/other/ws");
+  ASSERT_TRUE(other.read_frame(10s));
+  std::vector<std::unique_ptr<WsClient>> viewers;
+  for (int r = 0; r < 8; ++r) {
+    viewers.push_back(
+        std::make_unique<WsClient>(port, "/api/rooms/lab-" + std::to_string(r) + "/ws"));
+    ASSERT_TRUE(viewers.back()->read_frame(10s));
+  }
+  const ServerRate before = server_frame_rate(other, 2.0, scaled(30s));
+  std::atomic<bool> stop{false};
+  std::atomic<int> ok{0}, busy{0}, other_status{0};
+  std::vector<double> took_ms;
+  std::mutex took_mutex;
+  std::vector<std::thread> rooms;
+  for (int r = 0; r < 8; ++r)
+    rooms.emplace_back([&, r] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(250 * r));  // spread over the 2 s
+      for (int i = 0; !stop.load(); ++i) {
+        const auto start = std::chrono::steady_clock::now();
+        const auto res = put_shader(port, "lab-" + std::to_string(r),
+                                    lighting("  return uAmbientLightColor * " +
+                                             std::to_string(0.5 + 0.001 * (r * 100 + i)) + ";"));
+        const auto took = std::chrono::steady_clock::now() - start;
+        (res.status == 200 ? ok : res.status == 503 ? busy : other_status)++;
+        {
+          std::lock_guard lock(took_mutex);
+          took_ms.push_back(std::chrono::duration<double, std::milli>(took).count());
+        }
+        std::this_thread::sleep_until(start + 2s);
+      }
+    });
+  const ServerRate during = server_frame_rate(other, seconds, scaled(120s));
+  stop = true;
+  for (auto& t : rooms) t.join();
+  std::sort(took_ms.begin(), took_ms.end());
+  std::printf(
+      "the other room: %.1f fps before, %.1f fps over %.1f s while 8 rooms applied a "
+      "shader every 2 s; PUTs: %d applied, %d 503, %d other; PUT p50 %.0f ms, max %.0f "
+      "ms\n",
+      before.fps, during.fps, during.span, ok.load(), busy.load(), other_status.load(),
+      took_ms.empty() ? 0.0 : took_ms[took_ms.size() / 2], took_ms.empty() ? 0.0 : took_ms.back());
 }
 
 }  // namespace
