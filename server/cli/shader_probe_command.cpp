@@ -121,9 +121,9 @@ int run_shader_probe(int argc, char** argv) {
   try {
     // All that does not depend on the shader first: the server starts this child ahead of
     // its shader, and the deadline counts from when it hands the shader over.
-    step("making a renderer");
+    step(shader::kStepRenderer);
     render::Renderer renderer(render::RendererOptions{shader_dir, {}});
-    step("drawing the lecture's programs");
+    step(shader::kStepLecture);
     warm_up(renderer);
     step("waiting for the shader");
     const std::string input(std::istreambuf_iterator<char>(std::cin), {});

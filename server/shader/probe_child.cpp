@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "log.hpp"
 #include "shader/child_process.hpp"
 
 namespace litstream::shader {
@@ -151,6 +152,15 @@ ProbeVerdict verdict_of(const ProbeOptions& options, const ChildRun& run) {
       v.message += "; it may also have used more than " +
                    std::to_string(options.memory_bytes >> 20) + " MiB, the probe's limit";
   }
+  // Before the shader: the renderer or the lecture's programs failed, not the student's code.
+  if ((v.outcome == Outcome::TimedOut || v.outcome == Outcome::Crashed) &&
+      (v.step == kStepRenderer || v.step == kStepLecture)) {
+    v.outcome = Outcome::Unavailable;
+    const auto last = run.errors.find_last_not_of('\n');
+    const auto line = last == std::string::npos ? std::string() : run.errors.substr(0, last + 1);
+    v.message = "the probe process failed before it got the shader: " + v.message +
+                (line.empty() ? "" : " (its log: " + line.substr(line.rfind('\n') + 1) + ")");
+  }
   return v;
 }
 
@@ -175,6 +185,14 @@ ProbeVerdict Prober::probe(const SceneShader& shader) {
   if (!child) return verdict_of(options_, ChildRun{false, false, -1, 0, why, {}, {}});
   auto verdict = verdict_of(options_, child->finish(probe_input(shader), options_.deadline));
   child.reset();
+  if (verdict.outcome == Outcome::Unavailable && options_.memory_bytes != 0) {
+    log::warn("shader", "the shader probe failed under its " +
+                            std::to_string(options_.memory_bytes >> 20) +
+                            " MiB address-space limit (" + verdict.message +
+                            "); probing without that limit from now on");
+    options_.memory_bytes = 0;
+    verdict = run_probe(options_, shader);
+  }
   next_ = start_child(options_, why);  // after: it would take CPU from this one
   return verdict;
 }

@@ -23,6 +23,9 @@ inline constexpr int kProbeSize = 64;     // the probe frame is kProbeSize x kPr
 inline constexpr int kProbeFrames = 7;    // timed frames of each program, per variant (median)
 inline constexpr double kCostFactor = 4;  // the default refusal: over 4x the lecture's time
 // Test-only: "hang", "crash" or "memory" makes the child do that (docs/reliability.md).
+// The child's steps before it reads the shader (the rest name the variant).
+inline constexpr const char* kStepRenderer = "making a renderer";
+inline constexpr const char* kStepLecture = "drawing the lecture's programs";
 inline constexpr const char* kProbeFaultEnv = "LITSTREAM_PROBE_FAULT";
 
 // Sanitizer builds (CI's, scripts/sanitize.sh) reserve terabytes of address space for their
@@ -98,17 +101,18 @@ class Child;
 // left for the next), and the next one is started as soon as one is used, so that it makes its
 // renderer and draws the lecture's programs (some 300 ms on llvmpipe) while nobody waits; the
 // deadline counts from when it gets the shader. The first probe starts its child then.
-// Thread safe (one probe at a time).
+// A child that fails before it gets the shader is no verdict on the shader (Unavailable); if
+// it had an address-space limit, it is tried again without one, and the limit stays off (a
+// GPU driver may reserve more address space than llvmpipe). Thread safe (one probe at a time).
 class Prober {
  public:
   explicit Prober(ProbeOptions options);
   ~Prober();
-  const ProbeOptions& options() const { return options_; }
   ProbeVerdict probe(const SceneShader& shader);
 
  private:
-  const ProbeOptions options_;
-  std::mutex mutex_;  // guards next_, and one probe at a time
+  std::mutex mutex_;  // guards the rest, and one probe at a time
+  ProbeOptions options_;
   std::unique_ptr<Child> next_;
 };
 

@@ -139,6 +139,19 @@ TEST(ShaderProbe, TheServersProberGivesEachShaderAChildOfItsOwn) {
   EXPECT_EQ(again.timings.size(), kSceneVariants);
 }
 
+TEST(ShaderProbe, AChildThatFailsBeforeTheShaderIsNoVerdictAndTheLimitIsDropped) {
+  // 48 MiB of address space is too little for a renderer: the child fails making it.
+  auto tight = options();
+  tight.memory_bytes = std::size_t(48) << 20;
+  const auto shader = own_lighting("  return uAmbientLightColor;");
+  const auto cold = run_probe(tight, shader);
+  EXPECT_EQ(cold.outcome, Outcome::Unavailable) << cold.message;
+  Prober prober(tight);  // tries again without the limit, and keeps it off
+  const auto v = prober.probe(shader);
+  EXPECT_EQ(v.outcome, Outcome::Drawn) << v.message;
+  EXPECT_EQ(prober.probe(shader).outcome, Outcome::Drawn);
+}
+
 TEST(ShaderProbe, OutputWithoutAVerdictIsACrash) {
   EXPECT_EQ(parse_probe_output("").outcome, Outcome::Crashed);
   EXPECT_EQ(parse_probe_output("{\"step\":\"x\"}\nnot json\n").step, "x");
