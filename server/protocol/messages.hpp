@@ -28,6 +28,11 @@ struct FrameMessage {
   int width = 0;
   int height = 0;
   std::size_t bytes = 0;  // size of the JPEG
+  // Its quality tier: "full", "lighter" (lower quality) or "small" (half size), for this viewer.
+  std::string_view tier = "full";
+  // What it is for: "live" (animation, a change), "interactive" (a drag: lighter on purpose)
+  // or "still" (the full-quality picture after a drag).
+  std::string_view role = "live";
 };
 
 // The room's whole parameter document: on connect and after every change.
@@ -130,8 +135,9 @@ struct TileMessage {
 inline double tenths(double v) { return std::round(v * 10.0) / 10.0; }
 
 inline void to_json(Json& j, const FrameMessage& m) {
-  j = Json{{"type", m.kType},  {"seq", m.seq},       {"version", m.version}, {"time", m.time},
-           {"width", m.width}, {"height", m.height}, {"bytes", m.bytes}};
+  j = Json{{"type", m.kType},  {"seq", m.seq},     {"version", m.version},
+           {"time", m.time},   {"width", m.width}, {"height", m.height},
+           {"bytes", m.bytes}, {"tier", m.tier},   {"role", m.role}};
 }
 
 inline void to_json(Json& j, const ParamsMessage& m) {

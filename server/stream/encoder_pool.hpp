@@ -20,9 +20,6 @@
 namespace litstream::render {
 struct RgbaFrame;
 }  // namespace litstream::render
-namespace litstream::encode {
-class JpegEncoder;
-}  // namespace litstream::encode
 
 namespace litstream::stream {
 
@@ -57,7 +54,10 @@ class EncoderPool {
  private:
   void run();
   std::optional<EncodeJob> next_job();  // nullopt: stopping and nothing left
-  void encode(EncodeJob& job, encode::JpegEncoder& encoder, std::vector<std::uint8_t>& scratch);
+  struct Scratch;  // one encoder thread's TurboJPEG handle and buffers (encoder_pool.cpp)
+  // Every tier the job's viewers take, once each; the heaviest is published with the others.
+  void encode(EncodeJob& job, Scratch& scratch);
+  std::shared_ptr<Frame> encode_tier(const EncodeJob& job, Tier tier, Scratch& scratch);
 
   Metrics& metrics_;
   const ReleaseBuffer release_;

@@ -2,11 +2,14 @@
 // viewer of its room (std::shared_ptr<const Frame>).
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include "stream/tier.hpp"
 
 namespace litstream::stream {
 
@@ -25,8 +28,28 @@ struct Frame {
   std::chrono::steady_clock::time_point encoded_at;
   // The "frame" message announcing it (protocol::FrameMessage), built once for every viewer.
   std::string meta_json;
+  // Its tier, what it is for, and the other tiers of the same picture encoded for the room's
+  // viewers (stream/tier.hpp): the room publishes the heaviest one with the others in `tiers`.
+  Tier tier = Tier::Full;
+  FrameRole role = FrameRole::Live;
+  std::array<std::shared_ptr<const Frame>, kTierCount> tiers{};
 };
 
 using FramePtr = std::shared_ptr<const Frame>;
+
+// The picture of `frame` at `want`, else at the nearest tier encoded (lighter first: never more
+// bytes than the viewer asked for while one exists, else the heavier).
+inline FramePtr frame_at_tier(const FramePtr& frame, Tier want) {
+  if (!frame) return frame;
+  // The published frame is not in its own `tiers` (that would be a cycle of owners).
+  const auto at = [&](std::size_t t) {
+    return t == static_cast<std::size_t>(frame->tier) ? frame : frame->tiers[t];
+  };
+  for (auto t = static_cast<std::size_t>(want); t < kTierCount; ++t)
+    if (auto f = at(t)) return f;
+  for (auto t = static_cast<std::size_t>(want); t-- > 0;)
+    if (auto f = at(t)) return f;
+  return frame;
+}
 
 }  // namespace litstream::stream

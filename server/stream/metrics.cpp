@@ -30,6 +30,24 @@ void gauge(std::string& out, const char* name, const char* help, std::int64_t v)
        static_cast<long long>(v));
 }
 
+// JPEGs and encode time per quality tier (full, lighter, small: stream/tier.hpp).
+void write_tiers(std::string& out, const std::array<std::atomic<std::uint64_t>, 3>& frames,
+                 const std::array<std::atomic<std::uint64_t>, 3>& ns) {
+  static constexpr const char* kNames[] = {"full", "lighter", "small"};
+  line(out,
+       "# HELP litstream_tier_frames_encoded_total JPEGs encoded per quality tier.\n"
+       "# TYPE litstream_tier_frames_encoded_total counter\n");
+  for (int i = 0; i < 3; ++i)
+    line(out, "litstream_tier_frames_encoded_total{tier=\"%s\"} %llu\n", kNames[i],
+         u(frames[i].load(std::memory_order_relaxed)));
+  line(out,
+       "# HELP litstream_tier_encode_seconds_total Encode time per quality tier.\n"
+       "# TYPE litstream_tier_encode_seconds_total counter\n");
+  for (int i = 0; i < 3; ++i)
+    line(out, "litstream_tier_encode_seconds_total{tier=\"%s\"} %.9f\n", kNames[i],
+         static_cast<double>(ns[i].load(std::memory_order_relaxed)) / 1e9);
+}
+
 }  // namespace
 
 void Histogram::write(std::string& out, const std::string& name, const std::string& help) const {
@@ -123,6 +141,7 @@ std::string Metrics::prometheus() const {
         get(rooms_render_failing));
   render_seconds.write(out, "litstream_render_seconds", "Render and readback time per frame.");
   encode_seconds.write(out, "litstream_encode_seconds", "JPEG encode time per frame.");
+  write_tiers(out, tier_frames, tier_encode_ns);
   return out;
 }
 

@@ -65,7 +65,10 @@ struct Metrics {
   std::atomic<std::int64_t> renderer_failing{0};           // 1 while no frame renders
   std::atomic<std::int64_t> rooms_render_failing{0};       // rooms whose latest frame failed
   Histogram render_seconds;
-  Histogram encode_seconds;
+  Histogram encode_seconds;  // every tier of a frame together
+  // Per quality tier (stream/tier.hpp): JPEGs encoded and their encode time (downscale included).
+  std::array<std::atomic<std::uint64_t>, 3> tier_frames{};
+  std::array<std::atomic<std::uint64_t>, 3> tier_encode_ns{};
 
   void drop(DropReason r) { dropped[static_cast<int>(r)].fetch_add(1, std::memory_order_relaxed); }
   void refuse(Refusal r) { refused[static_cast<int>(r)].fetch_add(1, std::memory_order_relaxed); }

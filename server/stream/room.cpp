@@ -11,7 +11,11 @@ namespace litstream::stream {
 
 namespace {
 constexpr double kBurst = 2.0;
-}
+// Changes closer than this while paused are a drag (more than 5 a second); the full-quality
+// still follows kStillAfter after the last of them.
+constexpr auto kDragInterval = std::chrono::milliseconds(200);
+constexpr auto kStillAfter = std::chrono::milliseconds(150);
+}  // namespace
 
 Room::Room(std::string name, const params::ParamTable& table, Metrics& metrics, Wake wake,
            const params::Params& initial, RoomInit init)
@@ -86,6 +90,8 @@ ParamsStatePtr Room::update(const std::function<params::Params(const params::Par
     if (p.animation.playing != clock_.playing() || p.animation.speed != clock_.speed())
       clock_.set(p.animation.playing, p.animation.speed, now);
     state_ = next;
+    dragging_ = !p.animation.playing && last_change_ && now - *last_change_ < kDragInterval;
+    if (dragging_) still_at_ = now + kStillAfter;
     last_change_ = now;
     mark_dirty_locked(now);
     live_viewers_locked(targets);
@@ -280,6 +286,7 @@ std::optional<Room::Clock::time_point> Room::due_locked(Clock::time_point now) c
                                       std::chrono::duration<double>((need - tokens) / fps));
   };
   if (dirty_) return std::max(dirty_since_, ready(0.0));
+  if (still_at_) return std::max(*still_at_, ready(0.0));
   if (!clock_.playing()) return std::nullopt;
   return std::max(last_render_ + period, ready(1.0));
 }
@@ -302,17 +309,27 @@ std::optional<RenderJob> Room::begin_render(Clock::time_point now) {
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / fps));
   const auto cadence = last_render_ + period;
   last_render_ = (!dirty_ && now >= cadence && now - cadence < period) ? cadence : now;
-  dirty_ = false;
   RenderJob job{state_, clock_.time(now), next_seq_++, false, false, false};
+  job.role = role_locked(now);
+  dirty_ = false;
   for (const auto& w : viewers_) {
     const auto viewer = w.lock();
     if (!viewer) continue;
     const ViewMode mode = viewer->view_mode();
+    if (mode == ViewMode::Server) job.tiers.add(viewer->frame_tier(job.role));
     job.pixels = job.pixels || mode == ViewMode::Server;
     job.states = job.states || mode != ViewMode::Server;
     job.json_states = job.json_states || mode == ViewMode::BrowserJson;
   }
   return job;
+}
+
+FrameRole Room::role_locked(Clock::time_point now) {
+  if (dirty_) return dragging_ ? FrameRole::Interactive : FrameRole::Live;
+  if (!still_at_ || now < *still_at_) return FrameRole::Live;
+  still_at_.reset();  // this is the still
+  dragging_ = false;
+  return FrameRole::Still;
 }
 
 RenderJob Room::snapshot_job(std::optional<double> t) const {

@@ -16,6 +16,7 @@
 #include "params/param_table.hpp"
 #include "stream/animation_clock.hpp"
 #include "stream/subscriber.hpp"
+#include "stream/tier.hpp"
 #include "stream/token.hpp"
 
 namespace litstream::stream {
@@ -32,6 +33,9 @@ struct RenderJob {
   bool pixels = true;
   bool states = false;
   bool json_states = false;
+  // The JPEG tiers its viewers take (Subscriber::frame_tier) and what the frame is for.
+  TierSet tiers{};
+  FrameRole role = FrameRole::Live;
 };
 
 // What a room starts with besides its parameters (restored or created rooms).
@@ -147,7 +151,8 @@ class Room {
   void mark_dirty_locked(Clock::time_point now);              // the picture must be drawn again
   double tokens_at(Clock::time_point now, double fps) const;  // the bucket refilled up to now
   ParamsStatePtr make_state(std::uint64_t version, const params::Params& p) const;
-  double rate_locked() const;  // stream.fps, capped by the frame budget
+  double rate_locked() const;                    // stream.fps, capped by the frame budget
+  FrameRole role_locked(Clock::time_point now);  // of the frame begun now (ends a drag's still)
 
   const std::string name_;
   const params::ParamTable& table_;
@@ -172,6 +177,10 @@ class Room {
   std::string spotlight_;
   RenderChoice render_ = RenderChoice::Server;
   std::optional<Clock::time_point> last_change_;
+  // A drag (docs/performance.md): paused, and a change came within kDragInterval of the one
+  // before. Its frames are FrameRole::Interactive; the still follows at still_at_.
+  bool dragging_ = false;
+  std::optional<Clock::time_point> still_at_;
   std::optional<RenderFailure> failure_;
   std::uint64_t next_seq_ = 1;
   // Render schedule: a token bucket (rate stream.fps, burst 2) so a change renders at once yet

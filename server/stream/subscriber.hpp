@@ -41,6 +41,8 @@ class Subscriber {
   virtual ~Subscriber() = default;
   // Read by the render thread whenever a frame is due: must be cheap and thread safe.
   virtual ViewMode view_mode() const { return ViewMode::Server; }
+  // The JPEG tier it takes of a frame for `role` (stream/tier.hpp); read like view_mode().
+  virtual Tier frame_tier(FrameRole /*role*/) const { return Tier::Full; }
   virtual void on_frame(FramePtr frame) = 0;               // in ViewMode::Server only
   virtual void on_frame_state(FrameStatePtr /*state*/) {}  // in the browser modes only
   virtual void on_params(ParamsStatePtr state) = 0;
