@@ -4,7 +4,8 @@ add_library(litstream_net STATIC routes.cpp static_files.cpp origin_policy.cpp r
             websocket_session.cpp mjpeg_session.cpp listener.cpp server.cpp stream_probe.cpp
             auth_throttle.cpp request_auth.cpp class_api.cpp room_listing.cpp
             process_cpu.cpp server_load.cpp
-            teacher_session.cpp client_address.cpp request_client.cpp client_rates.cpp)
+            teacher_session.cpp client_address.cpp request_client.cpp client_rates.cpp
+            link_estimator.cpp viewer_link.cpp)
 litstream_expose(litstream_net net PUBLIC)
 target_compile_definitions(litstream_net PUBLIC BOOST_ASIO_NO_DEPRECATED)
 target_link_libraries(litstream_net PUBLIC litstream_stream litstream_params litstream_protocol

@@ -71,6 +71,8 @@ void handle_view(const json& msg, MessageContext& c) {
                       : request.format == protocol::StateFormat::Json
                           ? stream::ViewMode::BrowserJson
                           : stream::ViewMode::Browser;
+  c.view->max_kbps = request.max_kbps;
+  c.view->pin_full = request.pin_full;
 }
 
 // Every message type a client may send, with its handler: one entry each, in the order of

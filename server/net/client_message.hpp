@@ -45,6 +45,8 @@ struct ClientAuth {
 // (docs/browser-rendering.md): `requested` gets the mode, for the connection to apply.
 struct ClientView {
   std::optional<stream::ViewMode> requested;
+  std::optional<double> max_kbps;  // with ViewMode::Server: the viewer's cap (none: no cap)
+  bool pin_full = false;           // with ViewMode::Server: always the full tier
 };
 
 // Applies the message; nullopt when it was understood and applied, else the error to send back.

@@ -98,6 +98,11 @@ void HttpSession::dispatch(Request&& req) {
   std::optional<Response> err;
   auto room = room_for(state_, r, req, err);
   if (!room) return write(std::make_shared<Response>(std::move(*err)));
+  std::optional<double> max_kbps;  // an MJPEG viewer's cap
+  if (r.resource == Resource::Mjpeg)
+    if (auto bad = read_max_kbps(r.query, max_kbps))
+      return write(
+          std::make_shared<Response>(json_error(reply_to(req), http::status::bad_request, *bad)));
   if (state_.stopping()) {
     return write(std::make_shared<Response>(json_error(
         ReplyTo{req.version(), false}, http::status::service_unavailable, "shutting down")));
@@ -124,7 +129,7 @@ void HttpSession::dispatch(Request&& req) {
     auto mj = std::make_shared<MjpegSession>(std::move(stream_), state_, std::move(room),
                                              std::move(client));
     state_.add_session(mj);
-    mj->run(req);
+    mj->run(req, max_kbps);
   }
 }
 

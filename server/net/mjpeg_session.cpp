@@ -1,10 +1,13 @@
 #include "net/mjpeg_session.hpp"
 
 #include <array>
+#include <charconv>
 
 #include "log.hpp"
 #include "net/request_client.hpp"
 #include "net/responses.hpp"
+#include "net/routes.hpp"
+#include "protocol/client_messages.hpp"
 #include "stream/room.hpp"
 
 namespace litstream::net {
@@ -17,10 +20,11 @@ constexpr auto kWriteTimeout = std::chrono::seconds(60);
 MjpegSession::MjpegSession(beast::tcp_stream&& stream, ServerState& state,
                            std::shared_ptr<stream::Room> room, ClientAddress client)
     : stream_(std::move(stream)), strand_(stream_.get_executor()), state_(state),
-      room_(std::move(room)), client_(client.address) {
+      room_(std::move(room)), client_(client.address), cap_timer_(strand_) {
   beast::error_code ec;
   const auto ep = stream_.socket().remote_endpoint(ec);
   peer_ = ec ? client_ : client_label(client, ep);
+  keep_unsent_small(stream_.socket().native_handle());
 }
 
 MjpegSession::~MjpegSession() {
@@ -29,7 +33,8 @@ MjpegSession::~MjpegSession() {
   state_.remove_session(this);
 }
 
-void MjpegSession::run(const Request& req) {
+void MjpegSession::run(const Request& req, std::optional<double> max_kbps) {
+  link_.choose(max_kbps, false);
   // The answer's header only: the parts follow for as long as the viewer stays, and the end
   // of the connection ends the stream (no length, no chunking).
   header_.result(http::status::ok);
@@ -71,20 +76,23 @@ void MjpegSession::watch_peer() {
 }
 
 void MjpegSession::on_frame(stream::FramePtr frame) {
+  const stream::FramePtr offered = frame;
   const auto put = outbox_.put(Lane::Frame, std::move(frame));
   if (put.superseded) state_.metrics().drop(stream::DropReason::Superseded);
+  link_.offered(*offered, put.superseded);
   if (put.pump) asio::post(strand_, [self = shared_from_this()] { self->pump(); });
 }
 
 void MjpegSession::pump() {
   auto next = outbox_.take();
   if (next.step != FrameOutbox::Step::Write) return;  // nothing waits, or the stream ended
-  sending_ = std::move(next.message);
+  sending_ = link_.pick(next.message);                // its tier of the picture, chosen now
   part_header_ =
       "--" + std::string(kBoundary) +
       "\r\nContent-Type: image/jpeg\r\nContent-Length: " + std::to_string(sending_->image.size()) +
       "\r\nX-Litstream-Seq: " + std::to_string(sending_->seq) +
-      "\r\nX-Litstream-Version: " + std::to_string(sending_->version) + "\r\n\r\n";
+      "\r\nX-Litstream-Version: " + std::to_string(sending_->version) +
+      "\r\nX-Litstream-Tier: " + std::string(stream::tier_name(sending_->tier)) + "\r\n\r\n";
   static constexpr std::string_view crlf = "\r\n";
   const std::array<asio::const_buffer, 3> buffers{asio::buffer(part_header_),
                                                   asio::buffer(sending_->image),
@@ -101,8 +109,13 @@ void MjpegSession::on_write(beast::error_code ec, std::size_t) {
   }
   state_.metrics().frames_sent_mjpeg.fetch_add(1, std::memory_order_relaxed);
   state_.metrics().bytes_sent.fetch_add(sending_->image.size(), std::memory_order_relaxed);
+  link_.sent(sending_->image.size());
   sending_.reset();
-  pump();
+  pump_within_cap();
+}
+
+void MjpegSession::pump_within_cap() {
+  after_cap(link_, cap_timer_, [self = shared_from_this()] { self->pump(); });
 }
 
 void MjpegSession::shutdown() {
@@ -124,8 +137,24 @@ void MjpegSession::finish() {
   if (finished_) return;
   finished_ = true;
   outbox_.close();
+  cap_timer_.cancel();
   room_->unsubscribe(this);
   if (counted_) log::info("mjpeg", "viewer " + peer_ + " left room " + room_->name());
+}
+
+std::optional<std::string> read_max_kbps(std::string_view query, std::optional<double>& kbps) {
+  const auto v = query_value(query, "max_kbps");
+  if (!v) return std::nullopt;
+  std::string decoded;
+  double value = 0.0;
+  const bool number = percent_decode(*v, decoded) && !decoded.empty() &&
+                      std::from_chars(decoded.data(), decoded.data() + decoded.size(), value).ptr ==
+                          decoded.data() + decoded.size();
+  if (auto e = protocol::check_max_kbps(number ? value : -1.0))
+    return "max_kbps must be a number of kbit/s from " + std::to_string(int(protocol::kMinKbps)) +
+           " to " + std::to_string(int(protocol::kMaxKbps)) + ", got '" + *v + "'";
+  kbps = value;
+  return std::nullopt;
 }
 
 }  // namespace litstream::net

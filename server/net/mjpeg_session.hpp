@@ -11,6 +11,7 @@
 #include "net/http_types.hpp"
 #include "net/outbox.hpp"
 #include "net/server_state.hpp"
+#include "net/viewer_link.hpp"
 #include "stream/subscriber.hpp"
 
 namespace litstream::net {
@@ -23,8 +24,10 @@ class MjpegSession : public std::enable_shared_from_this<MjpegSession>,
   MjpegSession(beast::tcp_stream&& stream, ServerState& state, std::shared_ptr<stream::Room> room,
                ClientAddress client);
   ~MjpegSession() override;
-  void run(const Request& req);  // on the connection's strand
+  // On the connection's strand; `max_kbps`: the client's cap (?max_kbps=, read_max_kbps).
+  void run(const Request& req, std::optional<double> max_kbps = std::nullopt);
 
+  stream::Tier frame_tier(stream::FrameRole role) const override { return link_.frame_tier(role); }
   void on_frame(stream::FramePtr frame) override;
   void on_params(stream::ParamsStatePtr) override {}
   void on_room_closed() override;  // the room was deleted: end the stream
@@ -32,8 +35,9 @@ class MjpegSession : public std::enable_shared_from_this<MjpegSession>,
 
  private:
   void on_header(beast::error_code ec, std::size_t);
-  void watch_peer();  // a read that ends when the client goes away
-  void pump();        // strand, the outbox's chain held: the next frame, if any
+  void watch_peer();       // a read that ends when the client goes away
+  void pump();             // strand, the outbox's chain held: the next frame, if any
+  void pump_within_cap();  // strand: pump() once the client's cap allows
   void on_write(beast::error_code ec, std::size_t bytes);
   void finish();
 
@@ -51,10 +55,16 @@ class MjpegSession : public std::enable_shared_from_this<MjpegSession>,
   enum class Lane { Frame };
   using FrameOutbox = Outbox<stream::FramePtr, Lane>;
   FrameOutbox outbox_{1};  // the header's write holds its chain at first
+  ViewerLink link_;        // its quality tier and cap (net/viewer_link.hpp)
+  asio::steady_timer cap_timer_;
 
   stream::FramePtr sending_;  // strand only
   bool finished_ = false;
   bool counted_ = false;
 };
+
+// ?max_kbps= of an MJPEG request into `kbps` (left empty when absent); the error to answer
+// (400) when it is there but no number in protocol::kMinKbps..kMaxKbps.
+std::optional<std::string> read_max_kbps(std::string_view query, std::optional<double>& kbps);
 
 }  // namespace litstream::net

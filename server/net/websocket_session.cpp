@@ -15,11 +15,12 @@ namespace litstream::net {
 WebsocketSession::WebsocketSession(tcp::socket&& socket, ServerState& state,
                                    std::shared_ptr<stream::Room> room, ClientAddress client)
     : ws_(std::move(socket)), strand_(ws_.get_executor()), state_(state), room_(std::move(room)),
-      stats_timer_(strand_), client_(client.address),
+      stats_timer_(strand_), client_(client.address), cap_timer_(strand_),
       limiter_(state.config().patch_rate, state.config().patch_rate) {
   beast::error_code ec;
   const auto ep = ws_.socket().remote_endpoint(ec);
   peer_ = ec ? client_ : client_label(client, ep);
+  keep_unsent_small(ws_.socket().native_handle());
 }
 
 WebsocketSession::~WebsocketSession() {
@@ -95,7 +96,10 @@ void WebsocketSession::handle_text(const std::string& text) {
   const bool could_write = auth_.may_write;
   ClientView view;
   auto err = handle_client_text(state_.table(), *room_, text, &auth_, &view);
-  if (view.requested) apply_view(*view.requested);
+  if (view.requested) {
+    link_.choose(view.max_kbps, view.pin_full);
+    apply_view(*view.requested);
+  }
   if (!auth_.reply.empty()) {
     if (!auth_.may_write && !auth_.retry_after) state_.metrics().refuse(stream::Refusal::Forbidden);
     if (auth_.may_write != could_write || !auth_.may_write)
@@ -153,20 +157,23 @@ void WebsocketSession::on_class_state(const stream::ClassState& held) {
 }
 
 void WebsocketSession::on_frame(stream::FramePtr frame) {
-  if (view_mode() == stream::ViewMode::Server) queue_picture(Lane::Frame, std::move(frame));
+  if (view_mode() != stream::ViewMode::Server) return;
+  const stream::FramePtr offered = frame;
+  link_.offered(*offered, queue_picture(Lane::Frame, std::move(frame)));
 }
 
 void WebsocketSession::on_frame_state(stream::FrameStatePtr state) {
   if (view_mode() != stream::ViewMode::Server) queue_picture(Lane::State, std::move(state));
 }
 
-void WebsocketSession::queue_picture(Lane lane, Message picture) {
+bool WebsocketSession::queue_picture(Lane lane, Message picture) {
   const auto put = outbox_.put(lane, std::move(picture));
   if (put.superseded) {
     state_.metrics().drop(stream::DropReason::Superseded);
     frames_dropped_.fetch_add(1, std::memory_order_relaxed);
   }
   start_writing(put);
+  return put.superseded;
 }
 
 void WebsocketSession::on_params(stream::ParamsStatePtr s) {
@@ -180,6 +187,10 @@ void WebsocketSession::start_writing(ViewerOutbox::Put put) {
 }
 
 void WebsocketSession::pump() { write_next(outbox_.take()); }
+
+void WebsocketSession::pump_within_cap() {
+  after_cap(link_, cap_timer_, [self = shared_from_this()] { self->pump(); });
+}
 
 void WebsocketSession::write_next(Next next) {
   if (next.step == Step::Close && !finished_ && !close_sent_) do_close();
@@ -199,8 +210,10 @@ void WebsocketSession::write_next(Next next) {
   // every switch).
   if (const auto* frame = std::get_if<stream::FramePtr>(&sending_message_)) {
     if (mode == stream::ViewMode::Server) {
+      const stream::FramePtr tiered = link_.pick(*frame);  // its tier of the picture, chosen now
+      sending_message_ = tiered;
       sending_ = Sending::Meta;
-      return write((*frame)->meta_json, true);
+      return write(tiered->meta_json, true);
     }
   } else if (const auto& state = std::get<stream::FrameStatePtr>(sending_message_);
              mode != stream::ViewMode::Server) {
@@ -233,9 +246,13 @@ void WebsocketSession::on_write(beast::error_code ec, std::size_t bytes) {
               beast::bind_front_handler(&WebsocketSession::on_write, shared_from_this()));
     return;
   }
-  if (sending_ == Sending::Jpeg)
-    count_frame_sent(state_.metrics().frames_sent_ws,
-                     std::get<stream::FramePtr>(sending_message_)->image.size());
+  if (sending_ == Sending::Jpeg) {
+    const std::size_t size = std::get<stream::FramePtr>(sending_message_)->image.size();
+    count_frame_sent(state_.metrics().frames_sent_ws, size);
+    link_.sent(size);
+    sending_message_.emplace<std::string>();
+    return pump_within_cap();
+  }
   if (sending_ == Sending::State) count_frame_sent(state_.metrics().frame_states_sent, bytes);
   sending_message_.emplace<std::string>();
   pump();
@@ -302,6 +319,7 @@ void WebsocketSession::finish() {
   finished_ = true;
   outbox_.close();
   stats_timer_.cancel();
+  cap_timer_.cancel();
   room_->unsubscribe(this);
   if (counted_)
     log::info("ws", "viewer " + peer_ + " left room " + room_->name() + " (sent " +

@@ -19,6 +19,7 @@
 #include "net/outbox.hpp"
 #include "net/rate_limiter.hpp"
 #include "net/server_state.hpp"
+#include "net/viewer_link.hpp"
 #include "stream/subscriber.hpp"
 #include "ws/stream.hpp"
 
@@ -35,6 +36,7 @@ class WebsocketSession : public std::enable_shared_from_this<WebsocketSession>,
   void run(Request req);
 
   stream::ViewMode view_mode() const override { return view_.load(std::memory_order_relaxed); }
+  stream::Tier frame_tier(stream::FrameRole role) const override { return link_.frame_tier(role); }
   void on_frame(stream::FramePtr frame) override;
   void on_frame_state(stream::FrameStatePtr state) override;
   void on_params(stream::ParamsStatePtr state) override;
@@ -63,10 +65,11 @@ class WebsocketSession : public std::enable_shared_from_this<WebsocketSession>,
   bool admit_message();  // strand: within the rate limit? (says so once when not)
   // A control message to send (the oldest dropped beyond kMaxControl); any thread.
   void queue_text(std::string text);
-  // A frame or frame state (latest wins: a replaced one counts as dropped); any thread.
-  void queue_picture(Lane lane, Message picture);
+  // A frame or frame state (latest wins: a replaced one counts as dropped, and true); any thread.
+  bool queue_picture(Lane lane, Message picture);
   void start_writing(ViewerOutbox::Put put);  // any thread: pump() if the chain is ours
   void pump();                                // strand, the chain held: start the next write
+  void pump_within_cap();                     // strand: pump() once the client's cap allows
   void write_next(Next next);
   void write(std::string_view data, bool text);
   void on_write(beast::error_code ec, std::size_t bytes);
@@ -88,6 +91,8 @@ class WebsocketSession : public std::enable_shared_from_this<WebsocketSession>,
 
   static constexpr std::size_t kMaxControl = 16;  // control messages waiting for a busy socket
   ViewerOutbox outbox_{kMaxControl};
+  ViewerLink link_;               // its quality tier and cap (net/viewer_link.hpp)
+  asio::steady_timer cap_timer_;  // holds the write chain while the cap says wait
 
   // the write in progress (strand only)
   enum class Sending { Text, Meta, Jpeg, State };

@@ -1,5 +1,7 @@
 #include "protocol/client_messages.hpp"
 
+#include <cmath>
+
 namespace litstream::protocol {
 
 namespace {
@@ -14,6 +16,24 @@ std::optional<MessageError> read_string(const json& msg, const std::string& key,
   if (it == msg.end()) return std::nullopt;
   if (!it->is_string()) return MessageError{"\"" + key + "\" must be a string", "/" + key};
   out = it->get<std::string>();
+  return std::nullopt;
+}
+
+// "max_kbps" and "tier" of a view message (server-drawn viewers only).
+std::optional<MessageError> read_link_choice(const json& msg, ViewRequest& view) {
+  std::optional<std::string> tier;
+  if (auto e = read_string(msg, "tier", tier)) return *e;
+  const auto kbps = msg.find("max_kbps");
+  if ((tier || kbps != msg.end()) && view.render != Renderer::Server)
+    return MessageError{"\"max_kbps\" and \"tier\" are for \"render\": \"server\" only",
+                        tier ? "/tier" : "/max_kbps"};
+  if (tier && *tier != "full" && *tier != "auto")
+    return MessageError{"\"tier\" is \"auto\" (follow the link, the default) or \"full\"", "/tier"};
+  view.pin_full = tier == "full";
+  if (kbps == msg.end()) return std::nullopt;
+  if (!kbps->is_number()) return check_max_kbps(-1.0);
+  if (auto e = check_max_kbps(kbps->get<double>())) return e;
+  view.max_kbps = kbps->get<double>();
   return std::nullopt;
 }
 
@@ -46,7 +66,15 @@ Parsed<ViewRequest> parse_view_request(const json& msg) {
   ViewRequest view;
   view.render = *render == "browser" ? Renderer::Browser : Renderer::Server;
   if (format) view.format = *format == "json" ? StateFormat::Json : StateFormat::Binary;
+  if (auto e = read_link_choice(msg, view)) return *e;
   return view;
+}
+
+std::optional<MessageError> check_max_kbps(double kbps) {
+  if (std::isfinite(kbps) && kbps >= kMinKbps && kbps <= kMaxKbps) return std::nullopt;
+  return MessageError{"\"max_kbps\" is a number of kbit/s from " + std::to_string(int(kMinKbps)) +
+                          " to " + std::to_string(int(kMaxKbps)),
+                      "/max_kbps"};
 }
 
 }  // namespace litstream::protocol

@@ -42,11 +42,20 @@ struct AuthRequest {
 // states to draw in the browser (docs/browser-rendering.md).
 enum class Renderer { Server, Browser };
 enum class StateFormat { Binary, Json };
+// For "server": "max_kbps" caps the viewer's rate (a metered link) and "tier":"full" pins the
+// full quality tier (a projector); "tier":"auto" (the default) follows the link.
 struct ViewRequest {
   static constexpr std::string_view kType = "view";
   Renderer render = Renderer::Server;
   std::optional<StateFormat> format;  // for Renderer::Browser only; absent: binary
+  std::optional<double> max_kbps{};   // for Renderer::Server only; absent: no cap
+  bool pin_full = false;              // for Renderer::Server only
 };
+
+// A viewer's cap in kbit/s (WebSocket "max_kbps", MJPEG ?max_kbps=): within these bounds.
+inline constexpr double kMinKbps = 64;
+inline constexpr double kMaxKbps = 1'000'000;
+std::optional<MessageError> check_max_kbps(double kbps);  // path "/max_kbps"
 
 // Each reads a message whose "type" the caller matched already. Never throws.
 Parsed<ParamsRequest> parse_params_request(const nlohmann::json& msg);
@@ -64,6 +73,8 @@ inline void to_json(Json& j, const AuthRequest& m) {
 inline void to_json(Json& j, const ViewRequest& m) {
   j = Json{{"type", m.kType}, {"render", m.render == Renderer::Browser ? "browser" : "server"}};
   if (m.format) j["format"] = *m.format == StateFormat::Json ? "json" : "binary";
+  if (m.max_kbps) j["max_kbps"] = *m.max_kbps;
+  if (m.pin_full) j["tier"] = "full";
 }
 
 }  // namespace litstream::protocol
