@@ -120,6 +120,41 @@ json to_json(const BenchResult& r) {
                   {"switch_ms", c.switch_ms},
                   {"error", c.error}};
   }
+  if (r.ran("links")) {
+    const auto& l = r.links;
+    json viewers = json::array();
+    for (const auto& v : l.viewers)
+      viewers.push_back({{"link", v.link},
+                         {"fps", v.fps},
+                         {"settle_s", v.settle_s},
+                         {"tier", v.tier},
+                         {"changes", v.changes},
+                         {"ups", v.ups},
+                         {"full_share", v.full_share},
+                         {"bytes_per_frame", v.bytes_per_frame}});
+    j["links"] = {
+        {"seconds", l.seconds},
+        {"viewers", viewers},
+        {"encoded",
+         {{"full", l.full_frames}, {"lighter", l.lighter_frames}, {"small", l.small_frames}}},
+        {"added_encode", l.added_encode},
+        {"extra_when_all_full", l.extra_when_all_full},
+        {"small_tier",
+         {{"full_ms", l.small.full_ms},
+          {"box_ms", l.small.box_ms},
+          {"dct_ms", l.small.dct_ms},
+          {"box_bytes", l.small.box_bytes},
+          {"dct_bytes", l.small.dct_bytes}}},
+        {"drag",
+         {{"changes", l.drag_changes},
+          {"lost", l.drag_lost},
+          {"p50_ms", l.drag_p50},
+          {"p95_ms", l.drag_p95},
+          {"tier", l.drag_tier},
+          {"still_ms", l.still_ms},
+          {"still_tier", l.still_tier}}},
+        {"error", l.error}};
+  }
   j["memory"] = json::array();
   for (const auto& m : r.memory)
     j["memory"].push_back({{"section", m.section}, {"peak_rss_kib", m.hwm_kib}, {"held", m.what}});

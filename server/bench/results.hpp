@@ -13,7 +13,7 @@ namespace litstream::bench {
 
 // Every section --sections may name, in the order they run (rooms includes idle).
 inline constexpr std::string_view kSections[] = {"bare",  "e2e",     "latency", "fanout",
-                                                 "rooms", "browser", "class"};
+                                                 "rooms", "browser", "class",   "links"};
 
 struct Size {
   int width = 0;
@@ -120,6 +120,46 @@ struct ClassRenderResult {
   std::string error;
 };
 
+// One viewer of the links section (docs/performance.md, "Quality per link"): behind the pacing
+// relay, or unshaped, beside the others in one room at 640x480 / 30 fps.
+struct LinkViewer {
+  std::string link;       // "2 Mbit/s + 40 ms", "10 Mbit/s + 20 ms", "unshaped"
+  double fps = 0;         // frames received a second, from 2 s after joining to the end
+  double settle_s = 0;    // joining -> its last tier change in the window (0: none)
+  std::string tier;       // at the end of the window
+  int changes = 0;        // tier changes in the window
+  int ups = 0;            // of them, steps up (each a try that may fall back: an oscillation)
+  double full_share = 0;  // of its frames, at the full tier
+  double bytes_per_frame = 0;
+};
+
+// What the small tier costs made either way, from the same full frame (ms per frame).
+struct SmallTierCost {
+  double full_ms = 0;  // the full tier's encode, for scale
+  double box_ms = 0;   // 2x2 box downscale of the RGBA, then encode (what the server does)
+  double dct_ms = 0;   // TurboJPEG's DCT scaling: decode the full JPEG at 1/2, then encode
+  double box_bytes = 0, dct_bytes = 0;
+};
+
+struct LinksResult {
+  double seconds = 0;               // the measuring window
+  std::vector<LinkViewer> viewers;  // unshaped, 2 Mbit/s, 10 Mbit/s
+  // Encode time of the tiers beyond the full one, per full encode, in the window; and what
+  // was encoded of them while only the unshaped viewer watched (0 is the target).
+  double added_encode = 0;
+  double lighter_frames = 0, small_frames = 0, full_frames = 0;  // in the window
+  double extra_when_all_full = -1;
+  SmallTierCost small;
+  // A drag while paused, at 10 changes a second from the 2 Mbit/s viewer: change -> its frame
+  // there, the tier of those frames, then the still that follows the last change.
+  int drag_changes = 0, drag_lost = 0;
+  double drag_p50 = 0, drag_p95 = 0;
+  std::string drag_tier;
+  double still_ms = 0;  // last change -> the still's arrival (0: none came)
+  std::string still_tier;
+  std::string error;
+};
+
 struct SectionMemory {
   std::string section;
   std::size_t hwm_kib = 0;  // server VmHWM (peak RSS) of the section's server process
@@ -147,6 +187,7 @@ struct BenchResult {
   IdleResult idle;
   BrowserResult browser;
   ClassRenderResult class_render;
+  LinksResult links;
   std::vector<SectionMemory> memory;
 };
 

@@ -2,16 +2,21 @@
 #include "bench/scenarios.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <stdexcept>
 #include <thread>
 
 #include "bench/http_request.hpp"
+#include "bench/link_figures.hpp"
+#include "bench/pacing_relay.hpp"
 #include "bench/server_child.hpp"
 #include "bench/stats.hpp"
 #include "bench/ws_viewer.hpp"
 #include "protocol/client_messages.hpp"
+#include "stream/tier.hpp"
 
 namespace litstream::bench {
 
@@ -421,6 +426,144 @@ ClassRenderResult run_class_render(const BenchOptions& o, std::vector<SectionMem
   memory.push_back({"class", server.hwm_kib(),
                     std::to_string(o.class_rooms) +
                         " rooms at 640x480, 1 viewer each, server- then browser-drawn"});
+  return r;
+}
+
+}  // namespace litstream::bench
+
+namespace litstream::bench {
+
+namespace {
+
+// The litstream_tier_* counters of /metrics: JPEGs and encode seconds per tier.
+struct TierCounters {
+  std::array<double, stream::kTierCount> frames{}, seconds{};
+};
+
+TierCounters tier_counters(const ServerChild& server) {
+  const HttpReply r = http_get(server.port(), "/metrics");
+  if (r.status != 200) throw std::runtime_error("GET /metrics: " + std::to_string(r.status));
+  TierCounters c;
+  const auto read = [&](const std::string& name, std::array<double, stream::kTierCount>& into) {
+    for (std::size_t i = 0; i < stream::kTierCount; ++i) {
+      const std::string key = name + "{tier=\"" + std::string(stream::kTierNames[i]) + "\"} ";
+      const auto at = r.body.find(key);
+      if (at == std::string::npos) throw std::runtime_error("/metrics has no " + key);
+      into[i] = std::strtod(r.body.c_str() + at + key.size(), nullptr);
+    }
+  };
+  read("litstream_tier_frames_encoded_total", c.frames);
+  read("litstream_tier_encode_seconds_total", c.seconds);
+  return c;
+}
+
+// A drag from `viewer` while paused: `changes` light moves 100 ms apart, each timed to the
+// first frame with its version at that viewer; then the still after the last one.
+void run_drag(Viewer& viewer, int changes, LinksResult& r) {
+  const std::uint64_t first = viewer.params_version() + 1;
+  std::vector<Clock::time_point> sent;
+  for (int i = 0; i < changes; ++i) {
+    sent.push_back(Clock::now());
+    const double x = -2.0 + 4.0 * i / std::max(1, changes - 1);
+    viewer.send_text(protocol::wire_text(
+        protocol::ParamsRequest{json{{"light", {{"position", {x, 2.0, 2.0}}}}}}));
+    sleep_s(0.1);
+  }
+  sleep_s(1.0);  // the still comes 150 ms after the last change; the slow link takes its time
+  const auto frames = viewer.arrivals();
+  std::vector<double> ms;
+  std::array<int, stream::kTierCount> drag_tiers{};
+  for (int i = 0; i < changes; ++i) {
+    const std::uint64_t version = first + static_cast<std::uint64_t>(i);
+    const auto it = std::find_if(frames.begin(), frames.end(), [&](const Viewer::Arrival& f) {
+      return f.version >= version && f.at >= sent[i];
+    });
+    if (it == frames.end()) {
+      ++r.drag_lost;
+      continue;
+    }
+    ms.push_back(std::chrono::duration<double, std::milli>(it->at - sent[i]).count());
+    if (i > 0 && i + 1 < changes) ++drag_tiers[static_cast<std::size_t>(it->tier)];
+  }
+  r.drag_changes = changes;
+  r.drag_p50 = percentile(ms, 50);
+  r.drag_p95 = percentile(ms, 95);
+  const auto most = std::max_element(drag_tiers.begin(), drag_tiers.end()) - drag_tiers.begin();
+  r.drag_tier = std::string(stream::kTierNames[static_cast<std::size_t>(most)]);
+  // The still: the last frame of the last version, a frame after the first one of it.
+  const std::uint64_t last = first + static_cast<std::uint64_t>(changes - 1);
+  const auto first_of_last =
+      std::find_if(frames.begin(), frames.end(),
+                   [&](const Viewer::Arrival& f) { return f.version >= last; });
+  const auto still = std::find_if(frames.rbegin(), frames.rend(),
+                                  [&](const Viewer::Arrival& f) { return f.version == last; });
+  if (first_of_last != frames.end() && still != frames.rend() && &*still != &*first_of_last) {
+    r.still_ms = std::chrono::duration<double, std::milli>(still->at - sent.back()).count();
+    r.still_tier = std::string(stream::tier_name(still->tier));
+  }
+}
+
+}  // namespace
+
+LinksResult run_links(const BenchOptions& o, std::vector<SectionMemory>& memory) {
+  LinksResult r;
+  r.seconds = o.quick ? 5.0 : 10.0;
+  ServerChild server(o.server_exe, server_args(o));
+  try {
+    // Relays first: they outlive the viewers (the pool closes them first).
+    PacingRelay slow(server.port(), LinkShape{2e6, 40ms});
+    PacingRelay medium(server.port(), LinkShape{10e6, 20ms});
+    ViewerPool pool;
+    const std::string room = room_ws("links");
+    auto unshaped = pool.add(server.port(), room);
+    join(*unshaped);
+    configure(*unshaped, stream_patch(640, 480, 30, o.quality));
+    // Every viewer on the full tier: no other tier is encoded.
+    const TierCounters alone = tier_counters(server);
+    sleep_s(o.quick ? 1.0 : 2.0);
+    const TierCounters alone_after = tier_counters(server);
+    r.extra_when_all_full =
+        alone_after.frames[1] - alone.frames[1] + alone_after.frames[2] - alone.frames[2];
+
+    auto v2 = pool.add(slow.port(), room);
+    auto v10 = pool.add(medium.port(), room);
+    join(*v2);
+    join(*v10);
+    const auto joined = Clock::now();
+    const TierCounters before = tier_counters(server);
+    sleep_s(r.seconds);
+    const auto end = Clock::now();
+    const TierCounters after = tier_counters(server);
+    r.viewers = {summarize_link("unshaped", unshaped->arrivals(), joined, end),
+                 summarize_link("2 Mbit/s + 40 ms", v2->arrivals(), joined, end),
+                 summarize_link("10 Mbit/s + 20 ms", v10->arrivals(), joined, end)};
+    const auto delta = [&](const std::array<double, stream::kTierCount>& a,
+                           const std::array<double, stream::kTierCount>& b,
+                           std::size_t i) { return b[i] - a[i]; };
+    r.full_frames = delta(before.frames, after.frames, 0);
+    r.lighter_frames = delta(before.frames, after.frames, 1);
+    r.small_frames = delta(before.frames, after.frames, 2);
+    const double full_s = delta(before.seconds, after.seconds, 0);
+    r.added_encode =
+        full_s > 0
+            ? (delta(before.seconds, after.seconds, 1) + delta(before.seconds, after.seconds, 2)) /
+                  full_s
+            : 0;
+
+    configure(*unshaped, json{{"animation", {{"playing", false}}}});
+    sleep_s(0.5);
+    run_drag(*v2, o.quick ? 15 : 30, r);
+    // The small tier made both ways, in this process while the room is still (no render).
+    const HttpReply frame = http_get(server.port(), "/api/rooms/links/frame.jpg");
+    if (frame.status != 200)
+      throw std::runtime_error("GET frame.jpg: " + std::to_string(frame.status));
+    r.small = measure_small_tier(frame.body, o.quality, o.quick ? 50 : 300);
+    pool.close_all(3000ms);
+  } catch (const std::exception& e) {
+    r.error = with_stderr(e.what(), server);
+  }
+  memory.push_back({"links", server.hwm_kib(),
+                    "1 room at 640x480, 3 viewers: 2 behind the pacing relay, 1 unshaped"});
   return r;
 }
 

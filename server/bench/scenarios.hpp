@@ -25,5 +25,9 @@ BrowserResult run_browser(const BenchOptions& o, std::vector<SectionMemory>& mem
 // A class of class_rooms rooms, one viewer each that follows the class's render setting, at
 // 640x480 / 30 fps: drawn by the server, then after POST /api/class/render {"render":"browser"}.
 ClassRenderResult run_class_render(const BenchOptions& o, std::vector<SectionMemory>& memory);
+// Quality per link: one room at 640x480 / 30 fps, a viewer behind 2 Mbit/s + 40 ms and one
+// behind 10 Mbit/s + 20 ms (the pacing relay) beside an unshaped one; the tiers' encode cost;
+// then a drag from the 2 Mbit/s viewer and the still after it.
+LinksResult run_links(const BenchOptions& o, std::vector<SectionMemory>& memory);
 
 }  // namespace litstream::bench

@@ -178,12 +178,37 @@ void print_class(const BenchResult& r, Lines& p) {
   if (!c.error.empty()) p("   error: %s\n", c.error.c_str());
 }
 
+void print_links(const BenchResult& r, Lines& p) {
+  const auto& l = r.links;
+  p("\n9. Quality per link: one room at 640x480 / 30 fps, viewers behind the pacing relay beside "
+    "an unshaped one (%.0f s)\n",
+    r.ran("links") ? l.seconds : 0.0);
+  if (skipped(r, p, "links")) return;
+  p("%-20s %8s %10s %9s %8s %6s %10s %10s\n", "link", "fps", "settled s", "tier", "changes", "ups",
+    "full share", "kB/frame");
+  for (const auto& v : l.viewers)
+    p("%-20s %8.1f %10.2f %9s %8d %6d %9.0f%% %10.1f\n", v.link.c_str(), v.fps, v.settle_s,
+      v.tier.c_str(), v.changes, v.ups, v.full_share * 100, v.bytes_per_frame / 1000);
+  p("   tiers encoded in the window: full %.0f, lighter %.0f, small %.0f; added encode time "
+    "%.0f%% of the full tier's; with every viewer on full: %.0f other JPEGs\n",
+    l.full_frames, l.lighter_frames, l.small_frames, l.added_encode * 100, l.extra_when_all_full);
+  p("   small tier made from one frame: box downscale + encode %.2f ms (%.1f kB), DCT-scaled "
+    "decode + encode %.2f ms (%.1f kB); full encode %.2f ms\n",
+    l.small.box_ms, l.small.box_bytes / 1000, l.small.dct_ms, l.small.dct_bytes / 1000,
+    l.small.full_ms);
+  p("   drag at 2 Mbit/s (10 changes/s, paused): %d changes (lost %d), change -> frame p50 %.0f "
+    "ms, p95 %.0f ms, at tier %s; the still %.0f ms after the last change, tier %s\n",
+    l.drag_changes, l.drag_lost, l.drag_p50, l.drag_p95, l.drag_tier.c_str(), l.still_ms,
+    l.still_tier.empty() ? "none" : l.still_tier.c_str());
+  if (!l.error.empty()) p("   error: %s\n", l.error.c_str());
+}
+
 void print_memory(const BenchResult& r, Lines& p) {
   p("\nMemory: peak RSS (VmHWM) of each section's server process\n");
   for (const auto& m : r.memory)
     p("   %-8s %7.1f MiB  (%s)\n", m.section.c_str(), m.hwm_kib / 1024.0, m.what.c_str());
   if (!r.ran("e2e") && !r.ran("latency") && !r.ran("fanout") && !r.ran("rooms") &&
-      !r.ran("browser") && !r.ran("class"))
+      !r.ran("browser") && !r.ran("class") && !r.ran("links"))
     p("   not run (--sections: no server section)\n");
   p("   Frames are per room (a few RGBA buffers + the latest JPEG per room and size), shared by\n"
     "   every viewer (one pending frame each): memory follows rooms x sizes, not viewers or "
@@ -212,6 +237,7 @@ void print_table(const BenchResult& r, std::ostream& out) {
   print_rooms(r, p);
   print_browser(r, p);
   print_class(r, p);
+  print_links(r, p);
   print_memory(r, p);
   print_targets(r, p);
 }

@@ -125,6 +125,53 @@ void class_targets(const BenchResult& r, std::vector<Target>& t) {
                      ok ? fmt("lowest %.1f/s", c.browser.min_fps) : "not measured"));
 }
 
+const LinkViewer* find_link(const LinksResult& l, const std::string& link) {
+  for (const auto& v : l.viewers)
+    if (v.link == link) return &v;
+  return nullptr;
+}
+
+// Quality per link: motion behind slow links, the unshaped viewer untouched, settling, cost,
+// and the drag with its still.
+void links_targets(const BenchResult& r, std::vector<Target>& t) {
+  const std::string slow = "2 Mbit/s viewer >= 20 fps";
+  const std::string medium = "10 Mbit/s viewer >= 29 fps";
+  const std::string fast = "unshaped viewer: full tier, 30 fps";
+  const std::string settle = "shaped viewers settle within 2 s, <= 1 step up in 10 s";
+  const std::string cost = "added encode <= 35% of a full encode, 0 when all full";
+  const std::string drag = "drag at 2 Mbit/s: change -> frame p50 <= 80 ms";
+  const std::string still = "the still after a drag is full quality";
+  if (none_run(r, "links", {slow, medium, fast, settle, cost, drag, still}, t)) return;
+  const auto& l = r.links;
+  const bool ok = l.error.empty();
+  const LinkViewer* v2 = ok ? find_link(l, "2 Mbit/s + 40 ms") : nullptr;
+  const LinkViewer* v10 = ok ? find_link(l, "10 Mbit/s + 20 ms") : nullptr;
+  const LinkViewer* v0 = ok ? find_link(l, "unshaped") : nullptr;
+  const auto fps_of = [](const LinkViewer* v) {
+    return v ? fmt("%.1f fps", v->fps) : "not measured";
+  };
+  t.push_back(target(slow, v2 && v2->fps >= 20, fps_of(v2)));
+  t.push_back(target(medium, v10 && v10->fps >= 29, fps_of(v10)));
+  t.push_back(target(fast, v0 && v0->fps >= 29 && v0->full_share == 1.0,
+                     v0 ? fmt("%.1f fps", v0->fps) + ", " + fmt("%.0f%% full", v0->full_share * 100)
+                        : "not measured"));
+  const bool settled =
+      v2 && v10 && v2->settle_s <= 2 && v10->settle_s <= 2 && v2->ups <= 1 && v10->ups <= 1;
+  t.push_back(target(settle, settled,
+                     v2 && v10 ? fmt("%.2f s", std::max(v2->settle_s, v10->settle_s)) + ", " +
+                                     fmt("%.0f ups", double(v2->ups + v10->ups))
+                               : "not measured"));
+  t.push_back(target(cost, ok && l.added_encode <= 0.35 && l.extra_when_all_full == 0,
+                     ok ? fmt("%.0f%%", l.added_encode * 100) +
+                              fmt(", %.0f when all full", l.extra_when_all_full)
+                        : "not measured"));
+  t.push_back(target(drag, ok && l.drag_changes > 0 && l.drag_p50 <= 80,
+                     ok ? fmt("p50 %.0f ms", l.drag_p50) : "not measured"));
+  t.push_back(target(still, ok && l.still_tier == "full",
+                     ok && !l.still_tier.empty() ? l.still_tier + fmt(", %.0f ms", l.still_ms)
+                                                 : "none came"));
+}
+
 }  // namespace
 
 std::vector<Target> targets(const BenchResult& r) {
@@ -165,6 +212,7 @@ std::vector<Target> targets(const BenchResult& r) {
   rooms_targets(r, t);
   browser_targets(r, t);
   class_targets(r, t);
+  links_targets(r, t);
   return t;
 }
 

@@ -31,6 +31,16 @@ std::optional<std::uint64_t> quick_version(const std::string& text) {
   if (end == text.c_str() + at + 10) return std::nullopt;
   return v;
 }
+
+// "tier":"..." in a frame metadata message (stream/tier.hpp; absent: full).
+std::uint8_t quick_tier(const std::string& text) {
+  const auto at = text.find("\"tier\":\"");
+  if (at == std::string::npos) return 0;
+  for (std::size_t i = 0; i < stream::kTierCount; ++i)
+    if (text.compare(at + 8, stream::kTierNames[i].size(), stream::kTierNames[i]) == 0)
+      return static_cast<std::uint8_t>(i);
+  return 0;
+}
 }  // namespace
 
 Viewer::Viewer(asio::io_context& ioc, std::uint16_t port, std::string target)
@@ -82,6 +92,7 @@ void Viewer::on_read(beast::error_code ec, std::size_t bytes) {
     const std::string text(ws_.message());
     if (protocol::has_type(text, protocol::FrameMessage::kType)) {
       if (auto v = quick_version(text)) meta_version_ = *v;
+      meta_tier_ = quick_tier(text);
     } else if (protocol::has_type(text, protocol::StateMessage::kType)) {  // a JSON frame state
       if (auto v = quick_version(text)) record_arrival(now, bytes, *v);
     } else {
@@ -139,6 +150,8 @@ void Viewer::record_arrival(Clock::time_point now, std::size_t bytes, std::uint6
   if (arrivals_.size() < kMaxArrivals) {
     arrivals_.push_back(now);
     sizes_.push_back(std::uint32_t(bytes));
+    versions_.push_back(version);
+    tiers_.push_back(meta_tier_);
   }
   if (version > frame_version_) {
     frame_version_ = version;
@@ -239,6 +252,14 @@ double Viewer::mean_bytes_between(Clock::time_point a, Clock::time_point b) cons
   for (std::size_t i = 0; i < arrivals_.size(); ++i)
     if (arrivals_[i] >= a && arrivals_[i] < b) sum += sizes_[i], n += 1;
   return n ? sum / n : 0.0;
+}
+
+std::vector<Viewer::Arrival> Viewer::arrivals() const {
+  std::lock_guard lock(mutex_);
+  std::vector<Arrival> out(arrivals_.size());
+  for (std::size_t i = 0; i < out.size(); ++i)
+    out[i] = {arrivals_[i], sizes_[i], versions_[i], static_cast<stream::Tier>(tiers_[i])};
+  return out;
 }
 
 bool Viewer::failed() const {

@@ -18,6 +18,7 @@
 #include <thread>
 #include <vector>
 
+#include "stream/tier.hpp"
 #include "ws/stream.hpp"
 
 namespace litstream::bench {
@@ -47,6 +48,14 @@ class Viewer : public std::enable_shared_from_this<Viewer> {
   bool wait_render(const std::string& render, Clock::time_point deadline);
   std::size_t frames_between(Clock::time_point a, Clock::time_point b) const;
   double mean_bytes_between(Clock::time_point a, Clock::time_point b) const;
+  // Every frame so far: when it arrived, its bytes, params version and quality tier.
+  struct Arrival {
+    Clock::time_point at;
+    std::uint32_t bytes = 0;
+    std::uint64_t version = 0;
+    stream::Tier tier = stream::Tier::Full;
+  };
+  std::vector<Arrival> arrivals() const;
   bool failed() const;
   bool finished() const;      // closed or failed: no more reads pending
   std::string error() const;  // why it failed, or the last server "error" message
@@ -71,6 +80,7 @@ class Viewer : public std::enable_shared_from_this<Viewer> {
   bool closing_ = false;
   bool follow_class_ = false;       // io thread
   std::uint64_t meta_version_ = 0;  // version from the last "frame" metadata (io thread)
+  std::uint8_t meta_tier_ = 0;      // its tier (stream::Tier), io thread
 
   mutable std::mutex mutex_;
   std::condition_variable cv_;
@@ -82,6 +92,8 @@ class Viewer : public std::enable_shared_from_this<Viewer> {
   Clock::time_point frame_version_first_;
   std::vector<Clock::time_point> arrivals_;  // bounded: kMaxArrivals
   std::vector<std::uint32_t> sizes_;
+  std::vector<std::uint64_t> versions_;
+  std::vector<std::uint8_t> tiers_;
 };
 
 // The io_context, its thread and the viewers on it.

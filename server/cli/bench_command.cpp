@@ -1,5 +1,5 @@
 // litstream bench: the bare render/readback/encode loop, then the real server on loopback with
-// WebSocket viewers (end to end, latency, fan-out, rooms, idle, browser rendering, a class
+// WebSocket viewers (end to end, latency, fan-out, rooms, idle, browser rendering, links, a class
 // switched to the browser); a table, and JSON (--json).
 #include <algorithm>
 #include <boost/program_options.hpp>
@@ -58,14 +58,15 @@ std::optional<int> read_bench_options(int argc, char** argv, bench::BenchOptions
   po::options_description desc(
       "litstream bench: measure render, readback and encode, then the real server on loopback\n"
       "(end to end, change-to-frame latency, fan-out, rooms, idle, browser rendering, a class "
-      "switched\nto the browser). Prints a table.\nOptions");
+      "switched\nto the browser, quality per link through a pacing relay). Prints a "
+      "table.\nOptions");
   desc.add_options()("help,h", "show this help")("json", po::value(&o.json_path),
                                                  "also write the results as JSON to FILE")(
       "quick", po::bool_switch(&o.quick), "short windows (a smoke run, under a minute)")(
       "seconds", po::value(&seconds),
       "measuring window of each server point (default 4, --quick 1)")(
       "sections", po::value(&sections)->multitoken(),
-      "run only these: bare,e2e,latency,fanout,rooms,browser,class (rooms includes idle; e2e "
+      "run only these: bare,e2e,latency,fanout,rooms,browser,class,links (rooms includes idle; e2e "
       "ratios need bare)")(
       "sizes", po::value(&sizes)->multitoken(),
       "sizes of the bare loop and end-to-end runs, e.g. 640x480,1280x720 (default 640x480 1280x720 "
@@ -98,7 +99,7 @@ std::optional<int> read_bench_options(int argc, char** argv, bench::BenchOptions
     for (const auto& s : o.sections)
       if (std::ranges::find(bench::kSections, s) == std::ranges::end(bench::kSections)) {
         std::cerr << "litstream bench: unknown section '" << s
-                  << "' (bare, e2e, latency, fanout, rooms, browser, class)\n";
+                  << "' (bare, e2e, latency, fanout, rooms, browser, class, links)\n";
         return 2;
       }
   }
@@ -132,6 +133,7 @@ bool run_sections(const bench::BenchOptions& o, bench::BenchResult& r) {
   if (r.ran("class"))
     section("a class switched to the browser",
             [&] { r.class_render = bench::run_class_render(o, r.memory); });
+  if (r.ran("links")) section("quality per link", [&] { r.links = bench::run_links(o, r.memory); });
   return ok;
 }
 
@@ -155,6 +157,7 @@ bool has_every_figure(const bench::BenchOptions& o, const bench::BenchResult& r)
   }
   if (r.ran("class"))
     ok = ok && r.class_render.error.empty() && r.class_render.browser.connected == o.class_rooms;
+  if (r.ran("links")) ok = ok && r.links.error.empty() && r.links.viewers.size() == 3;
   return ok;
 }
 
