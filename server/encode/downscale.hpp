@@ -1,5 +1,6 @@
-// Half-size RGBA for the small tier: each output pixel the mean of a 2x2 box of the input
-// (odd last rows and columns are dropped). The rows keep their order (bottom-up stays so).
+// Half-size RGBA for the small tier: each output pixel the mean of a 2x2 box of the input,
+// within 1 of the exact rounded mean (odd last rows and columns are dropped). The rows keep
+// their order (bottom-up stays so).
 #pragma once
 
 #include <cstdint>

@@ -131,6 +131,21 @@ TEST(Tiers, TheHalfSizeIsTheRoundedMeanOfEachTwoByTwoBox) {
   EXPECT_EQ(std::vector<std::uint8_t>(half.begin(), half.begin() + 8),
             (std::vector<std::uint8_t>{1, 10, 21, 255, 100, 0, 0, 0}));
   EXPECT_EQ(half[8], 9);
+  // A wider picture takes the vector path: within 1 of the exact rounded mean everywhere.
+  constexpr int kW = 22, kH = 6;  // 11 pixels a row out: 8 by vector, 3 by the word loop
+  std::vector<std::uint8_t> wide(kW * kH * 4);
+  for (std::size_t i = 0; i < wide.size(); ++i) wide[i] = std::uint8_t((i * 97 + i / 7) & 255);
+  encode::downscale_half(wide.data(), kW, kH, half);
+  ASSERT_EQ(half.size(), std::size_t(kW / 2 * kH / 2 * 4));
+  for (int y = 0; y < kH / 2; ++y)
+    for (int x = 0; x < kW / 2; ++x)
+      for (int c = 0; c < 4; ++c) {
+        const auto at = [&](int yy, int xx) { return int(wide[(yy * kW + xx) * 4 + c]); };
+        const int exact = (at(2 * y, 2 * x) + at(2 * y, 2 * x + 1) + at(2 * y + 1, 2 * x) +
+                           at(2 * y + 1, 2 * x + 1) + 2) /
+                          4;
+        EXPECT_NEAR(half[(y * (kW / 2) + x) * 4 + c], exact, 1) << x << "," << y << "," << c;
+      }
 }
 
 TEST(Tiers, TheEncoderMakesEachTierOnceAndPublishesThemTogether) {
