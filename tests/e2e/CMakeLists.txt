@@ -43,13 +43,13 @@ if(LITSTREAM_SANITIZE)
   set(e2e_timeout 1200)
 endif()
 foreach(suite view controls recovery fallback scene_glb browser_render browser_modes browser_fallback
-              class teacher teacher_sizes class_render)
+              class teacher teacher_sizes class_render tiers)
   add_test(NAME e2e.${suite}
            COMMAND ${LITSTREAM_NODE} --test --test-concurrency=1 ${e2e_dir}/${suite}.test.mjs
            WORKING_DIRECTORY ${e2e_dir})
   set_tests_properties(e2e.${suite} PROPERTIES
     LABELS "e2e"
-    ENVIRONMENT "LITSTREAM_BINARY=$<TARGET_FILE:litstream>"
+    ENVIRONMENT "LITSTREAM_BINARY=$<TARGET_FILE:litstream>;LITSTREAM_RELAY=$<TARGET_FILE:litstream-relay>"
     TIMEOUT ${e2e_timeout}
     # One browser suite at a time: each runs Chromium and a software-rendering server.
     RESOURCE_LOCK litstream_browser)

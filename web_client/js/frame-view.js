@@ -2,6 +2,10 @@
 // (createImageBitmap there), else with createImageBitmap on this thread, else through an
 // <img>. At most one frame decodes at a time; a frame arriving meanwhile replaces the waiting
 // one (latest-frame-wins, like the server), so a slow phone shows fresh frames, not a backlog.
+// A half-size frame (tier "small", a slow link) is drawn at the full size: the picture keeps
+// its place and size on the screen, only softer.
+
+import { drawSize } from './tier-badge.js';
 
 export class FrameView {
   /**
@@ -87,17 +91,18 @@ export class FrameView {
       if (typeof bitmap.close === 'function') bitmap.close();
       return;
     }
-    const width = bitmap.width;
-    const height = bitmap.height;
+    const sent = { width: bitmap.width, height: bitmap.height };  // the numbers show these
+    const { width, height } = drawSize(meta, sent.width, sent.height);
     if (this.canvas.width !== width || this.canvas.height !== height) {
       this.canvas.width = width;
       this.canvas.height = height;
     }
-    this.ctx.drawImage(bitmap, 0, 0);
+    this.ctx.drawImage(bitmap, 0, 0, width, height);
+    this.canvas.dataset.tier = meta?.tier ?? 'full';  // what the browser tests read
     if (typeof bitmap.close === 'function') bitmap.close();
     this.lastBlob = blob;
     this.lastMeta = meta;
-    this.onDrawn({ meta, bytes: blob.size, width, height });
+    this.onDrawn({ meta, bytes: blob.size, width: sent.width, height: sent.height });
   }
 }
 

@@ -120,6 +120,7 @@ export const STRINGS = {
   'compare.failed': { ja: 'サーバーのフレームを取得できません', en: 'Cannot fetch the server’s frame' },
   'view.waiting': { ja: '映像を待っています…', en: 'Waiting for frames…' },
   'view.paused': { ja: '一時停止中', en: 'Paused' },
+  'view.reduced': { ja: '画質を下げています: 回線が遅いため', en: 'Reduced quality: slow link' },
   'stats.fps': { ja: 'フレーム/秒', en: 'fps' },
   'stats.latency': { ja: '変更→表示', en: 'change→frame' },
   'stats.frame': { ja: '1 フレーム', en: 'per frame' },

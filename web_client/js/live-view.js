@@ -3,10 +3,12 @@
 // canvas). Both share the room's seq, so a picture older than the one shown is skipped (a
 // JPEG still decoding when the switch to browser rendering drew a newer frame). Each drawn
 // frame is recorded on the canvas (data-seq, data-version, data-time, data-frames and
-// data-drawn-by "server" or "browser", read by the browser tests) and tints the letterbox.
+// data-drawn-by "server" or "browser", read by the browser tests) and tints the letterbox;
+// the badge in `bars` (#tier-badge) says when a slow link holds the frames below full quality.
 
 import { FrameView } from './frame-view.js';
 import { createLetterbox } from './letterbox.js';
+import { TierBadge } from './tier-badge.js';
 
 export class LiveView {
   /**
@@ -18,6 +20,8 @@ export class LiveView {
     this.canvas = canvas;
     this.onDrawn = onDrawn;
     this.matchLetterbox = createLetterbox(canvas, bars);
+    const badge = bars.querySelector('#tier-badge');
+    this.tierBadge = badge ? new TierBadge(badge) : null;
     this.lastSeq = -Infinity;  // of the picture shown
     this.drawnBy = null;       // 'server' | 'browser': who drew the picture shown
     this.lastState = null;     // the frame state of the picture shown, when the page drew it
@@ -88,6 +92,7 @@ export class LiveView {
     data.drawnBy = by;
     data.frames = String(Number(data.frames || 0) + 1);
     this.matchLetterbox();
+    this.tierBadge?.shown({ meta, by });
     this.onDrawn({ ...info, by });
   }
 }

@@ -539,3 +539,16 @@ test('teacher link: a second sign-in replaces the class WebSocket, never adds on
   assert.equal(sockets.length, 2);
   link.stop();
 });
+
+test('tier badge: reduced only for live frames below full; small frames drawn at twice their size', async () => {
+  const { isReduced, drawSize } = await load('tier-badge.js');
+  assert.equal(isReduced({ tier: 'full', role: 'live' }), false);
+  assert.equal(isReduced({ tier: 'small', role: 'live' }), true);
+  assert.equal(isReduced({ tier: 'lighter' }), true, 'no role: a live frame');
+  assert.equal(isReduced({ tier: 'lighter', role: 'interactive' }), false, 'a drag is lighter on purpose');
+  assert.equal(isReduced({ tier: 'small', role: 'live' }, 'browser'), false);
+  assert.equal(isReduced({}), false, 'an older server: no tier, full');
+  assert.deepEqual(drawSize({ tier: 'small' }, 320, 240), { width: 640, height: 480 });
+  assert.deepEqual(drawSize({ tier: 'lighter' }, 640, 480), { width: 640, height: 480 });
+  assert.deepEqual(drawSize(null, 640, 480), { width: 640, height: 480 });
+});
