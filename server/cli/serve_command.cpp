@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <boost/program_options.hpp>
 #include <cctype>
+#include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
@@ -178,6 +180,7 @@ int run_serve(int argc, char** argv) {
   std::vector<std::string> trusted_proxy;
   std::string proxy_header = "x-forwarded-for";
   int port = 8080;
+  double ping_interval_s = 2.0;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   po::options_description desc(
       "litstream serve: stream the lit, animated scene over HTTP and WebSocket.\n"
@@ -232,9 +235,17 @@ int run_serve(int argc, char** argv) {
       "that client; repeat it or separate with commas (none: every peer is the client)")(
       "proxy-header", po::value(&proxy_header)->default_value(proxy_header),
       "the header the trusted proxies name the client in: x-forwarded-for, or forwarded (RFC "
-      "7239); the other one is ignored, as the proxy passes it on from the client unchecked");
+      "7239); the other one is ignored, as the proxy passes it on from the client unchecked")(
+      "ping-interval", po::value(&ping_interval_s)->default_value(2.0),
+      "seconds between pings to a WebSocket viewer (its round-trip time); one that misses 3 "
+      "pongs in a row is closed");
   if (auto exit_code = parse_options(desc, argc, argv, cfg.admin_token)) return *exit_code;
   if (auto exit_code = out_of_range(cfg, port)) return *exit_code;
+  if (!(ping_interval_s >= 0.1 && ping_interval_s <= 3600.0)) {
+    std::cerr << "litstream serve: --ping-interval must be 0.1 to 3600 seconds\n";
+    return 2;
+  }
+  cfg.ping_interval = std::chrono::milliseconds(std::llround(ping_interval_s * 1000.0));
   try {
     cfg.origins = net::OriginPolicy(split_list(allow_origin));
     cfg.trusted_proxies =

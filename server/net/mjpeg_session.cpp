@@ -78,7 +78,10 @@ void MjpegSession::watch_peer() {
 void MjpegSession::on_frame(stream::FramePtr frame) {
   const stream::FramePtr offered = frame;
   const auto put = outbox_.put(Lane::Frame, std::move(frame));
-  if (put.superseded) state_.metrics().drop(stream::DropReason::Superseded);
+  if (put.superseded) {
+    state_.metrics().drop(stream::DropReason::Superseded);
+    meter_.dropped();
+  }
   link_.offered(*offered, put.superseded);
   if (put.pump) asio::post(strand_, [self = shared_from_this()] { self->pump(); });
 }
@@ -109,6 +112,7 @@ void MjpegSession::on_write(beast::error_code ec, std::size_t) {
   }
   state_.metrics().frames_sent_mjpeg.fetch_add(1, std::memory_order_relaxed);
   state_.metrics().bytes_sent.fetch_add(sending_->image.size(), std::memory_order_relaxed);
+  meter_.sent(sending_->image.size());
   link_.sent(sending_->image.size());
   sending_.reset();
   pump_within_cap();
@@ -126,6 +130,13 @@ void MjpegSession::shutdown() {
     self->stream_.socket().close(ignored);
     self->finish();
   });
+}
+
+std::optional<stream::ViewerReport> MjpegSession::report() const {
+  auto r = meter_.report(stream::ViewerKind::Mjpeg);
+  r.tier = std::string(stream::tier_name(link_.tier()));
+  r.client = client_;
+  return r;
 }
 
 void MjpegSession::on_room_closed() {

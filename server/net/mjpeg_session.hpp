@@ -12,6 +12,7 @@
 #include "net/outbox.hpp"
 #include "net/server_state.hpp"
 #include "net/viewer_link.hpp"
+#include "stream/link_meter.hpp"
 #include "stream/subscriber.hpp"
 
 namespace litstream::net {
@@ -32,6 +33,7 @@ class MjpegSession : public std::enable_shared_from_this<MjpegSession>,
   void on_params(stream::ParamsStatePtr) override {}
   void on_room_closed() override;  // the room was deleted: end the stream
   void shutdown() override;
+  std::optional<stream::ViewerReport> report() const override;  // no round trip: no pings
 
  private:
   void on_header(beast::error_code ec, std::size_t);
@@ -51,6 +53,8 @@ class MjpegSession : public std::enable_shared_from_this<MjpegSession>,
   std::array<char, 512> discard_{};
   std::string peer_;    // for the log: address:port, or the client and the proxy it came via
   std::string client_;  // the client's address (after a trusted proxy's header)
+  // frames written and dropped, read anywhere
+  stream::LinkMeter meter_;
 
   enum class Lane { Frame };
   using FrameOutbox = Outbox<stream::FramePtr, Lane>;

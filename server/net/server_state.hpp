@@ -25,6 +25,7 @@
 #include "stream/room_store.hpp"
 #include "stream/spotlights.hpp"
 #include "stream/token.hpp"
+#include "ws/ping_tracker.hpp"
 
 namespace litstream::net {
 
@@ -55,6 +56,8 @@ struct ServeConfig {
   // Peers that may name the client (--trusted-proxy): the auth throttle, --patch-rate and the
   // log then count that client, not the proxy.
   TrustedProxies trusted_proxies;
+  // between pings to a WebSocket viewer; 3 missed pongs in a row close it (ws/ping_tracker.hpp)
+  std::chrono::milliseconds ping_interval = ws::PingTracker::kInterval;
 };
 
 // A session that can be told to end (server shutdown).

@@ -64,8 +64,10 @@ struct Metrics {
   std::atomic<std::uint64_t> render_recreate_failures{0};  // rebuilds that failed
   std::atomic<std::int64_t> renderer_failing{0};           // 1 while no frame renders
   std::atomic<std::int64_t> rooms_render_failing{0};       // rooms whose latest frame failed
+  std::atomic<std::uint64_t> viewers_unresponsive{0};      // WebSockets closed for missed pongs
   Histogram render_seconds;
-  Histogram encode_seconds;  // every tier of a frame together
+  Histogram encode_seconds;      // every tier of a frame together
+  Histogram viewer_rtt_seconds;  // WebSocket ping to pong, every viewer
   // Per quality tier (stream/tier.hpp): JPEGs encoded and their encode time (downscale included).
   std::array<std::atomic<std::uint64_t>, 3> tier_frames{};
   std::array<std::atomic<std::uint64_t>, 3> tier_encode_ns{};

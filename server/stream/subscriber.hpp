@@ -4,12 +4,14 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "params/params.hpp"
 #include "stream/frame.hpp"
 #include "stream/frame_state.hpp"
 #include "stream/render_choice.hpp"
+#include "stream/viewer_report.hpp"
 
 namespace litstream::stream {
 
@@ -21,10 +23,6 @@ struct ParamsState {
   std::string message;  // the "params" message of it (protocol::ParamsMessage), built once
 };
 using ParamsStatePtr = std::shared_ptr<const ParamsState>;
-
-// What a viewer wants per frame: the JPEG (the default), or a frame state to draw itself
-// (docs/browser-rendering.md), binary or as JSON.
-enum class ViewMode { Server, Browser, BrowserJson };
 
 // How the teacher holds a room (docs/classroom.md): locked (only the admin may change its
 // parameters), the room whose scene its students are shown now (empty: their own) and who
@@ -54,6 +52,9 @@ class Subscriber {
   // The room was locked or unlocked, a spotlight began or ended, or the class's render setting
   // changed; told to a viewer joining while any differs from ClassState{}.
   virtual void on_class_state(const ClassState& /*state*/) {}
+  // Its link as measured now (stream/viewer_report.hpp); nullopt for a viewer that measures
+  // none. Called from request threads: thread safe, never waiting for the socket.
+  virtual std::optional<ViewerReport> report() const { return std::nullopt; }
 };
 
 }  // namespace litstream::stream

@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <thread>
 #include <vector>
 
@@ -76,7 +77,7 @@ std::size_t count_tier(const std::vector<nlohmann::json>& frames, const std::str
 }
 
 TEST(ServerTiers, SlowLinkStepsDownWhileTheUnshapedViewerStaysFull) {
-  ServerProcess server;
+  ServerProcess server({}, {{"LITSTREAM_ADMIN_TOKEN", "tiers-admin"}});
   PacingRelay slow(server.port(), LinkShape{2e6, 40ms});
   WsClient fast(server.port(), "/ws");
   WsClient shaped(slow.port(), "/ws");
@@ -94,15 +95,19 @@ TEST(ServerTiers, SlowLinkStepsDownWhileTheUnshapedViewerStaysFull) {
       << "behind 2 Mbit/s: " << settled[0].size() << " frames against " << settled[1].size()
       << " unshaped; " << pressure.describe();
   EXPECT_EQ(count_tier(settled[0], "small"), settled[0].size()) << "no oscillation once settled";
-  std::cerr << "DEBUG settle shaped " << settling[0].size() << " fast " << settling[1].size()
-            << " settled " << settled[0].size() << " / " << settled[1].size() << "\n";
-  for (const auto& m : settling[0]) std::cerr << m["tier"] << ":" << m["bytes"] << " ";
-  std::cerr << "\nfast bytes " << settled[1].back()["bytes"] << "\n";
   EXPECT_EQ(count_tier(settled[1], "full"), settled[1].size());
   for (const auto& meta : settled[0]) {
     EXPECT_EQ(meta["width"], 320);
     EXPECT_EQ(meta["height"], 240);
   }
+  // The teacher's viewer list says each one's tier.
+  const auto list = http(server.port(), "GET", "/api/rooms/default/viewers", "",
+                         {{"Authorization", "Bearer tiers-admin"}});
+  ASSERT_EQ(list.status, 200) << list.body;
+  std::multiset<std::string> tiers;
+  const nlohmann::json viewers = list.json()["viewers"];
+  for (const auto& v : viewers) tiers.insert(v.value("tier", ""));
+  EXPECT_EQ(tiers, (std::multiset<std::string>{"full", "small"})) << list.body;
 }
 
 TEST(ServerTiers, APinnedViewerStaysFullBehindASlowLink) {

@@ -1,7 +1,7 @@
 // The web client's DOM-free modules, in Node: colour conversion, sliders, merge patches, the
 // patch coalescer, the numbers, the backoff, the room paths, the presets, the room token, the
 // REST calls, the params store, the server link (WebSocket ↔ MJPEG fallback), the status
-// texts, the keys and the snapshot's name.
+// texts, the keys, the snapshot's name and the teacher tile's line on a room's worst viewer.
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
@@ -538,6 +538,20 @@ test('teacher link: a second sign-in replaces the class WebSocket, never adds on
   sockets[0].onclose();  // the old socket's close, late: no reconnect
   assert.equal(sockets.length, 2);
   link.stop();
+});
+
+test("teacher tile: the room's worst viewer, in ja and en", async () => {
+  const { linkLine } = await load('teacher/link-line.js');
+  assert.equal(linkLine(null, 'en'), null, 'no viewers: no line');
+  assert.equal(linkLine({ viewers: 0, behind: 0, fps: 0, rtt_ms: null }, 'en'), null);
+  const bad = { viewers: 2, behind: 1, fps: 6.2, rtt_ms: 180.4 };
+  assert.deepEqual(linkLine(bad, 'en'), { text: '1 of 2 viewers at 6 fps, RTT 180 ms', behind: true });
+  assert.deepEqual(linkLine(bad, 'ja'), { text: '視聴者 2 人中 1 人が遅れています (6 fps, RTT 180 ms)', behind: true });
+  assert.equal(linkLine(bad, 'both').text, '視聴者 2 人中 1 人が遅れています (6 fps, RTT 180 ms) / 1 of 2 viewers at 6 fps, RTT 180 ms');
+  assert.deepEqual(linkLine({ viewers: 3, behind: 0, fps: 29.7, rtt_ms: 0.42 }, 'en'),
+    { text: 'every viewer keeps up: slowest 30 fps, RTT 0.4 ms', behind: false });
+  assert.equal(linkLine({ viewers: 1, behind: 1, fps: 3, rtt_ms: null }, 'en').text, '1 of 1 viewers at 3 fps',
+    'MJPEG (or no pong yet): no RTT');
 });
 
 test('tier badge: reduced only for live frames below full; small frames drawn at twice their size', async () => {

@@ -45,6 +45,14 @@ TEST(CommandLine, RenderThreadsOutOfRangeAreRefused) {
   }
 }
 
+TEST(CommandLine, PingIntervalOutOfRangeIsRefused) {
+  for (const char* n : {"0", "-2", "3601", "nan"}) {
+    const auto [status, out] =
+        run_command({LITSTREAM_BINARY, "serve", "--port", "0", "--ping-interval", n});
+    EXPECT_EQ(status, 2) << n << ": " << out;
+  }
+}
+
 TEST(CommandLine, DefaultRenderOtherThanServerBrowserOrAutoIsRefused) {
   for (const char* bad : {"gpu", "Server", "", "browser,server"}) {
     const auto [status, out] =
