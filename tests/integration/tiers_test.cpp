@@ -2,8 +2,10 @@
 // (the pacing relay, server/bench/pacing_relay.hpp) steps down to a lighter tier and keeps
 // its motion while the unshaped viewer of the same room stays on the full tier; a pinned
 // viewer stays full; a client's cap bounds its bytes; a drag goes out lighter and a full still
-// follows; bad values are refused with the connection kept. Every wait has a deadline; rates
-// are compared with a viewer measured beside them, never with the wall clock alone.
+// follows; an MJPEG viewer follows its own socket and cap too; bad values are refused with the
+// connection kept (a 400 on MJPEG). Every wait has a deadline; rates are compared with a viewer
+// measured beside them, never with the wall clock alone, but for the cap's upper bound (a
+// loaded machine only sends less).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -214,7 +216,20 @@ TEST(ServerTiers, ADragGoesOutLighterAndAFullStillFollows) {
   EXPECT_EQ(frames.back()["width"], 640);
 }
 
-TEST(ServerTiers, MjpegTakesACapAndRefusesABadOne) {
+// Reads `mjpeg`'s parts until one is half the room's 640x480 (true) or `deadline` passed.
+bool reads_a_small_part(MjpegClient& mjpeg, std::chrono::milliseconds deadline) {
+  const auto end = std::chrono::steady_clock::now() + deadline;
+  while (std::chrono::steady_clock::now() < end) {
+    const auto part = mjpeg.next_part(2s);
+    if (!part) continue;
+    const auto jpeg = decode_jpeg(*part);
+    EXPECT_TRUE(jpeg) << "not a JPEG";
+    if (jpeg && jpeg->width == 320 && jpeg->height == 240) return true;
+  }
+  return false;
+}
+
+TEST(ServerTiers, MjpegFollowsItsLinkAndItsCapAndRefusesABadOne) {
   ServerProcess server;
   for (const char* bad : {"abc", "-1", "5", "1e12", ""}) {
     const auto r = http_header(server.port(), std::string("/stream.mjpg?max_kbps=") + bad);
@@ -222,17 +237,13 @@ TEST(ServerTiers, MjpegTakesACapAndRefusesABadOne) {
   }
   MjpegClient capped(server.port(), "/stream.mjpg?max_kbps=800");
   ASSERT_EQ(capped.status(), 200);
-  // Its frames step down to the half-size tier within its cap.
-  bool small = false;
-  const auto end = std::chrono::steady_clock::now() + scaled(10s);
-  while (!small && std::chrono::steady_clock::now() < end) {
-    const auto part = capped.next_part(2s);
-    if (!part) continue;
-    const auto jpeg = decode_jpeg(*part);
-    ASSERT_TRUE(jpeg);
-    small = jpeg->width == 320 && jpeg->height == 240;
-  }
-  EXPECT_TRUE(small) << "an MJPEG viewer capped at 800 kbit/s gets half-size frames";
+  EXPECT_TRUE(reads_a_small_part(capped, scaled(10s)))
+      << "an MJPEG viewer capped at 800 kbit/s gets half-size frames";
+  PacingRelay slow(server.port(), LinkShape{2e6, 40ms});
+  MjpegClient shaped(slow.port(), "/stream.mjpg");
+  ASSERT_EQ(shaped.status(), 200);
+  EXPECT_TRUE(reads_a_small_part(shaped, scaled(10s)))
+      << "an MJPEG viewer behind 2 Mbit/s steps down by its own socket";
 }
 
 }  // namespace
