@@ -14,9 +14,13 @@ void Histogram::observe(double seconds) {
 namespace {
 
 void line(std::string& out, const char* fmt, auto... args) {
-  char buf[1024];
-  const int n = std::snprintf(buf, sizeof buf, fmt, args...);
-  if (n > 0) out.append(buf, static_cast<std::size_t>(n < int(sizeof buf) ? n : sizeof buf - 1));
+  if constexpr (sizeof...(args) == 0) {
+    out.append(fmt);  // no arguments: no format to apply (and no non-literal format string)
+  } else {
+    char buf[1024];
+    const int n = std::snprintf(buf, sizeof buf, fmt, args...);
+    if (n > 0) out.append(buf, static_cast<std::size_t>(n < int(sizeof buf) ? n : sizeof buf - 1));
+  }
 }
 
 unsigned long long u(std::uint64_t v) { return static_cast<unsigned long long>(v); }
