@@ -323,6 +323,9 @@ TEST(ServerStream, StalledViewerDoesNotSlowAHealthyOne) {
       scaled(60s), 0ms))
       << "the stalled viewer's frames were never replaced: " << superseded();
 
+  // One window first: the stalled viewer's link steps down to a lighter tier meanwhile, and the
+  // room's encoders for that tier are made once. What is measured after it is growth over time.
+  count_together({&healthy, &reference}, is_jpeg, 1, 3 * fps, scaled(30s));
   const std::size_t rss0 = server.rss_kib();
   const Counted window = count_together({&healthy, &reference}, is_jpeg, 1, 3 * fps, scaled(30s));
   expect_keeps_pace(window, 3 * fps, "frames");
