@@ -25,6 +25,9 @@ struct ViewerReport {
   // The round trip of its latest answered ping; none for MJPEG, nor before the first pong.
   std::optional<double> rtt_seconds;
   double connected_seconds = 0.0;
+  // The quality tier of its frames now ("full", "lighter", "small": docs/api.md, "Quality per
+  // link"); empty while it draws in the browser.
+  std::string tier;
 };
 
 }  // namespace litstream::stream

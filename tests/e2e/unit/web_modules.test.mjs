@@ -553,3 +553,16 @@ test("teacher tile: the room's worst viewer, in ja and en", async () => {
   assert.equal(linkLine({ viewers: 1, behind: 1, fps: 3, rtt_ms: null }, 'en').text, '1 of 1 viewers at 3 fps',
     'MJPEG (or no pong yet): no RTT');
 });
+
+test('tier badge: reduced only for live frames below full; small frames drawn at twice their size', async () => {
+  const { isReduced, drawSize } = await load('tier-badge.js');
+  assert.equal(isReduced({ tier: 'full', role: 'live' }), false);
+  assert.equal(isReduced({ tier: 'small', role: 'live' }), true);
+  assert.equal(isReduced({ tier: 'lighter' }), true, 'no role: a live frame');
+  assert.equal(isReduced({ tier: 'lighter', role: 'interactive' }), false, 'a drag is lighter on purpose');
+  assert.equal(isReduced({ tier: 'small', role: 'live' }, 'browser'), false);
+  assert.equal(isReduced({}), false, 'an older server: no tier, full');
+  assert.deepEqual(drawSize({ tier: 'small' }, 320, 240), { width: 640, height: 480 });
+  assert.deepEqual(drawSize({ tier: 'lighter' }, 640, 480), { width: 640, height: 480 });
+  assert.deepEqual(drawSize(null, 640, 480), { width: 640, height: 480 });
+});
