@@ -35,7 +35,8 @@ add_subdirectory(container)
 add_subdirectory(install)
 add_subdirectory(bench)
 
-# `litstream_tests`: the server and every C++ test binary, nothing else (no probe, fuzzers):
-# what the sanitizer runs (scripts/sanitize.sh) build.
+# `litstream_tests`: the server, the pacing relay the browser tests put in front of it
+# (e2e.tiers), and every C++ test binary, nothing else (no probe, fuzzers): what the sanitizer
+# runs (scripts/sanitize.sh) build.
 get_property(litstream_test_targets GLOBAL PROPERTY LITSTREAM_TEST_TARGETS)
-add_custom_target(litstream_tests DEPENDS litstream ${litstream_test_targets})
+add_custom_target(litstream_tests DEPENDS litstream litstream-relay ${litstream_test_targets})

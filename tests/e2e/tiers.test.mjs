@@ -8,7 +8,7 @@ import assert from 'node:assert/strict';
 import { spawn } from 'node:child_process';
 import { createInterface } from 'node:readline';
 import {
-  connectionState, getJson, launchBrowser, scaled, signatureDistance, startServer, until, viewPixels,
+  getJson, launchBrowser, scaled, signatureDistance, startServer, until, viewPixels, waitForLive,
 } from './lib/harness.mjs';
 
 /** Starts litstream-relay in front of `port`: {url, stop()}. */
@@ -25,6 +25,8 @@ async function startRelay(port, { mbit = 2, delayMs = 40 } = {}) {
       if (m) { clearTimeout(timer); resolve(m[1]); }
     });
     proc.once('exit', (code) => { clearTimeout(timer); reject(new Error(`litstream-relay exited ${code}`)); });
+    // Not built, say: fail at once, with the path (an unhandled 'error' would leave the server up).
+    proc.once('error', (err) => { clearTimeout(timer); reject(new Error(`cannot start litstream-relay (${bin}): ${err.message}`)); });
   });
   const exited = new Promise((resolve) => proc.once('exit', resolve));
   return { url, stop: () => { proc.kill('SIGTERM'); return exited; } };
@@ -38,7 +40,10 @@ const tierOf = (page) => page.evaluate(() => ({
 
 test('behind a slow link the page shows the small tier at full size and says so', { timeout: scaled(180000) }, async () => {
   const server = await startServer();
-  const relay = await startRelay(server.port);
+  const relay = await startRelay(server.port).catch(async (err) => {
+    await server.stop();
+    throw err;
+  });
   const browser = await launchBrowser();
   try {
     const params = await getJson(`${server.url}/api/params`);
@@ -46,7 +51,7 @@ test('behind a slow link the page shows the small tier at full size and says so'
     await slow.goto(relay.url + '/');
     const fast = await browser.newPage();
     await fast.goto(server.url + '/');
-    await until(async () => (await connectionState(slow)) === 'live', 'the slow page to be live', 60000);
+    await waitForLive(slow, 'the slow page to be live', 60000);
     await slow.locator('[data-lang="en"]').click();
     const reduced = await until(async () => {
       const t = await tierOf(slow);
