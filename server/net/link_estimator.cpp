@@ -17,6 +17,8 @@ constexpr int kFramesForAVerdict = 3;
 constexpr double kKeepsUp = 0.9;
 // A tier fits a rate when its frames need at most this share of it (the rest is headroom).
 constexpr double kFits = 0.9;
+// The link is what holds it back when its writes took at least this share of the window.
+constexpr double kBusy = 0.8;
 
 Tier tier_at(std::size_t i) { return static_cast<Tier>(i); }
 
@@ -35,9 +37,13 @@ void LinkEstimator::offered(bool superseded,
   if (now - window_start_ >= kWindow) end_window(now);
 }
 
+void LinkEstimator::writing(Clock::time_point now) { write_since_ = now; }
+
 void LinkEstimator::sent(std::size_t bytes, Clock::time_point now) {
   ++sent_;
   sent_bytes_ += static_cast<double>(bytes);
+  if (write_since_) busy_ += now - std::max(*write_since_, window_start_);
+  write_since_.reset();
   if (cap_)
     cap_free_at_ = std::max(cap_free_at_, now) + std::chrono::duration_cast<Clock::duration>(
                                                      Seconds(static_cast<double>(bytes) / *cap_));
@@ -81,14 +87,24 @@ void LinkEstimator::end_window(Clock::time_point now) {
   const double seconds = Seconds(now - window_start_).count();
   const int offered = offered_, sent = sent_, superseded = superseded_;
   const double drained = sent_bytes_ / seconds;
+  if (write_since_) busy_ += now - std::max(*write_since_, window_start_);  // still on
+  const double busy = Seconds(busy_).count() / seconds;
   window_start_ = now;
   offered_ = sent_ = superseded_ = 0;
   sent_bytes_ = 0.0;
+  busy_ = {};
   if (offered < kFramesForAVerdict) return;  // too few frames to tell anything
   offered_fps_ = offered / seconds;
-  if (superseded > 0 && sent < kKeepsUp * offered) {
-    // It cannot keep up: what it drained is what its link carries now.
-    carried_ = drained;
+  if (capped(tier_) != tier_) step_to(capped(tier_), now);  // the cap, now that the rate is known
+  if (superseded > 0 && sent < kKeepsUp * offered && busy >= kBusy) {
+    headroom_since_.reset();
+    if (!short_before_) {  // one window: a stall, or the start of a slow link
+      short_before_ = drained;
+      return;
+    }
+    // Two in a row, it cannot keep up: the more it drained in them is what its link carries.
+    carried_ = std::max(drained, *short_before_);
+    short_before_.reset();
     // A step up that fails soon waits twice as long before the next try.
     const bool failed_try = stepped_up_at_ && now - *stepped_up_at_ < kStepUpAfter * 2;
     retry_after_ = failed_try ? std::min<Clock::duration>(retry_after_ * 2, kLongestRetry)
@@ -96,13 +112,13 @@ void LinkEstimator::end_window(Clock::time_point now) {
     retry_at_ = now + retry_after_;
     stepped_up_at_.reset();
     const Tier lower =
-        stream::lighter_of(fitting(drained, offered_fps_),
+        stream::lighter_of(fitting(*carried_, offered_fps_),
                            tier_ == Tier::Small ? Tier::Small
                                                 : tier_at(static_cast<std::size_t>(tier_) + 1));
     step_to(capped(lower), now);
-    headroom_since_.reset();
     return;
   }
+  short_before_.reset();
   if (!headroom_since_) headroom_since_ = now;
   if (tier_ == Tier::Full || now - *headroom_since_ < kStepUpAfter) return;
   const Tier up = tier_at(static_cast<std::size_t>(tier_) - 1);

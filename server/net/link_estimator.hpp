@@ -1,7 +1,10 @@
 // One viewer's quality tier, chosen from its own socket (docs/performance.md, "Quality per
 // link"). Every half second it compares the frames the viewer was sent with those the room
-// offered it: when it got fewer than 90% and some were superseded in its outbox (it cannot keep
-// up), it steps down to the heaviest tier the bytes it drained meanwhile can carry. It steps up
+// offered it: when it got fewer than 90%, some were superseded in its outbox and its socket was
+// busy writing for most of the window (it cannot keep up), in two windows in a row, it steps
+// down to the heaviest tier the bytes it drained in them can carry. Anything less is a stall,
+// not a link: a reader that did not get the CPU for a moment (one long write, then a fast link
+// drains at once), or this server that did not (frames late, the socket idle). It steps up
 // one tier after 2 s with no such window, and only when that tier fits what the link was seen
 // to carry, or, once that figure is old (10 s, doubling after each failed try up to 60 s), to
 // try again. A client's own cap (max_kbps) bounds the tier and paces the frames. Plain data:
@@ -32,7 +35,8 @@ class LinkEstimator {
   // size of each tier the frame was encoded in (0: not encoded), for what each tier costs.
   void offered(bool superseded, const std::array<std::size_t, stream::kTierCount>& bytes,
                Clock::time_point now);
-  // A frame of `bytes` was written to the socket.
+  // A frame's write to the socket began; then it was written, `bytes` of it.
+  void writing(Clock::time_point now);
   void sent(std::size_t bytes, Clock::time_point now);
   // The client's own cap (bytes a second; nullopt: none).
   void set_cap(std::optional<double> bytes_per_second, Clock::time_point now);
@@ -61,9 +65,13 @@ class LinkEstimator {
   int superseded_ = 0;
   int sent_ = 0;
   double sent_bytes_ = 0.0;
-  double offered_fps_ = 0.0;  // of the last window that had frames
+  Clock::duration busy_{};                        // of the window, the time a write was on
+  std::optional<Clock::time_point> write_since_;  // the write on now began
+  double offered_fps_ = 0.0;                      // of the last window that had frames
   // what the link was seen to carry while it could not keep up (nullopt: never)
   std::optional<double> carried_;
+  // the window before this one could not keep up either: what it drained (nullopt: it could)
+  std::optional<double> short_before_;
   std::optional<Clock::time_point> headroom_since_;
   Clock::time_point retry_at_;
   Clock::duration retry_after_ = kFirstRetry;

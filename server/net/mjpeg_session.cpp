@@ -90,6 +90,7 @@ void MjpegSession::pump() {
   auto next = outbox_.take();
   if (next.step != FrameOutbox::Step::Write) return;  // nothing waits, or the stream ended
   sending_ = link_.pick(next.message);                // its tier of the picture, chosen now
+  link_.writing();
   part_header_ =
       "--" + std::string(kBoundary) +
       "\r\nContent-Type: image/jpeg\r\nContent-Length: " + std::to_string(sending_->image.size()) +

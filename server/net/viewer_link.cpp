@@ -33,6 +33,11 @@ void ViewerLink::offered(const stream::Frame& frame, bool superseded) {
   publish_locked();
 }
 
+void ViewerLink::writing() {
+  std::lock_guard lock(mutex_);
+  estimator_.writing(Clock::now());
+}
+
 void ViewerLink::sent(std::size_t bytes) {
   std::lock_guard lock(mutex_);
   estimator_.sent(bytes, Clock::now());

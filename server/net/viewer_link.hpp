@@ -29,7 +29,8 @@ class ViewerLink {
     return stream::frame_at_tier(frame, frame_tier(frame->role));
   }
   void offered(const stream::Frame& frame, bool superseded);  // the room handed it `frame`
-  void sent(std::size_t bytes);                               // a frame went out (strand)
+  void writing();                                             // a frame's write began (strand)
+  void sent(std::size_t bytes);                               // and it went out (strand)
   Clock::duration cap_wait() const;                           // for the cap, before the next one
   // The client's choice (a view message, ?max_kbps=): a cap in kbit/s, or the full tier always.
   void choose(std::optional<double> max_kbps, bool pin_full);

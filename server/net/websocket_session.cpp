@@ -215,6 +215,7 @@ void WebsocketSession::write_next(Next next) {
       const stream::FramePtr tiered = link_.pick(*frame);  // its tier of the picture, chosen now
       sending_message_ = tiered;
       sending_ = Sending::Meta;
+      link_.writing();
       return write(tiered->meta_json, true);
     }
   } else if (const auto& state = std::get<stream::FrameStatePtr>(sending_message_);

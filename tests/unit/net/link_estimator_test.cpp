@@ -1,5 +1,6 @@
 // The per-viewer tier estimator on a simulated link (no sockets, its own clock): a link that
-// cannot carry the full tier steps down within 2 s and stays, a fast one never moves, a link
+// cannot carry the full tier steps down within 2 s and stays, a fast one never moves (nor for
+// a stall of a moment, while one that lasts is a slow link), a link
 // that gets faster is followed back up, a try up that fails waits longer before the next, and
 // the client's cap bounds the tier and paces the frames.
 #include "net/link_estimator.hpp"
@@ -37,6 +38,9 @@ class SimulatedLink {
     }
   }
   Clock::time_point now() const { return now_; }
+  // Every write from now waits `how_long` in the socket: a reader that does not get the CPU
+  // for a moment, on a link that is fast again after it.
+  void stall(std::chrono::milliseconds how_long) { free_at_ = std::max(free_at_, now_ + how_long); }
   int sent_small = 0, sent_other = 0;
 
  private:
@@ -53,7 +57,9 @@ class SimulatedLink {
     pending_.reset();
     (t == Tier::Small ? sent_small : sent_other)++;
     in_flight_bytes_ = kBytes[static_cast<std::size_t>(t)];
-    const auto start = std::max(at.value_or(now_), free_at_) + e.cap_wait(at.value_or(now_));
+    const auto begun = at.value_or(now_) + e.cap_wait(at.value_or(now_));
+    e.writing(begun);
+    const auto start = std::max(begun, free_at_);
     free_at_ = start + std::chrono::duration_cast<Clock::duration>(
                            std::chrono::duration<double>(in_flight_bytes_ / rate_));
     in_flight_ = true;
@@ -86,6 +92,34 @@ TEST(LinkEstimator, AFastLinkNeverMoves) {
   EXPECT_EQ(e.tier(), Tier::Full);
   EXPECT_EQ(e.changes(), 0u);
   EXPECT_EQ(link.sent_small, 0);
+}
+
+TEST(LinkEstimator, AStallOfAFastLinkDoesNotMoveIt) {
+  SimulatedLink link(5e6);
+  LinkEstimator e(link.now());
+  link.run(e, 2s);
+  // Each from a window's start, or from its middle, so across two windows.
+  for (const auto offset : {0ms, 250ms}) {
+    for (const auto stall : {300ms, 450ms, 700ms}) {
+      link.run(e, offset);
+      link.stall(stall);
+      link.run(e, 3s);
+    }
+  }
+  EXPECT_EQ(e.tier(), Tier::Full);
+  EXPECT_EQ(e.changes(), 0u);
+  EXPECT_EQ(link.sent_small, 0);
+}
+
+TEST(LinkEstimator, AStallThatLastsIsALink) {
+  SimulatedLink link(5e6);
+  LinkEstimator e(link.now());
+  link.run(e, 2s);
+  for (int i = 0; i < 20; ++i) {  // 2 s of a reader that takes a frame every 100 ms
+    link.stall(100ms);
+    link.run(e, 100ms);
+  }
+  EXPECT_NE(e.tier(), Tier::Full);
 }
 
 TEST(LinkEstimator, TriesUpAtMostOnceInTenSecondsAndBacksOffWhenItFails) {
