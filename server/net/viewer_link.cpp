@@ -4,6 +4,8 @@
 #include <netinet/tcp.h>
 #include <sys/socket.h>
 
+#include <limits>
+
 namespace litstream::net {
 
 using stream::FrameRole;
@@ -77,6 +79,11 @@ void keep_unsent_small(int fd) {
   const int bytes = 16 * 1024;
   // Best effort: without it (an old kernel) the link only looks faster than it is for a while.
   (void)::setsockopt(fd, IPPROTO_TCP, TCP_NOTSENT_LOWAT, &bytes, sizeof bytes);
+}
+
+void lift_unsent_limit(int fd) {
+  const int none = std::numeric_limits<int>::max();  // Linux wakes the socket's writers on a change
+  (void)::setsockopt(fd, IPPROTO_TCP, TCP_NOTSENT_LOWAT, &none, sizeof none);
 }
 
 }  // namespace litstream::net

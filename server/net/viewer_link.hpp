@@ -55,5 +55,9 @@ void after_cap(const ViewerLink& link, boost::asio::steady_timer& timer,
 // when its bytes leave, not when they are queued in the kernel: frames wait in the outbox
 // (latest wins) instead of in a socket buffer, and the estimator sees the link as it is.
 void keep_unsent_small(int fd);
+// Lifts that limit again (the kernel's default, none), waking a write that waits on it: when
+// the session closes, so that the frame being written goes into the socket buffer and the
+// close frame right after it, even to a viewer that is not reading just then.
+void lift_unsent_limit(int fd);
 
 }  // namespace litstream::net

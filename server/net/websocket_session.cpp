@@ -334,6 +334,7 @@ void WebsocketSession::shutdown() {
     self->stats_timer_.cancel();
     self->ping_timer_.cancel();
     if (idle && !self->finished_) self->do_close();
+    if (!idle) lift_unsent_limit(self->ws_.socket().native_handle());
   });
 }
 

@@ -161,5 +161,20 @@ TEST(ServerWebSocket, SigtermClosesViewersAndExitsZeroWithin2s) {
   }
 }
 
+// A viewer that is not reading when the server stops (a phone whose page is in the background)
+// still gets the close frame after the frame being written to it: the 16 kB limit on its
+// unsent bytes (net/viewer_link.hpp) is lifted at the close, so the kernel takes the rest.
+TEST(ServerWebSocket, SigtermClosesAViewerThatIsNotReadingWithACloseFrame) {
+  ServerProcess server;
+  WsClient idle(server.port(), "/ws", 4096);
+  ASSERT_TRUE(idle.read_frame(5s));
+  std::this_thread::sleep_for(1s);  // frames fill its 4 KiB and the server's 16 kB: a write waits
+  server.send_sigterm();
+  EXPECT_EQ(server.wait_stopped(stop_limit()), 0);
+  for (int i = 0; i < 10000 && !idle.closed(); ++i) idle.read(2s);
+  EXPECT_TRUE(idle.closed());
+  EXPECT_EQ(idle.close_code(), 1001);
+}
+
 }  // namespace
 }  // namespace litstream::itest
