@@ -65,8 +65,10 @@ test('behind a slow link the page shows the small tier at full size and says so'
     assert.equal(first.width, params.stream.width);
     assert.equal(first.height, params.stream.height);
     assert.ok(first.mean > 1, 'not a black picture');
-    const resolution = await slow.evaluate(() => document.querySelector('#stat-resolution').textContent);
-    assert.equal(resolution, `${params.stream.width / 2}×${params.stream.height / 2}`);
+    // The numbers are drawn twice a second (main.js), so they may still show the full frames.
+    const half = `${params.stream.width / 2}×${params.stream.height / 2}`;
+    await until(async () => (await slow.evaluate(() => document.querySelector('#stat-resolution').textContent)) === half,
+      `the numbers to say ${half} came`, 5000);
     // Motion first: the picture keeps moving.
     await until(async () => signatureDistance(first, await viewPixels(slow)) > 0.5,
       'the slow page\'s picture to move', 20000);
