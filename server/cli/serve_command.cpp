@@ -170,35 +170,33 @@ net::ProxyHeader proxy_header_named(const std::string& name) {
                               "'");
 }
 
-}  // namespace
-
-int run_serve(int argc, char** argv) {
-  const auto data = default_data_dir();
-  net::ServeConfig cfg;
+// What the options give as they were typed, before finish_config checks them.
+struct ServeArgs {
   std::string web_root, shaders, textures, state_dir, default_render;
   std::vector<std::string> allow_origin;
   std::vector<std::string> trusted_proxy;
   std::string proxy_header = "x-forwarded-for";
   int port = 8080;
   double ping_interval_s = 2.0;
+};
+
+// The options of `litstream serve`, each into `cfg` or `a`.
+void add_serve_options(po::options_description& desc, net::ServeConfig& cfg, ServeArgs& a) {
+  const auto data = default_data_dir();
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  po::options_description desc(
-      "litstream serve: stream the lit, animated scene over HTTP and WebSocket.\n"
-      "Every option can also come from an environment variable: --max-rooms from\n"
-      "LITSTREAM_MAX_ROOMS, and so on (the command line wins).\nOptions");
   desc.add_options()("help,h", "show this help")("host",
                                                  po::value(&cfg.host)->default_value("127.0.0.1"),
                                                  "address to listen on (0.0.0.0 for all)")(
-      "port", po::value(&port)->default_value(8080), "TCP port; 0 picks a free one")(
+      "port", po::value(&a.port)->default_value(8080), "TCP port; 0 picks a free one")(
       "threads", po::value(&cfg.io_threads)->default_value(std::min(cores, 4)), "I/O threads")(
       "encoders", po::value(&cfg.encoder_threads)->default_value(std::min(cores, 4)),
       "JPEG encoder threads")("render-threads", po::value(&cfg.render_threads)->default_value(0),
                               "render threads (0: 2 on llvmpipe with two cores or more, else 1)")(
-      "web-root", po::value(&web_root)->default_value((data / "web_client").string()),
+      "web-root", po::value(&a.web_root)->default_value((data / "web_client").string()),
       "folder served at /")("shaders",
-                            po::value(&shaders)->default_value((data / "shaders").string()),
+                            po::value(&a.shaders)->default_value((data / "shaders").string()),
                             "GLSL ES 3.00 shader folder")(
-      "textures", po::value(&textures)->default_value((data / "textures").string()),
+      "textures", po::value(&a.textures)->default_value((data / "textures").string()),
       "texture folder (*.jpg)")("max-rooms",
                                 po::value(&cfg.max_rooms)->default_value(cfg.max_rooms),
                                 "rooms, \"default\" included")(
@@ -210,62 +208,80 @@ int run_serve(int argc, char** argv) {
       "viewers of one room (0: only --max-viewers)")(
       "frame-budget", po::value(&cfg.frame_budget)->default_value(0.0),
       "rendered frames per second, all rooms together, shared fairly (0: no limit)")(
-      "default-render", po::value(&default_render)->default_value("server"),
+      "default-render", po::value(&a.default_render)->default_value("server"),
       "who draws a class until its teacher switches it (POST /api/class/render): server "
       "(JPEG frames, as before), browser (the pages draw with WebGL 2) or auto (the browser "
       "where the page can, the server otherwise)")(
       "admin-token", po::value<std::string>(),
       "admin mode: creating/deleting rooms needs Authorization: Bearer TOKEN, unknown rooms are "
       "404; the admin may change every room (prefer LITSTREAM_ADMIN_TOKEN: a command line is "
-      "visible to other users)")("state-dir", po::value(&state_dir),
+      "visible to other users)")("state-dir", po::value(&a.state_dir),
                                  "save rooms and their parameters in DIR/rooms.json and load them "
                                  "at start (no persistence when unset)")(
       "http-timeout", po::value(&cfg.http_idle_timeout_s)->default_value(cfg.http_idle_timeout_s),
       "seconds an idle HTTP connection stays open")(
-      "allow-origin", po::value(&allow_origin)->composing(),
+      "allow-origin", po::value(&a.allow_origin)->composing(),
       "a web page origin (https://host[:port]) besides the server's own that may change parameters "
       "and rooms and open the WebSocket from a browser; repeat it or separate with commas; 'null' "
       "for file:// pages, '*' for any page")(
       "patch-rate", po::value(&cfg.patch_rate)->default_value(cfg.patch_rate),
       "WebSocket messages, or REST changes, one connection may send a second (bursts up to as "
       "many); beyond it they are refused (0: no limit)")(
-      "trusted-proxy", po::value(&trusted_proxy)->composing(),
+      "trusted-proxy", po::value(&a.trusted_proxy)->composing(),
       "a reverse proxy's address or range (10.0.0.0/8, fd00::/8, 192.0.2.7): a request from it "
       "names its client in --proxy-header, and the auth throttle, --patch-rate and the log count "
       "that client; repeat it or separate with commas (none: every peer is the client)")(
-      "proxy-header", po::value(&proxy_header)->default_value(proxy_header),
+      "proxy-header", po::value(&a.proxy_header)->default_value(a.proxy_header),
       "the header the trusted proxies name the client in: x-forwarded-for, or forwarded (RFC "
       "7239); the other one is ignored, as the proxy passes it on from the client unchecked")(
-      "ping-interval", po::value(&ping_interval_s)->default_value(2.0),
+      "ping-interval", po::value(&a.ping_interval_s)->default_value(2.0),
       "seconds between pings to a WebSocket viewer (its round-trip time); one that misses 3 "
       "pongs in a row is closed");
-  if (auto exit_code = parse_options(desc, argc, argv, cfg.admin_token)) return *exit_code;
-  if (auto exit_code = out_of_range(cfg, port)) return *exit_code;
-  if (!(ping_interval_s >= 0.1 && ping_interval_s <= 3600.0)) {
+}
+
+// Checks what only the options' text tells and completes `cfg`: an exit status on a bad value.
+std::optional<int> finish_config(net::ServeConfig& cfg, const ServeArgs& a) {
+  if (!(a.ping_interval_s >= 0.1 && a.ping_interval_s <= 3600.0)) {
     std::cerr << "litstream serve: --ping-interval must be 0.1 to 3600 seconds\n";
     return 2;
   }
-  cfg.ping_interval = std::chrono::milliseconds(std::llround(ping_interval_s * 1000.0));
+  cfg.ping_interval = std::chrono::milliseconds(std::llround(a.ping_interval_s * 1000.0));
   try {
-    cfg.origins = net::OriginPolicy(split_list(allow_origin));
+    cfg.origins = net::OriginPolicy(split_list(a.allow_origin));
     cfg.trusted_proxies =
-        net::TrustedProxies(split_list(trusted_proxy), proxy_header_named(proxy_header));
+        net::TrustedProxies(split_list(a.trusted_proxy), proxy_header_named(a.proxy_header));
   } catch (const std::invalid_argument& e) {
     std::cerr << "litstream serve: " << e.what() << "\n";
     return 2;
   }
-  if (const auto render = stream::parse_render_choice(default_render)) {
+  if (const auto render = stream::parse_render_choice(a.default_render)) {
     cfg.default_render = *render;
   } else {
     std::cerr << "litstream serve: --default-render must be server, browser or auto, got '"
-              << default_render << "'\n";
+              << a.default_render << "'\n";
     return 2;
   }
-  cfg.state_dir = state_dir;
-  cfg.port = static_cast<std::uint16_t>(port);
-  cfg.web_root = web_root;
-  cfg.shader_dir = shaders;
-  cfg.texture_dir = textures;
+  cfg.state_dir = a.state_dir;
+  cfg.port = static_cast<std::uint16_t>(a.port);
+  cfg.web_root = a.web_root;
+  cfg.shader_dir = a.shaders;
+  cfg.texture_dir = a.textures;
+  return std::nullopt;
+}
+
+}  // namespace
+
+int run_serve(int argc, char** argv) {
+  net::ServeConfig cfg;
+  ServeArgs args;
+  po::options_description desc(
+      "litstream serve: stream the lit, animated scene over HTTP and WebSocket.\n"
+      "Every option can also come from an environment variable: --max-rooms from\n"
+      "LITSTREAM_MAX_ROOMS, and so on (the command line wins).\nOptions");
+  add_serve_options(desc, cfg, args);
+  if (auto exit_code = parse_options(desc, argc, argv, cfg.admin_token)) return *exit_code;
+  if (auto exit_code = out_of_range(cfg, args.port)) return *exit_code;
+  if (auto exit_code = finish_config(cfg, args)) return *exit_code;
   return net::serve(cfg);
 }
 
