@@ -6,9 +6,10 @@ include(GoogleTest)
 # or an EGL context, and one process per binary starts it once per test suite instead of once
 # per test (the hostile-input table: under a second for its 209 rows in one process; at 135
 # rows, 140 s as 135 processes; the whole suite's C++ tests: about 140 s against 530 s). A
-# failing test is named in the binary's output (ctest --output-on-failure shows it). LITSTREAM_CTEST_PER_TEST=ON makes
-# every GoogleTest test its own ctest test instead, for `ctest -R Suite.Test` while working on
-# one (or run the binary: `build/tests/.../NAME --gtest_filter=Suite.Test`).
+# failing test is named in the binary's output (ctest --output-on-failure shows it).
+# LITSTREAM_CTEST_PER_TEST=ON makes every GoogleTest test its own ctest test instead, for
+# `ctest -R Suite.Test` while working on one (or run the binary:
+# `build/tests/.../NAME --gtest_filter=Suite.Test`).
 option(LITSTREAM_CTEST_PER_TEST "One ctest test per GoogleTest test, not per binary" OFF)
 function(litstream_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})

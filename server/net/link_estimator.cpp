@@ -39,10 +39,14 @@ void LinkEstimator::offered(bool superseded,
 
 void LinkEstimator::writing(Clock::time_point now) { write_since_ = now; }
 
+void LinkEstimator::count_busy(Clock::time_point now) {
+  if (write_since_) busy_ += now - std::max(*write_since_, window_start_);
+}
+
 void LinkEstimator::sent(std::size_t bytes, Clock::time_point now) {
   ++sent_;
   sent_bytes_ += static_cast<double>(bytes);
-  if (write_since_) busy_ += now - std::max(*write_since_, window_start_);
+  count_busy(now);
   write_since_.reset();
   if (cap_)
     cap_free_at_ = std::max(cap_free_at_, now) + std::chrono::duration_cast<Clock::duration>(
@@ -53,7 +57,7 @@ void LinkEstimator::sent(std::size_t bytes, Clock::time_point now) {
 void LinkEstimator::set_cap(std::optional<double> bytes_per_second, Clock::time_point now) {
   cap_ = bytes_per_second;
   cap_free_at_ = now;
-  if (capped(tier_) != tier_) step_to(capped(tier_), now);
+  step_to(capped(tier_), now);
 }
 
 double LinkEstimator::frame_bytes(Tier t) const {
@@ -87,7 +91,7 @@ void LinkEstimator::end_window(Clock::time_point now) {
   const double seconds = Seconds(now - window_start_).count();
   const int offered = offered_, sent = sent_, superseded = superseded_;
   const double drained = sent_bytes_ / seconds;
-  if (write_since_) busy_ += now - std::max(*write_since_, window_start_);  // still on
+  count_busy(now);  // a write still on counts up to now; the next window counts the rest
   const double busy = Seconds(busy_).count() / seconds;
   window_start_ = now;
   offered_ = sent_ = superseded_ = 0;
@@ -95,7 +99,7 @@ void LinkEstimator::end_window(Clock::time_point now) {
   busy_ = {};
   if (offered < kFramesForAVerdict) return;  // too few frames to tell anything
   offered_fps_ = offered / seconds;
-  if (capped(tier_) != tier_) step_to(capped(tier_), now);  // the cap, now that the rate is known
+  step_to(capped(tier_), now);  // the cap, now that the rate is known
   if (superseded > 0 && sent < kKeepsUp * offered && busy >= kBusy) {
     headroom_since_.reset();
     if (!short_before_) {  // one window: a stall, or the start of a slow link

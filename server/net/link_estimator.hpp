@@ -51,6 +51,7 @@ class LinkEstimator {
 
  private:
   void end_window(Clock::time_point now);
+  void count_busy(Clock::time_point now);  // the write on, from its start or the window's
   void step_to(stream::Tier tier, Clock::time_point now);
   double frame_bytes(stream::Tier t) const;  // the latest seen, or estimated from another tier
   // The heaviest tier whose frames at `fps` fit in `bytes_per_second` (the lightest if none).
