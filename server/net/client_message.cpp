@@ -77,6 +77,8 @@ void handle_view(const json& msg, MessageContext& c) {
                       : request.format == protocol::StateFormat::Json
                           ? stream::ViewMode::BrowserJson
                           : stream::ViewMode::Browser;
+  c.view->max_kbps = request.max_kbps;
+  c.view->pin_full = request.pin_full;
 }
 
 // {"type":"shader",...}: the room's own shader, checked and built later by the connection.

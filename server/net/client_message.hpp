@@ -46,6 +46,8 @@ struct ClientAuth {
 // (docs/browser-rendering.md): `requested` gets the mode, for the connection to apply.
 struct ClientView {
   std::optional<stream::ViewMode> requested;
+  std::optional<double> max_kbps;  // with ViewMode::Server: the viewer's cap (none: no cap)
+  bool pin_full = false;           // with ViewMode::Server: always the full tier
 };
 
 // {"type":"shader",...} asks for the room's own shader: `requested` gets it once the room may

@@ -38,6 +38,7 @@ json viewer_json(const stream::ViewerReport& v, double room_fps) {
           {"kind", v.kind == stream::ViewerKind::WebSocket ? "websocket" : "mjpeg"},
           {"render", render_name(v.mode)},
           {"format", format_name(v.mode)},
+          {"tier", v.tier.empty() ? json(nullptr) : json(v.tier)},
           {"fps", protocol::tenths(v.fps)},
           {"bytes_per_second", std::llround(v.bytes_per_second)},
           {"frames_sent", v.frames_sent},

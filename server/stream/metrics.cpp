@@ -14,9 +14,13 @@ void Histogram::observe(double seconds) {
 namespace {
 
 void line(std::string& out, const char* fmt, auto... args) {
-  char buf[1024];
-  const int n = std::snprintf(buf, sizeof buf, fmt, args...);
-  if (n > 0) out.append(buf, static_cast<std::size_t>(n < int(sizeof buf) ? n : sizeof buf - 1));
+  if constexpr (sizeof...(args) == 0) {
+    out.append(fmt);  // no arguments: no format to apply (and no non-literal format string)
+  } else {
+    char buf[1024];
+    const int n = std::snprintf(buf, sizeof buf, fmt, args...);
+    if (n > 0) out.append(buf, static_cast<std::size_t>(n < int(sizeof buf) ? n : sizeof buf - 1));
+  }
 }
 
 unsigned long long u(std::uint64_t v) { return static_cast<unsigned long long>(v); }
@@ -28,6 +32,24 @@ void counter(std::string& out, const char* name, const char* help, std::uint64_t
 void gauge(std::string& out, const char* name, const char* help, std::int64_t v) {
   line(out, "# HELP %s %s\n# TYPE %s gauge\n%s %lld\n", name, help, name, name,
        static_cast<long long>(v));
+}
+
+// JPEGs and encode time per quality tier (full, lighter, small: stream/tier.hpp).
+void write_tiers(std::string& out, const std::array<std::atomic<std::uint64_t>, 3>& frames,
+                 const std::array<std::atomic<std::uint64_t>, 3>& ns) {
+  static constexpr const char* kNames[] = {"full", "lighter", "small"};
+  line(out,
+       "# HELP litstream_tier_frames_encoded_total JPEGs encoded per quality tier.\n"
+       "# TYPE litstream_tier_frames_encoded_total counter\n");
+  for (int i = 0; i < 3; ++i)
+    line(out, "litstream_tier_frames_encoded_total{tier=\"%s\"} %llu\n", kNames[i],
+         u(frames[i].load(std::memory_order_relaxed)));
+  line(out,
+       "# HELP litstream_tier_encode_seconds_total Encode time per quality tier.\n"
+       "# TYPE litstream_tier_encode_seconds_total counter\n");
+  for (int i = 0; i < 3; ++i)
+    line(out, "litstream_tier_encode_seconds_total{tier=\"%s\"} %.9f\n", kNames[i],
+         static_cast<double>(ns[i].load(std::memory_order_relaxed)) / 1e9);
 }
 
 }  // namespace
@@ -128,6 +150,7 @@ std::string Metrics::prometheus() const {
   encode_seconds.write(out, "litstream_encode_seconds", "JPEG encode time per frame.");
   viewer_rtt_seconds.write(out, "litstream_viewer_rtt_seconds",
                            "Round trip of a WebSocket viewer's ping to its pong.");
+  write_tiers(out, tier_frames, tier_encode_ns);
   return out;
 }
 
