@@ -41,9 +41,11 @@ void injected_fault() {
   }
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
+// The fastest of a program's frames: another process can only make a frame slower, so on a
+// busy server the fastest is the nearest to what the program itself costs (a median still
+// moved 4x for a shader cheaper than the lecture's while four builds ran beside it).
+double fastest(const std::vector<double>& v) {
+  return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end());
 }
 
 params::Params probe_params(std::size_t variant) {
@@ -101,7 +103,7 @@ ProbeVerdict probe(render::Renderer& renderer, const shader::SceneShader& own) {
           "the GL driver failed to draw the " + shader::variant_name(v) + " variant: " + e.what();
       return verdict;
     }
-    verdict.timings.push_back({v, median(lecture_ms), median(own_ms)});
+    verdict.timings.push_back({v, fastest(lecture_ms), fastest(own_ms)});
   }
   verdict.outcome = Outcome::Drawn;
   return verdict;

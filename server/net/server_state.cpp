@@ -151,8 +151,10 @@ void ServerState::restore_saved() {
     init.version = saved.version;
     init.token = saved.token;
     init.locked = saved.locked;
-    init.shader = {saved.shader_version, {saved.lighting, saved.deform}};
+    init.shader.version = saved.shader_version;  // its own files come back once checked
     rooms_.restore(saved.name, p, std::move(init));
+    if (saved.lighting || saved.deform)
+      saved_shaders_.push_back({saved.name, {saved.lighting, saved.deform}});
   }
   spotlights_.restore(saved_state.spotlights);
   for (const auto& [klass, room] : spotlights_.all())  // a spotlight on a room that is gone ends
@@ -320,6 +322,7 @@ bool ServerState::snapshot(std::shared_ptr<stream::Room> room, std::optional<dou
 
 void ServerState::start_rendering(stream::GiveUp give_up) {
   render_.start(rooms_, std::move(give_up));
+  recheck_saved_shaders(*this, std::move(saved_shaders_));
 }
 
 void ServerState::stop_rendering() { render_.stop(); }

@@ -19,6 +19,7 @@
 #include "net/client_rates.hpp"
 #include "net/origin_policy.hpp"
 #include "net/process_cpu.hpp"
+#include "net/saved_shaders.hpp"
 #include "net/shader_jobs.hpp"
 #include "params/param_table.hpp"
 #include "shader/probe_child.hpp"
@@ -234,6 +235,7 @@ class ServerState {
   std::unique_ptr<const shader::ShaderChecker> checker_;
   std::unique_ptr<shader::Prober> prober_;
   ShaderJobs shader_jobs_;  // after rooms_ and render_: its jobs use them, and it ends first
+  std::vector<SavedShader> saved_shaders_;  // restored, checked again once rendering starts
   SessionSet sessions_;
   std::atomic<bool> stopping_{false};
   std::atomic<std::size_t> viewers_{0};

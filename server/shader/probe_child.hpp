@@ -20,7 +20,7 @@
 namespace litstream::shader {
 
 inline constexpr int kProbeSize = 64;     // the probe frame is kProbeSize x kProbeSize
-inline constexpr int kProbeFrames = 7;    // timed frames of each program, per variant (median)
+inline constexpr int kProbeFrames = 9;    // timed frames of each program, per variant (fastest)
 inline constexpr double kCostFactor = 4;  // the default refusal: over 4x the lecture's time
 // Test-only: "hang", "crash" or "memory" makes the child do that (docs/reliability.md).
 // The child's steps before it reads the shader (the rest name the variant).
@@ -53,7 +53,7 @@ struct ProbeOptions {
   unsigned cpu_seconds = 20;  // every thread of the child together
 };
 
-// One variant's timings: the median draw (to glFinish) of kProbeFrames frames, milliseconds.
+// One variant's timings: the fastest draw (to glFinish) of kProbeFrames frames, milliseconds.
 struct ProbeTiming {
   std::size_t variant = 0;
   double lecture_ms = 0.0;

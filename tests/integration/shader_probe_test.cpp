@@ -176,7 +176,7 @@ TEST(ShaderProbe, TheWatchdogPutsARoomWhoseFramesTakeFarTooLongBackOnTheLectures
   ASSERT_TRUE(other.read_frame(10s));
   const auto put = put_shader(port, "slow", expensive(4));
   ASSERT_EQ(put.status, 200) << put.body;
-  const auto applied = slow.read_type("shader", 10s);
+  const auto applied = slow.read_type("shader", scaled(30s));
   ASSERT_TRUE(applied);
   EXPECT_EQ((*applied)["version"], 2);
   EXPECT_EQ((*applied)["lighting"]["origin"], "room");

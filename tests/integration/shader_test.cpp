@@ -1,7 +1,7 @@
 // A room's own shader through a real server (docs/api.md, "A room's own shader"): GET, PUT of
 // good and bad sources with errors at the student's own lines, the last good shader kept,
 // DELETE, the picture it draws, the token and the lock, the "shader" WebSocket message, and
-// the state saved across a restart.
+// the state saved across a restart and checked again there.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -11,6 +11,7 @@
 
 #include "clients.hpp"
 #include "server_process.hpp"
+#include "timing.hpp"
 
 namespace litstream::itest {
 namespace {
@@ -203,7 +204,9 @@ TEST(Shader, AProtectedRoomNeedsItsTokenAndALockedOneTheAdmin) {
 }
 
 TEST(Shader, OtherOriginsAndTheRateLimitApplyAsToTheParameters) {
-  ServerProcess server({"--patch-rate", "1"});
+  // One change a minute: the second PUT comes within it however long the first one's check
+  // took on a loaded machine.
+  ServerProcess server({"--patch-rate", "0.0167"});
   const auto port = server.port();
   Headers evil = kJson;
   evil.emplace_back("Origin", "http://evil.example");
@@ -233,7 +236,7 @@ TEST(Shader, ViewersAreToldAndAJoiningViewerGetsTheRoomsShader) {
   WsClient ws(port, "/api/rooms/ws-room/ws");
   ASSERT_TRUE(ws.read_frame(10s));
   ASSERT_EQ(put(port, "/api/rooms/ws-room/shader", {{"lighting", kAmbient}}).status, 200);
-  const auto told = ws.read_type("shader", 5s);
+  const auto told = ws.read_type("shader", 30s);
   ASSERT_TRUE(told);
   EXPECT_EQ((*told)["version"], 2);
   EXPECT_EQ((*told)["lighting"]["origin"], "room");
@@ -242,11 +245,11 @@ TEST(Shader, ViewersAreToldAndAJoiningViewerGetsTheRoomsShader) {
   EXPECT_TRUE(ws.read_frame(10s)) << "a new frame, drawn with it";
 
   WsClient late(port, "/api/rooms/ws-room/ws");
-  const auto joined = late.read_type("shader", 5s);
+  const auto joined = late.read_type("shader", 30s);
   ASSERT_TRUE(joined);
   EXPECT_EQ((*joined)["version"], 2);
   ASSERT_EQ(http(port, "DELETE", "/api/rooms/ws-room/shader").status, 200);
-  const auto back = ws.read_type("shader", 5s);
+  const auto back = ws.read_type("shader", 30s);
   ASSERT_TRUE(back);
   EXPECT_EQ((*back)["version"], 3);
   EXPECT_EQ((*back)["lighting"]["origin"], "lecture");
@@ -262,14 +265,14 @@ TEST(Shader, AShaderMessageOnTheWebSocketDoesWhatAPutDoes) {
   ASSERT_TRUE(ws.read_frame(10s));
   // Protected: nothing without the room's token.
   ASSERT_TRUE(ws.send_text(json{{"type", "shader"}, {"lighting", kAmbient}}.dump()));
-  const auto refused = ws.read_type("error", 5s);
+  const auto refused = ws.read_type("error", 30s);
   ASSERT_TRUE(refused);
   EXPECT_NE((*refused)["error"].get<std::string>().find("protected"), std::string::npos);
   ws.send_text(json{{"type", "auth"}, {"token", student}}.dump());
   ASSERT_EQ((*ws.read_type("auth", 5s))["ok"], true);
   // A bad source: an error with the student's lines; nothing changes.
   ASSERT_TRUE(ws.send_text(json{{"type", "shader"}, {"lighting", kUndeclared}}.dump()));
-  const auto bad = ws.read_type("error", 5s);
+  const auto bad = ws.read_type("error", 30s);
   ASSERT_TRUE(bad);
   ASSERT_TRUE((*bad)["errors"].is_array()) << bad->dump();
   EXPECT_EQ((*bad)["errors"][0]["file"], "lighting");
@@ -277,17 +280,17 @@ TEST(Shader, AShaderMessageOnTheWebSocketDoesWhatAPutDoes) {
   EXPECT_EQ(http(port, "GET", "/api/rooms/lab-02/shader").json()["version"], 1);
   // A good one: applied, and told as to every viewer.
   ASSERT_TRUE(ws.send_text(json{{"type", "shader"}, {"lighting", kAmbient}}.dump()));
-  const auto told = ws.read_type("shader", 5s);
+  const auto told = ws.read_type("shader", 30s);
   ASSERT_TRUE(told);
   EXPECT_EQ((*told)["version"], 2);
   EXPECT_EQ((*told)["lighting"]["source"], kAmbient);
   // Back to the lecture's with null; a malformed message is an error with its path.
   ASSERT_TRUE(ws.send_text(json{{"type", "shader"}, {"lighting", nullptr}}.dump()));
-  const auto back = ws.read_type("shader", 5s);
+  const auto back = ws.read_type("shader", 30s);
   ASSERT_TRUE(back);
   EXPECT_EQ((*back)["lighting"]["origin"], "lecture");
   ASSERT_TRUE(ws.send_text(json{{"type", "shader"}, {"vertex", "x"}}.dump()));
-  const auto odd = ws.read_type("error", 5s);
+  const auto odd = ws.read_type("error", 30s);
   ASSERT_TRUE(odd);
   EXPECT_EQ((*odd)["path"], "/vertex");
 }
@@ -311,14 +314,66 @@ TEST(Shader, ARoomsShaderIsSavedAndRestored) {
     EXPECT_EQ(server.terminate(), 0);
   }
   {
+    // Checked again before it is drawn (net/saved_shaders.hpp): the lecture's until then,
+    // then its own as one more version.
     ServerProcess server({"--state-dir", dir.string()});
-    const json doc = http(server.port(), "GET", "/api/rooms/saved/shader").json();
-    EXPECT_EQ(doc["version"], 3);
+    json doc;
+    EXPECT_TRUE(wait_until(
+        [&] {
+          doc = http(server.port(), "GET", "/api/rooms/saved/shader").json();
+          return doc["lighting"]["origin"] == "room";
+        },
+        std::chrono::seconds(30)))
+        << doc.dump();
+    EXPECT_EQ(doc["version"], 4);
     EXPECT_EQ(doc["lighting"]["source"], kAmbient);
     EXPECT_EQ(doc["deform"]["source"], deform);
     EXPECT_EQ(doc["deform"]["origin"], "room");
     EXPECT_EQ(frame_png(server.port(), "saved").pixels, before.pixels);
     EXPECT_EQ(http(server.port(), "GET", "/api/shader").json()["version"], 1) << "other rooms";
+    EXPECT_EQ(server.terminate(), 0);
+  }
+  fs::remove_all(dir);
+}
+
+// A saved shader that no longer passes (here: the file was edited by hand; as well the
+// lecture's files or the driver may have changed) is not drawn: the room stays on the
+// lecture's shader and says why, and a room beside it gets its own shader back.
+TEST(Shader, ASavedShaderThatNoLongerPassesIsNotDrawnAfterARestart) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("litstream-shader-recheck-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  {
+    ServerProcess server({"--state-dir", dir.string()});
+    ASSERT_EQ(put(server.port(), "/api/rooms/broken/shader", {{"lighting", kAmbient}}).status, 200);
+    ASSERT_EQ(put(server.port(), "/api/rooms/good/shader", {{"lighting", kAmbient}}).status, 200);
+    EXPECT_EQ(server.terminate(), 0);
+  }
+  {
+    std::ifstream in(dir / "rooms.json");
+    json saved = json::parse(in);
+    in.close();
+    for (auto& room : saved["rooms"])
+      if (room["name"] == "broken") room["shader"]["lighting"] = kUndeclared;
+    std::ofstream(dir / "rooms.json") << saved.dump();
+  }
+  {
+    ServerProcess server({"--state-dir", dir.string()});
+    json broken, good;
+    EXPECT_TRUE(wait_until(
+        [&] {
+          broken = http(server.port(), "GET", "/api/rooms/broken/shader").json();
+          good = http(server.port(), "GET", "/api/rooms/good/shader").json();
+          return broken.contains("fallback") && good["lighting"]["origin"] == "room";
+        },
+        std::chrono::seconds(30)))
+        << broken.dump() << "\n"
+        << good.dump();
+    EXPECT_EQ(broken["lighting"]["origin"], "lecture");
+    EXPECT_NE(broken.value("fallback", std::string()).find("brightness"), std::string::npos)
+        << broken.dump();
+    EXPECT_EQ(frame_png(server.port(), "broken").pixels, frame_png(server.port()).pixels)
+        << "drawn with the lecture's shader, as the default room is";
     EXPECT_EQ(server.terminate(), 0);
   }
   fs::remove_all(dir);
