@@ -10,6 +10,7 @@
 #include "protocol/client_messages.hpp"
 #include "protocol/messages.hpp"
 #include "shader/scene_shader.hpp"
+#include "stream/render_service.hpp"
 
 namespace litstream::net {
 
@@ -68,10 +69,10 @@ std::vector<Diagnostic> driver_diagnostics(std::exception_ptr error, const shade
   return out;
 }
 
-// The four variants' trials of one PUT: the answer goes once every one has told.
+// The render thread's trials of one PUT: the answer goes once every one has told.
 struct Trials {
   std::mutex mutex;  // guards the rest
-  std::size_t left = shader::kSceneVariants;
+  std::size_t left = 0;
   std::vector<Diagnostic> errors;
   std::optional<std::string> unavailable;  // the renderer could not try (rebuilt, stopping)
 };
@@ -124,8 +125,10 @@ bool probe_passes(const ServerState& state, const stream::Room& room,
   return false;
 }
 
-// On the worker: check, probe in a child process, then build every variant on the render
-// thread (the programs the room's frames will use), then apply.
+// On the worker: check, probe in a child process (which compiles, links and draws every
+// variant), then build on the render thread the variant the room draws now, then apply. The
+// other variants are built when the room first draws them (each holds a render thread for
+// up to about 60 ms on llvmpipe: building all four for every PUT held the other rooms back).
 void check_and_apply(ServerState& state, std::shared_ptr<stream::Room> room,
                      shader::SceneShader next, shader::ShaderSet set, Reply reply) {
   const auto checked = state.shader_checker()->check(set);
@@ -139,7 +142,10 @@ void check_and_apply(ServerState& state, std::shared_ptr<stream::Room> room,
   if (!probe_passes(state, *room, next, set, reply)) return;
   auto shader = std::make_shared<const shader::SceneShader>(next);
   auto trials = std::make_shared<Trials>();
-  for (std::size_t v = 0; v < shader::kSceneVariants; ++v) {
+  const std::vector<std::size_t> variants{stream::RenderService::variant_drawn(*room)};
+  trials->left = variants.size();
+  for (std::size_t k = 0; k < variants.size(); ++k) {
+    const std::size_t v = variants[k];
     auto built = [&state, room, next, set, reply, trials](std::exception_ptr error) {
       std::unique_lock lock(trials->mutex);
       if (error) {
@@ -171,7 +177,7 @@ void check_and_apply(ServerState& state, std::shared_ptr<stream::Room> room,
       // rest as not tried.
       std::unique_lock lock(trials->mutex);
       trials->unavailable = "too many frames and shaders are queued; retry shortly";
-      const std::size_t untried = shader::kSceneVariants - v;
+      const std::size_t untried = variants.size() - k;
       trials->left -= untried;
       if (trials->left > 0) return;
       lock.unlock();

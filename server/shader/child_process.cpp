@@ -68,6 +68,7 @@ std::unique_ptr<Child> Child::spawn(const std::string& program,
   const std::string cwd = dir.string();
   const rlimit memory{rlim_t(limits.memory_bytes), rlim_t(limits.memory_bytes)};
   const rlimit cpu{rlim_t(limits.cpu_seconds), rlim_t(limits.cpu_seconds)};
+  const int nice_by = limits.nice;
   const pid_t pid = ::fork();
   if (pid < 0) {
     why = std::string("cannot fork: ") + std::strerror(errno);
@@ -81,6 +82,7 @@ std::unique_ptr<Child> Child::spawn(const std::string& program,
     ::dup2(merge_stderr ? out[1] : err[1], 2);
     if (memory.rlim_cur != 0) ::setrlimit(RLIMIT_AS, &memory);
     ::setrlimit(RLIMIT_CPU, &cpu);
+    if (nice_by != 0) (void)!::nice(nice_by);  // lowering always works
     if (::chdir(cwd.c_str()) != 0) ::_exit(126);
     ::execv(program.c_str(), argv.data());
     ::_exit(127);

@@ -20,6 +20,9 @@ struct ChildLimits {
   std::size_t memory_bytes = std::size_t(512) << 20;  // RLIMIT_AS (0: none)
   unsigned cpu_seconds = 10;                          // RLIMIT_CPU, every thread together
   std::chrono::milliseconds deadline{5000};           // wall clock, then SIGKILL
+  // Added to the server's niceness: a check or probe takes only the CPU the render threads
+  // leave, so that other rooms keep their frame rate while students apply shaders.
+  int nice = 10;
 };
 
 struct ChildRun {

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "render/scene_program.hpp"
 #include "render/texture_catalog.hpp"
 #include "stream/encoder_pool.hpp"
 #include "stream/frame_drawer.hpp"
@@ -101,6 +102,10 @@ std::future<FramePtr> RenderService::snapshot(std::shared_ptr<Room> room, std::o
     promise->set_exception(
         std::make_exception_ptr(std::runtime_error("too many snapshots queued")));
   return future;
+}
+
+std::size_t RenderService::variant_drawn(const Room& room) {
+  return render::variant_of(room.state()->params);
 }
 
 bool RenderService::try_shader(std::shared_ptr<Room> room,

@@ -54,6 +54,8 @@ class RenderService {
   // snapshot is drawn (render_types.hpp, ShaderTrial); false (and `built` is never called)
   // when too many snapshots are queued. `built` is called on that thread, or with the reason
   // when the renderer is being rebuilt or the service stops.
+  // The variant (0..3, shader/scene_shader.hpp) that `room`'s frames draw with now.
+  static std::size_t variant_drawn(const Room& room);
   bool try_shader(std::shared_ptr<Room> room, std::shared_ptr<const shader::SceneShader> shader,
                   std::size_t variant, std::function<void(std::exception_ptr)> built);
 

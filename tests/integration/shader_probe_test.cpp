@@ -62,15 +62,18 @@ std::string error_of(const HttpResult& r) {
   return body.is_object() && body.contains("error") ? body["error"].get<std::string>() : r.body;
 }
 
-// `room`'s rate on the server's clock over 2 s while `puts` run again and again on another
-// thread, beside its rate over 2 s before them: the first answer of each put comes back too.
+// `ws`'s frames counted beside a control's (a viewer of a second server, where no shader is
+// tried) in one window, while `puts` run again and again on another thread (timing.hpp: a
+// rate is compared with a control measured beside it, never with an earlier window); and the
+// first answer of each put.
 struct During {
-  ServerRate before, during;
+  Counted window;
   std::vector<HttpResult> first;
 };
-During rate_during(WsClient& ws, const std::vector<std::function<HttpResult()>>& puts) {
+constexpr int kPaceFrames = 60;  // the control's frames in the window: 2 s at 30 fps
+During rate_during(WsClient& ws, WsClient& control,
+                   const std::vector<std::function<HttpResult()>>& puts) {
   During d;
-  d.before = server_frame_rate(ws, 2.0, scaled(30s));
   std::atomic<bool> stop{false};
   std::promise<std::vector<HttpResult>> first;
   auto got = first.get_future();
@@ -81,28 +84,31 @@ During rate_during(WsClient& ws, const std::vector<std::function<HttpResult()>>&
     while (!stop.load())
       for (const auto& p : puts) p();
   });
-  d.during = server_frame_rate(ws, 2.0, scaled(30s));
+  d.window = count_together({&ws, &control}, is_jpeg, 1, kPaceFrames, scaled(30s));
   stop = true;
   putter.join();
   d.first = got.get();
   return d;
 }
 
-void expect_rate_kept(const During& d) {
-  ASSERT_GE(d.before.span, 2.0) << d.before.read << " frames";
-  ASSERT_GE(d.during.span, 2.0) << d.during.read << " frames";
-  EXPECT_GE(d.during.fps, 0.75 * d.before.fps)
-      << "the other room: " << d.during.fps << " fps during the PUTs, " << d.before.fps
-      << " before";
-}
+void expect_rate_kept(const During& d) { expect_keeps_pace(d.window, kPaceFrames, "frames"); }
+
+// A server with one watched room, the control of rate_during.
+struct Control {
+  ServerProcess server;
+  WsClient viewer{server.port(), "/api/rooms/control/ws"};
+};
 
 TEST(ShaderProbe, ExpensiveAndHostileShadersAreRefusedWhileAnotherRoomKeepsItsRate) {
   ServerProcess server;
   const auto port = server.port();
   WsClient other(port, "/api/rooms/other/ws");
   ASSERT_TRUE(other.read_frame(10s));
-  const auto d = rate_during(other, {[&] { return put_shader(port, "lab", expensive()); },
-                                     [&] { return put_shader(port, "lab", kBigArray); }});
+  Control control;
+  ASSERT_TRUE(control.viewer.read_frame(10s));
+  const auto d = rate_during(other, control.viewer,
+                             {[&] { return put_shader(port, "lab", expensive()); },
+                              [&] { return put_shader(port, "lab", kBigArray); }});
   ASSERT_EQ(d.first.size(), 2u);
   EXPECT_EQ(d.first[0].status, 400) << d.first[0].body;
   const std::string costly = error_of(d.first[0]);
@@ -125,7 +131,10 @@ TEST(ShaderProbe, AProbeThatHangsIsKilledAtItsDeadlineAndTheServerCarriesOn) {
   const auto port = server.port();
   WsClient other(port, "/api/rooms/other/ws");
   ASSERT_TRUE(other.read_frame(10s));
-  const auto d = rate_during(other, {[&] { return put_shader(port, "lab", kAmbient); }});
+  Control control;
+  ASSERT_TRUE(control.viewer.read_frame(10s));
+  const auto d =
+      rate_during(other, control.viewer, {[&] { return put_shader(port, "lab", kAmbient); }});
   ASSERT_EQ(d.first.size(), 1u);
   EXPECT_EQ(d.first[0].status, 400) << d.first[0].body;
   const std::string why = error_of(d.first[0]);
