@@ -155,6 +155,22 @@ json to_json(const BenchResult& r) {
           {"still_tier", l.still_tier}}},
         {"error", l.error}};
   }
+  if (r.ran("shader")) {
+    const auto& s = r.shader;
+    j["shader"] = {
+        {"applies", s.applies},
+        {"put_answer_ms", {{"p50", s.answer_p50}, {"p90", s.answer_p90}, {"max", s.answer_max}}},
+        {"put_first_frame_ms", {{"p50", s.frame_p50}, {"p90", s.frame_p90}, {"max", s.frame_max}}},
+        {"load",
+         {{"rooms_applying", s.load_rooms},
+          {"seconds", s.load_seconds},
+          {"watched_before", crowd({s.watched_before}, "rooms")[0]},
+          {"watched_during", crowd({s.watched_during}, "rooms")[0]},
+          {"applying", crowd({s.applying}, "rooms")[0]},
+          {"puts", {{"applied", s.puts_applied}, {"busy", s.puts_busy}, {"other", s.puts_other}}},
+          {"put_ms", {{"p50", s.put_p50}, {"max", s.put_max}}}}},
+        {"error", s.error}};
+  }
   j["memory"] = json::array();
   for (const auto& m : r.memory)
     j["memory"].push_back({{"section", m.section}, {"peak_rss_kib", m.hwm_kib}, {"held", m.what}});

@@ -12,8 +12,8 @@
 namespace litstream::bench {
 
 // Every section --sections may name, in the order they run (rooms includes idle).
-inline constexpr std::string_view kSections[] = {"bare",  "e2e",     "latency", "fanout",
-                                                 "rooms", "browser", "class",   "links"};
+inline constexpr std::string_view kSections[] = {"bare",    "e2e",   "latency", "fanout", "rooms",
+                                                 "browser", "class", "links",   "shader"};
 
 struct Size {
   int width = 0;
@@ -36,6 +36,8 @@ struct BenchOptions {
   std::vector<int> rooms{1, 4, 8, 16};
   int browser_viewers = 500;  // of one room, in browser mode
   int class_rooms = 30;       // of the class section: one viewer each
+  int shader_applies = 20;    // of the shader section: PUT -> first frame, one after another
+  double shader_load_seconds = 10.0;  // of its 8 rooms applying a shader every 2 s
   std::string server_exe = "/proc/self/exe";
   std::string data_dir;  // holds shaders/ and textures/ for the bare loop
   std::vector<std::string> sections{std::begin(kSections), std::end(kSections)};  // --sections
@@ -160,6 +162,22 @@ struct LinksResult {
   std::string error;
 };
 
+// A room's own shader (docs/api.md, "A room's own shader"): how long a PUT takes to its
+// answer and to the first frame drawn with it, and what a watched room keeps while 8 other
+// rooms, each watched too, apply a new shader every 2 s.
+struct ShaderResult {
+  int applies = 0;  // PUT -> first frame runs, at 640x480, paused
+  double answer_p50 = 0, answer_p90 = 0, answer_max = 0;  // ms
+  double frame_p50 = 0, frame_p90 = 0, frame_max = 0;     // ms, to the first frame with it
+  int load_rooms = 8;
+  double load_seconds = 0;
+  CrowdPoint watched_before, watched_during;            // the room that applies nothing
+  CrowdPoint applying;                                  // the 8 rooms' viewers, in the same window
+  int puts_applied = 0, puts_busy = 0, puts_other = 0;  // 200, 503, anything else
+  double put_p50 = 0, put_max = 0;                      // ms, PUT -> its answer
+  std::string error;
+};
+
 struct SectionMemory {
   std::string section;
   std::size_t hwm_kib = 0;  // server VmHWM (peak RSS) of the section's server process
@@ -188,6 +206,7 @@ struct BenchResult {
   BrowserResult browser;
   ClassRenderResult class_render;
   LinksResult links;
+  ShaderResult shader;
   std::vector<SectionMemory> memory;
 };
 

@@ -29,5 +29,9 @@ ClassRenderResult run_class_render(const BenchOptions& o, std::vector<SectionMem
 // behind 10 Mbit/s + 20 ms (the pacing relay) beside an unshaped one; the tiers' encode cost;
 // then a drag from the 2 Mbit/s viewer and the still after it.
 LinksResult run_links(const BenchOptions& o, std::vector<SectionMemory>& memory);
+// A room's own shader: PUT -> answer and -> first frame with it at 640x480 (shader_applies
+// runs); then a watched room's rate while 8 other watched rooms each apply a new shader every
+// 2 s (shader_load_seconds), beside its rate before.
+ShaderResult run_shader(const BenchOptions& o, std::vector<SectionMemory>& memory);
 
 }  // namespace litstream::bench

@@ -203,12 +203,30 @@ void print_links(const BenchResult& r, Lines& p) {
   if (!l.error.empty()) p("   error: %s\n", l.error.c_str());
 }
 
+void print_shader(const BenchResult& r, Lines& p) {
+  const auto& s = r.shader;
+  p("\n10. A room's own shader: PUT at 640x480, then %d rooms applying one every 2 s beside a "
+    "watched room\n",
+    r.ran("shader") ? s.load_rooms : 0);
+  if (skipped(r, p, "shader")) return;
+  p("   PUT -> answer: p50 %.0f ms, p90 %.0f ms, max %.0f ms; PUT -> first frame with it: p50 "
+    "%.0f ms, p90 %.0f ms, max %.0f ms (%d runs)\n",
+    s.answer_p50, s.answer_p90, s.answer_max, s.frame_p50, s.frame_p90, s.frame_max, s.applies);
+  p("   the watched room: %.1f fps before, %.1f fps over %.0f s while %d rooms applied (theirs: "
+    "lowest %.1f, mean %.1f fps); server CPU %.2f cores\n",
+    s.watched_before.mean_fps, s.watched_during.mean_fps, s.load_seconds, s.load_rooms,
+    s.applying.min_fps, s.applying.mean_fps, s.watched_during.server_cpu);
+  p("   PUTs: %d applied, %d busy (503), %d other; PUT -> answer p50 %.0f ms, max %.0f ms\n",
+    s.puts_applied, s.puts_busy, s.puts_other, s.put_p50, s.put_max);
+  if (!s.error.empty()) p("   error: %s\n", s.error.c_str());
+}
+
 void print_memory(const BenchResult& r, Lines& p) {
   p("\nMemory: peak RSS (VmHWM) of each section's server process\n");
   for (const auto& m : r.memory)
     p("   %-8s %7.1f MiB  (%s)\n", m.section.c_str(), m.hwm_kib / 1024.0, m.what.c_str());
   if (!r.ran("e2e") && !r.ran("latency") && !r.ran("fanout") && !r.ran("rooms") &&
-      !r.ran("browser") && !r.ran("class") && !r.ran("links"))
+      !r.ran("browser") && !r.ran("class") && !r.ran("links") && !r.ran("shader"))
     p("   not run (--sections: no server section)\n");
   p("   Frames are per room (a few RGBA buffers + the latest JPEG per room and size), shared by\n"
     "   every viewer (one pending frame each): memory follows rooms x sizes, not viewers or "
@@ -238,6 +256,7 @@ void print_table(const BenchResult& r, std::ostream& out) {
   print_browser(r, p);
   print_class(r, p);
   print_links(r, p);
+  print_shader(r, p);
   print_memory(r, p);
   print_targets(r, p);
 }

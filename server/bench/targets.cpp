@@ -125,6 +125,19 @@ void class_targets(const BenchResult& r, std::vector<Target>& t) {
                      ok ? fmt("lowest %.1f/s", c.browser.min_fps) : "not measured"));
 }
 
+// A room's own shader: its apply latency, and the other rooms' rate while 8 rooms apply.
+void shader_targets(const BenchResult& r, std::vector<Target>& t) {
+  const std::string apply = "shader PUT -> first frame p50 <= 300 ms (640x480)";
+  const std::string others = "8 rooms applying every 2 s: a watched room >= 29 fps";
+  if (none_run(r, "shader", {apply, others}, t)) return;
+  const auto& s = r.shader;
+  const bool ok = s.error.empty() && s.applies > 0;
+  t.push_back(target(apply, ok && s.frame_p50 <= 300,
+                     ok ? fmt("p50 %.0f ms", s.frame_p50) : "not measured"));
+  t.push_back(target(others, ok && s.watched_during.mean_fps >= 29,
+                     ok ? fmt("%.1f fps", s.watched_during.mean_fps) : "not measured"));
+}
+
 const LinkViewer* find_link(const LinksResult& l, const std::string& link) {
   for (const auto& v : l.viewers)
     if (v.link == link) return &v;
@@ -213,6 +226,7 @@ std::vector<Target> targets(const BenchResult& r) {
   browser_targets(r, t);
   class_targets(r, t);
   links_targets(r, t);
+  shader_targets(r, t);
   return t;
 }
 

@@ -58,7 +58,8 @@ std::optional<int> read_bench_options(int argc, char** argv, bench::BenchOptions
   po::options_description desc(
       "litstream bench: measure render, readback and encode, then the real server on loopback\n"
       "(end to end, change-to-frame latency, fan-out, rooms, idle, browser rendering, a class "
-      "switched\nto the browser, quality per link through a pacing relay). Prints a "
+      "switched\nto the browser, quality per link through a pacing relay, a room's own shader). "
+      "Prints a "
       "table.\nOptions");
   desc.add_options()("help,h", "show this help")("json", po::value(&o.json_path),
                                                  "also write the results as JSON to FILE")(
@@ -66,7 +67,8 @@ std::optional<int> read_bench_options(int argc, char** argv, bench::BenchOptions
       "seconds", po::value(&seconds),
       "measuring window of each server point (default 4, --quick 1)")(
       "sections", po::value(&sections)->multitoken(),
-      "run only these: bare,e2e,latency,fanout,rooms,browser,class,links (rooms includes idle; e2e "
+      "run only these: bare,e2e,latency,fanout,rooms,browser,class,links,shader (rooms includes "
+      "idle; e2e "
       "ratios need bare)")(
       "sizes", po::value(&sizes)->multitoken(),
       "sizes of the bare loop and end-to-end runs, e.g. 640x480,1280x720 (default 640x480 1280x720 "
@@ -86,6 +88,8 @@ std::optional<int> read_bench_options(int argc, char** argv, bench::BenchOptions
     o.bare_seconds = 0.5;
     o.latency_changes = 100;
     o.idle_seconds = 2.0;
+    o.shader_applies = 5;
+    o.shader_load_seconds = 4.0;
   }
   if (vm.count("seconds")) {
     if (!(seconds >= 0.2 && seconds <= 60)) {
@@ -99,7 +103,7 @@ std::optional<int> read_bench_options(int argc, char** argv, bench::BenchOptions
     for (const auto& s : o.sections)
       if (std::ranges::find(bench::kSections, s) == std::ranges::end(bench::kSections)) {
         std::cerr << "litstream bench: unknown section '" << s
-                  << "' (bare, e2e, latency, fanout, rooms, browser, class, links)\n";
+                  << "' (bare, e2e, latency, fanout, rooms, browser, class, links, shader)\n";
         return 2;
       }
   }
@@ -134,6 +138,8 @@ bool run_sections(const bench::BenchOptions& o, bench::BenchResult& r) {
     section("a class switched to the browser",
             [&] { r.class_render = bench::run_class_render(o, r.memory); });
   if (r.ran("links")) section("quality per link", [&] { r.links = bench::run_links(o, r.memory); });
+  if (r.ran("shader"))
+    section("a room's own shader", [&] { r.shader = bench::run_shader(o, r.memory); });
   return ok;
 }
 
@@ -158,6 +164,7 @@ bool has_every_figure(const bench::BenchOptions& o, const bench::BenchResult& r)
   if (r.ran("class"))
     ok = ok && r.class_render.error.empty() && r.class_render.browser.connected == o.class_rooms;
   if (r.ran("links")) ok = ok && r.links.error.empty() && r.links.viewers.size() == 3;
+  if (r.ran("shader")) ok = ok && r.shader.error.empty() && r.shader.applies > 0;
   return ok;
 }
 
