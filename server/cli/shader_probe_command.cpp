@@ -5,6 +5,7 @@
 // Internal: not for people, not in the usage text.
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
@@ -32,8 +33,11 @@ void injected_fault() {
   const char* fault = std::getenv(shader::kProbeFaultEnv);
   if (!fault) return;
   const std::string f = fault;
-  if (f == "hang")
+  if (f == "hang")  // asleep, as in a driver waiting on a hung GPU
     for (;;) std::this_thread::sleep_for(std::chrono::hours(1));
+  if (f == "spin")  // busy, as llvmpipe drawing a shader that never ends
+    for (std::atomic<unsigned long> i = 0;; i.fetch_add(1, std::memory_order_relaxed)) {
+    }
   if (f == "crash") std::raise(SIGSEGV);
   if (f == "memory") {
     std::vector<std::vector<char>> hog;
@@ -127,7 +131,9 @@ int run_shader_probe(int argc, char** argv) {
     render::Renderer renderer(render::RendererOptions{shader_dir, {}});
     step(shader::kStepLecture);
     warm_up(renderer);
-    step("waiting for the shader");
+    if (const char* f = std::getenv(shader::kProbeFaultEnv); f && std::string(f) == "hang-start")
+      for (;;) std::this_thread::sleep_for(std::chrono::hours(1));
+    step(shader::kStepReady);
     const std::string input(std::istreambuf_iterator<char>(std::cin), {});
     const auto own = shader::parse_probe_input(input);
     verdict = probe(renderer, own);

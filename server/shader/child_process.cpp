@@ -115,19 +115,47 @@ bool Child::running() {
   return !reaped_;
 }
 
+void Child::read_from(int& fd, std::string& text) {
+  char buf[8192];
+  const ssize_t n = ::read(fd, buf, sizeof buf);
+  if (n < 0 && errno == EINTR) return;
+  if (n <= 0) {
+    close_fd(fd);  // the child closed its end: it has ended
+    return;
+  }
+  if (text.size() < kMaxOutput) text.append(buf, std::size_t(n));
+}
+
+bool Child::read_until(const std::string& needle, std::chrono::milliseconds limit) {
+  using Clock = std::chrono::steady_clock;
+  const auto until = Clock::now() + limit;
+  while (out_text_.find(needle) == std::string::npos) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - Clock::now());
+    if (out_ < 0 || left.count() <= 0) return false;
+    pollfd p[2] = {{out_, POLLIN, 0}, {err_, POLLIN, 0}};  // a closed err_ (-1) is skipped
+    if (::poll(p, 2, int(left.count())) <= 0) continue;
+    if (p[0].revents & (POLLIN | POLLERR | POLLHUP)) read_from(out_, out_text_);
+    if (p[1].revents & (POLLIN | POLLERR | POLLHUP)) read_from(err_, err_text_);
+  }
+  return true;
+}
+
 ChildRun Child::finish(const std::string& input, std::chrono::milliseconds deadline) {
   using Clock = std::chrono::steady_clock;
   ChildRun run;
   run.started = true;
+  run.output = std::move(out_text_);
+  run.errors = std::move(err_text_);
   const auto start = Clock::now();
   const auto until = start + deadline;
+  const TaskTimes before = task_times(pid_);
   std::size_t written = 0;
   if (input.empty()) close_fd(in_);
-  char buf[8192];
   while (out_ >= 0 || err_ >= 0) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - Clock::now());
     if (left.count() <= 0) {
       run.timed_out = true;
+      run.at_deadline = task_times(pid_) - before;
       ::kill(pid_, SIGKILL);
       break;
     }
@@ -140,18 +168,8 @@ ChildRun Child::finish(const std::string& input, std::chrono::milliseconds deadl
       if ((n < 0 && errno != EINTR && errno != EAGAIN) || written == input.size())
         close_fd(in_);  // all of it (EOF for the child), or it reads no more
     }
-    for (int i = 0; i < 2; ++i) {
-      if (!(p[i].revents & (POLLIN | POLLERR | POLLHUP))) continue;
-      int& fd = i == 0 ? out_ : err_;
-      std::string& text = i == 0 ? run.output : run.errors;
-      const ssize_t n = ::read(fd, buf, sizeof buf);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) {
-        close_fd(fd);  // the child closed its end: it has ended
-        continue;
-      }
-      if (text.size() < kMaxOutput) text.append(buf, std::size_t(n));
-    }
+    if (p[0].revents & (POLLIN | POLLERR | POLLHUP)) read_from(out_, run.output);
+    if (p[1].revents & (POLLIN | POLLERR | POLLHUP)) read_from(err_, run.errors);
   }
   close_fd(in_);
   if (!reaped_) {

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "shader/task_times.hpp"
+
 namespace litstream::shader {
 
 struct ChildLimits {
@@ -33,6 +35,9 @@ struct ChildRun {
   std::string output;                 // stdout (and stderr, when merged), at most 4 MiB
   std::string errors;                 // stderr when not merged
   std::chrono::milliseconds took{0};  // from the input handed over to the end
+  // What its threads ran and waited for a CPU from the input handed over to its deadline
+  // (read before it is killed there; not read when it ends by itself).
+  TaskTimes at_deadline{};
 };
 
 // The program's path on PATH ("" when none): looked up before fork().
@@ -53,12 +58,18 @@ class Child {
 
   // False once it has ended (it is then reaped; finish() still gives what it wrote).
   bool running();
+  // Reads its output (kept for finish()) until it holds `needle` (true), or the child closed
+  // its output or `limit` passed (false). For a child that says when it is ready for input.
+  bool read_until(const std::string& needle, std::chrono::milliseconds limit);
   // Hands it `input` and closes its stdin, reads until it ends or `deadline` passes (then kills
   // it), and reaps it. Once.
   ChildRun finish(const std::string& input, std::chrono::milliseconds deadline);
 
  private:
   Child() = default;
+  // Reads what `fd` has into `text` (at most kMaxOutput kept); closes it at its end.
+  void read_from(int& fd, std::string& text);
+  std::string out_text_, err_text_;  // read by read_until, not yet handed to finish()'s run
   pid_t pid_ = -1;
   int in_ = -1, out_ = -1, err_ = -1;  // our ends: stdin (a socket), stdout, stderr
   bool reaped_ = false;

@@ -136,6 +136,18 @@ ProbeVerdict verdict_of(const ProbeOptions& options, const ChildRun& run) {
   v = parse_probe_output(run.output);
   v.took = run.took;
   const std::string during = v.step.empty() ? "" : " (it was " + v.step + ")";
+  if (run.timed_out && run.at_deadline.starved(options.deadline)) {
+    // The server's own work kept it from running: no verdict on the shader (a 503, retried).
+    v.outcome = Outcome::Unavailable;
+    v.message =
+        "the server was too busy to try the shader in time: in its " + seconds(options.deadline) +
+        " s the probe ran " +
+        seconds(std::chrono::duration_cast<std::chrono::milliseconds>(run.at_deadline.ran)) +
+        " s and waited " +
+        seconds(std::chrono::duration_cast<std::chrono::milliseconds>(run.at_deadline.waited)) +
+        " s for a CPU" + during + "; retry shortly";
+    return v;
+  }
   if (run.timed_out) {
     v.outcome = Outcome::TimedOut;
     v.message = "the shader took longer than " + seconds(options.deadline) +
@@ -164,13 +176,29 @@ ProbeVerdict verdict_of(const ProbeOptions& options, const ChildRun& run) {
   return v;
 }
 
+// Waits until `child` is ready for the shader, so that its start does not count against the
+// deadline; then hands the shader over and reads its verdict.
+ProbeVerdict probe_with(Child& child, const ProbeOptions& options, const SceneShader& shader) {
+  if (!child.read_until(probe_step_line(kStepReady), options.ready_limit) && child.running()) {
+    const ChildRun run = child.finish("", std::chrono::milliseconds(0));  // killed, reaped
+    ProbeVerdict v = parse_probe_output(run.output);
+    v.outcome = Outcome::Unavailable;
+    v.message = "the probe process was not ready for the shader within " +
+                seconds(options.ready_limit) + " s" +
+                (v.step.empty() ? "" : " (it was " + v.step + ")") +
+                ": the server is too busy or its renderer is failing; retry shortly";
+    return v;
+  }
+  return verdict_of(options, child.finish(probe_input(shader), options.deadline));
+}
+
 }  // namespace
 
 ProbeVerdict run_probe(const ProbeOptions& options, const SceneShader& shader) {
   std::string why;
   auto child = start_child(options, why);
   if (!child) return verdict_of(options, ChildRun{false, false, -1, 0, why, {}, {}});
-  return verdict_of(options, child->finish(probe_input(shader), options.deadline));
+  return probe_with(*child, options, shader);
 }
 
 Prober::Prober(ProbeOptions options) : options_(std::move(options)) {}
@@ -183,7 +211,7 @@ ProbeVerdict Prober::probe(const SceneShader& shader) {
   if (!next_ || !next_->running()) next_ = start_child(options_, why);
   auto child = std::move(next_);
   if (!child) return verdict_of(options_, ChildRun{false, false, -1, 0, why, {}, {}});
-  auto verdict = verdict_of(options_, child->finish(probe_input(shader), options_.deadline));
+  auto verdict = probe_with(*child, options_, shader);
   child.reset();
   if (verdict.outcome == Outcome::Unavailable && options_.memory_bytes != 0) {
     log::warn("shader", "the shader probe failed under its " +

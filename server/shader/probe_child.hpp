@@ -22,10 +22,13 @@ namespace litstream::shader {
 inline constexpr int kProbeSize = 64;     // the probe frame is kProbeSize x kProbeSize
 inline constexpr int kProbeFrames = 9;    // timed frames of each program, per variant (fastest)
 inline constexpr double kCostFactor = 4;  // the default refusal: over 4x the lecture's time
-// Test-only: "hang", "crash" or "memory" makes the child do that (docs/reliability.md).
+// Test-only: "hang", "spin", "crash" or "memory" makes the child do that when it draws the
+// shader, "hang-start" hang before it is ready for it (docs/reliability.md).
 // The child's steps before it reads the shader (the rest name the variant).
 inline constexpr const char* kStepRenderer = "making a renderer";
 inline constexpr const char* kStepLecture = "drawing the lecture's programs";
+// Its last step before the shader: the deadline counts from this line on.
+inline constexpr const char* kStepReady = "waiting for the shader";
 inline constexpr const char* kProbeFaultEnv = "LITSTREAM_PROBE_FAULT";
 
 // Sanitizer builds (CI's, scripts/sanitize.sh) reserve terabytes of address space for their
@@ -47,7 +50,10 @@ inline constexpr bool kSanitizedBuild = false;
 struct ProbeOptions {
   std::filesystem::path program;     // the litstream binary (/proc/self/exe)
   std::filesystem::path shader_dir;  // the lecture's shaders, as the server's renderer has them
-  std::chrono::milliseconds deadline{5000};
+  std::chrono::milliseconds deadline{5000};  // from the child's kStepReady on
+  // A child's start (its renderer, the lecture's programs), before the deadline counts: on a
+  // busy server it may take a while, and it is no verdict on the shader.
+  std::chrono::milliseconds ready_limit{30000};
   // Address space (0: no limit): llvmpipe needed under 512 MiB for these probes.
   std::size_t memory_bytes = kSanitizedBuild ? 0 : std::size_t(1) << 30;
   unsigned cpu_seconds = 20;  // every thread of the child together

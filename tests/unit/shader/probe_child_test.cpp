@@ -6,9 +6,15 @@
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <thread>
+#include <utility>
+#include <vector>
 
+#include "shader/child_process.hpp"
 #include "shader/probe_child.hpp"
 
 namespace litstream::shader {
@@ -111,6 +117,61 @@ TEST(ShaderProbe, AHangingChildIsKilledAtTheDeadline) {
   ASSERT_EQ(v.outcome, Outcome::TimedOut) << v.message;
   EXPECT_NE(v.message.find("took longer than 1 s"), std::string::npos) << v.message;
   EXPECT_NE(v.message.find("per-vertex Phong"), std::string::npos) << "names the step";
+}
+
+// A child that runs but is given no CPU (the server's own threads, here hogs at its priority,
+// take every core) is no verdict on the shader: the server says it is busy (a 503) rather
+// than refusing the student's code as too slow.
+TEST(ShaderProbe, AChildStarvedOfCpuAtItsDeadlineIsBusyNotAVerdict) {
+  ScopedEnv fault(kProbeFaultEnv, "spin");
+  std::atomic<bool> stop{false};
+  std::vector<std::thread> hogs;
+  for (unsigned i = 0; i < 2 * std::max(1u, std::thread::hardware_concurrency()); ++i)
+    hogs.emplace_back([&] {
+      while (!stop.load(std::memory_order_relaxed)) {
+      }
+    });
+  const auto v = run_probe(options(1s), own_lighting("  return uAmbientLightColor;"));
+  stop = true;
+  for (auto& h : hogs) h.join();
+  ASSERT_EQ(v.outcome, Outcome::Unavailable) << v.message;
+  EXPECT_NE(v.message.find("the server was too busy to try the shader in time"), std::string::npos)
+      << v.message;
+  EXPECT_NE(v.message.find("s for a CPU (it was "), std::string::npos) << v.message;
+  EXPECT_NE(v.message.find("retry shortly"), std::string::npos) << v.message;
+}
+
+// A child's start does not count against the deadline; one that never gets ready is no
+// verdict on the shader either.
+TEST(ShaderProbe, AChildThatIsNeverReadyForTheShaderIsNoVerdict) {
+  ScopedEnv fault(kProbeFaultEnv, "hang-start");
+  auto o = options(1s);
+  o.ready_limit = 1s;
+  const auto v = run_probe(o, own_lighting("  return uAmbientLightColor;"));
+  ASSERT_EQ(v.outcome, Outcome::Unavailable) << v.message;
+  EXPECT_NE(v.message.find("not ready for the shader within 1 s (it was drawing the lecture's"),
+            std::string::npos)
+      << v.message;
+}
+
+// The kernel's account of a child's time: one that spins ran, one that sleeps did not, and
+// neither waited for a CPU to speak of on its own.
+TEST(ShaderProbe, ATimedOutChildTellsWhetherItRanOrWaited) {
+  std::string why;
+  for (const auto& [script, spins] :
+       {std::pair{"while :; do :; done", true}, std::pair{"sleep 10", false}}) {
+    SCOPED_TRACE(script);
+    ChildLimits limits;
+    limits.nice = 0;
+    auto child = Child::spawn("/bin/sh", {"-c", script}, kSourceTree, limits, false, why);
+    ASSERT_TRUE(child) << why;
+    const ChildRun run = child->finish("", 500ms);
+    ASSERT_TRUE(run.timed_out);
+    ASSERT_TRUE(run.at_deadline.known) << "no /proc/PID/task/TID/schedstat";
+    if (spins) EXPECT_GT(run.at_deadline.ran, 100ms);
+    else EXPECT_LT(run.at_deadline.ran, 100ms);
+    EXPECT_FALSE(run.at_deadline.starved(500ms) && !spins) << "asleep is not starved";
+  }
 }
 
 TEST(ShaderProbe, ACrashingChildIsACrashNamedWithItsSignal) {
