@@ -29,6 +29,12 @@ add_test(NAME web_client.shader_presets
          COMMAND ${LITSTREAM_NODE} --test ${e2e_dir}/unit/shader_presets.test.mjs
          WORKING_DIRECTORY ${e2e_dir})
 set_tests_properties(web_client.shader_presets PROPERTIES LABELS "unit;web" TIMEOUT 60)
+# The Shader panel's DOM-free parts: the line diff, Tab indenting, what Apply sends and which
+# messages answer it, its REST calls.
+add_test(NAME web_client.shader_panel
+         COMMAND ${LITSTREAM_NODE} --test ${e2e_dir}/unit/shader_panel.test.mjs
+         WORKING_DIRECTORY ${e2e_dir})
+set_tests_properties(web_client.shader_panel PROPERTIES LABELS "unit;web" TIMEOUT 60)
 # The page's message types (web_client/js/messages.js) against the server's, which
 # protocol_types (tests/unit) prints from the C++ definitions; and no other module of the page
 # spells a message type itself.

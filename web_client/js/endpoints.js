@@ -23,6 +23,7 @@ export function endpoints(location, room) {
     params: http(room === 'default' ? 'api/params' : `${scoped}params`),
     frame: http(room === 'default' ? 'api/frame.jpg' : `${scoped}frame.jpg`),
     framePng: http(room === 'default' ? 'api/frame.png' : `${scoped}frame.png`),
+    shader: http(room === 'default' ? 'api/shader' : `${scoped}shader`),
     // The page takes only the meshes (and texture names) from scene.glb, which do not change with
     // the animation: at a fixed time the URL and its ETag stay the same while the scene moves,
     // so the browser's cache revalidates it (304) instead of loading it again.
