@@ -19,6 +19,7 @@ import { RestApi } from './rest-api.js';
 import { createRoomToken } from './room-token.js';
 import { showRoomFooter } from './room-footer.js';
 import { ServerLink } from './server-link.js';
+import { ShaderPanel } from './shader-panel.js';
 import { listenForShortcuts } from './shortcuts.js';
 import { createSnapshot } from './snapshot.js';
 import { StreamNumbers } from './stream-numbers.js';
@@ -113,6 +114,7 @@ function renderNumbers() {
 prefs.apply();
 panel.load();
 link.start();
+new ShaderPanel(document, { ep, token: token.get, link, prefs, storage: window.localStorage }).start();
 modes.set(renderModeFromLocation(window.location));
 setInterval(renderNumbers, 500);
 renderNumbers();

@@ -179,6 +179,8 @@ export class ServerLink {
     } else if (msg.type === FromServer.error && this.viewPending && ['/type', '/render', '/format'].includes(msg.path)) {
       this.viewSettled();  // a server that cannot send frame states
       this.on.viewRefused(String(msg.error ?? ''));
+    } else if (msg.type === FromServer.error && Array.isArray(msg.errors)) {
+      // A refused shader, with its errors at the student's lines: the Shader panel shows them.
     } else if (msg.type === FromServer.error && msg.retry_after_ms !== undefined) {
       this.sender.onRateLimited(msg.retry_after_ms);  // not the user's mistake: no message, a retry
     } else if (msg.type === FromServer.error) {

@@ -1,0 +1,284 @@
+// The Shader panel against the real server, in Chromium: a typed error is marked at the
+// student's own line of the right tab (lighting.glsl and deform.glsl), and the room keeps
+// drawing its last good shader (the server's frame is the same bytes); a preset goes live (the
+// server's frames change: toon leaves few shades); another viewer of the room follows, or is
+// offered the room's version over unapplied edits; Reset and the difference; the keys; the
+// layout at 1366x768 and on a phone.
+
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import {
+  getJson, patchJson, scaled, signatureDistance, until, viewPixels, waitForLive, withSession,
+} from './lib/harness.mjs';
+import { decodePng } from './lib/pictures.mjs';
+
+const ROOM = 'lab';
+const english = (page) => page.addInitScript(() => localStorage.setItem('litstream.lang', 'en'));
+
+const panel = (page) => page.evaluate(() => {
+  const p = document.querySelector('#shader-panel');
+  return { state: p.dataset.state, version: Number(p.dataset.version), status: document.querySelector('#shader-status').textContent };
+});
+
+async function waitForPanel(page, state, what = `the Shader panel to say "${state}"`) {
+  let last;
+  await until(async () => (last = await panel(page)).state === state, what, 30000)
+    .catch(async (err) => {
+      const errors = await page.evaluate(() => [...document.querySelectorAll('#shader-errors li')].map((li) => li.textContent));
+      err.message += ` (it says ${JSON.stringify(last)}; errors listed: ${JSON.stringify(errors)})`;
+      throw err;
+    });
+  return last;
+}
+
+const editorText = (page, file) => page.locator(`#shader-text-${file}`).inputValue();
+
+/** Types `typed` at the end of line `line` of `file`'s editor, with the keys a student uses. */
+async function typeAtEndOfLine(page, file, line, typed) {
+  await page.locator(`#shader-tab-${file}`).click();
+  await page.locator(`#shader-text-${file}`).focus();
+  await page.keyboard.press('Control+Home');
+  for (let k = 1; k < line; k++) await page.keyboard.press('ArrowDown');
+  await page.keyboard.press('End');
+  await page.keyboard.type(typed);
+}
+
+/** The gutter's marked lines of `file`: [{line, title}]. */
+const markedLines = (page, file) => page.evaluate((f) => [...document.querySelectorAll(`#shader-file-${f} .code-line-number.has-error`)]
+  .map((el) => ({ line: Number(el.dataset.line), title: el.title })), file);
+
+/** The error list's entries: [{file, line, text}]. */
+const listedErrors = (page) => page.evaluate(() => [...document.querySelectorAll('#shader-errors .shader-error')]
+  .map((b) => ({ file: b.dataset.file, line: Number(b.dataset.line), text: b.textContent })));
+
+async function framePng(server, t) {
+  const res = await fetch(`${server.url}/api/rooms/${ROOM}/frame.png?t=${t}`, { signal: AbortSignal.timeout(scaled(20000)) });
+  assert.equal(res.status, 200, 'frame.png');
+  return Buffer.from(await res.arrayBuffer());
+}
+
+/**
+ * How many colours the scene's pixels take (the background's excluded): the fewest distinct
+ * RGB values that cover 90% of them, and the share of the picture they fill.
+ */
+function shades(png) {
+  const { width, height, rgba } = decodePng(png);
+  const counts = new Map();
+  const background = (rgba[0] << 16) | (rgba[1] << 8) | rgba[2];
+  let scene = 0;
+  for (let p = 0; p < width * height; p++) {
+    const c = (rgba[p * 4] << 16) | (rgba[p * 4 + 1] << 8) | rgba[p * 4 + 2];
+    if (c === background) continue;
+    scene += 1;
+    counts.set(c, (counts.get(c) ?? 0) + 1);
+  }
+  const sorted = [...counts.values()].sort((a, b) => b - a);
+  let covered = 0;
+  let n = 0;
+  while (covered < 0.9 * scene) covered += sorted[n++];
+  return { colours: n, sceneShare: scene / (width * height) };
+}
+
+const shaderDoc = (server) => getJson(`${server.url}/api/rooms/${ROOM}/shader`);
+
+test('a typed error is marked at the student\'s line of its tab; the room keeps its last good shader', { timeout: scaled(180000) }, async () => {
+  await withSession(async ({ server, page }) => {
+    await waitForLive(page);
+    await waitForPanel(page, 'live');
+    const lecture = await getJson(`${server.url}/api/rooms/${ROOM}/shader`);
+    assert.equal(await editorText(page, 'lighting'), lecture.lighting.source, 'the panel holds the room\'s lighting.glsl');
+    assert.equal(await editorText(page, 'deform'), lecture.deform.source, 'and its deform.glsl');
+    const before = await framePng(server, 1.5);
+
+    // lighting.glsl line 20 (the lecture's `vec3 viewVectorEye = …;`) gets an undeclared name.
+    await typeAtEndOfLine(page, 'lighting', 20, ' brightness = 1.0;');
+    assert.equal((await panel(page)).state, 'edited');
+    await page.keyboard.press('Control+Enter');
+    const refused = await waitForPanel(page, 'refused');
+    assert.match(refused.status, /keeps drawing the last good shader \(version 1\)/);
+    assert.deepEqual((await markedLines(page, 'lighting')).map((m) => m.line), [20], 'the marker is at line 20 of lighting.glsl');
+    assert.match((await markedLines(page, 'lighting'))[0].title, /brightness/, 'its tooltip has the compiler\'s message');
+    assert.deepEqual(await markedLines(page, 'deform'), [], 'nothing marked in deform.glsl');
+    const listed = await listedErrors(page);
+    assert.ok(listed.length >= 1 && listed.every((e) => e.file === 'lighting' && e.line === 20), JSON.stringify(listed));
+    assert.match(listed[0].text, /lighting\.glsl line 20.*brightness/);
+    assert.match(await page.locator('#shader-tab-lighting').textContent(), /errors: \d/);
+
+    // The room still draws the lecture's shader: its version and its frame are unchanged.
+    const kept = await shaderDoc(server);
+    assert.equal(kept.version, 1);
+    assert.equal(kept.lighting.origin, 'lecture');
+    assert.ok((await framePng(server, 1.5)).equals(before), 'frame.png at the same t is the same bytes after the refusal');
+
+    // The listed error opens its line: the caret is on line 20.
+    await page.locator('#shader-errors .shader-error').first().click();
+    const caretLine = await page.evaluate(() => {
+      const ta = document.activeElement;
+      return ta.id === 'shader-text-lighting' ? ta.value.slice(0, ta.selectionStart).split('\n').length : null;
+    });
+    assert.equal(caretLine, 20);
+
+    // deform.glsl: the lighting back as it was, then an error at line 29 of the deformation.
+    await page.locator('#shader-text-lighting').fill(lecture.lighting.source);
+    await typeAtEndOfLine(page, 'deform', 29, ' missingName = 1.0;');
+    await page.locator('#shader-apply').click();
+    await until(async () => (await markedLines(page, 'deform')).length > 0, 'a marker in deform.glsl', 30000);
+    assert.equal((await panel(page)).state, 'refused');
+    assert.deepEqual((await markedLines(page, 'deform')).map((m) => m.line), [29], 'the marker is at line 29 of deform.glsl');
+    assert.match((await markedLines(page, 'deform'))[0].title, /missingName/);
+    assert.deepEqual(await markedLines(page, 'lighting'), [], 'lighting.glsl is clean now');
+    assert.ok((await listedErrors(page)).every((e) => e.file === 'deform' && e.line === 29));
+    assert.equal((await shaderDoc(server)).version, 1, 'still the lecture\'s shader');
+    assert.ok((await framePng(server, 1.5)).equals(before), 'and the same frame');
+  }, { path: `/?room=${ROOM}`, beforeLoad: english });
+});
+
+test('a preset goes live: the server\'s frames change, toon leaves few shades', { timeout: scaled(180000) }, async (t) => {
+  await withSession(async ({ server, page }) => {
+    await waitForLive(page);
+    await waitForPanel(page, 'live');
+    // A still, white, per-fragment scene without the light's marker: what is left is the lighting.
+    await patchJson(`${server.url}/api/rooms/${ROOM}/params`, {
+      texture: 'white', shading: 'fragment', light: { marker: false }, animation: { playing: false },
+    });
+    const lecture = shades(await framePng(server, 1));
+    await until(async () => (await viewPixels(page)).mean > 5, 'the still scene in #view');
+    await page.waitForTimeout(500);
+    const viewBefore = await viewPixels(page);
+
+    await page.locator('#shader-preset').selectOption('toon');
+    await page.locator('#shader-preset-load').click();
+    const { SHADER_PRESETS } = await import('../../web_client/js/shader-presets.js');
+    const toon = SHADER_PRESETS.find((p) => p.id === 'toon');
+    assert.equal(await editorText(page, 'lighting'), toon.lighting, 'the preset fills the lighting editor');
+    await page.locator('#shader-apply').click();
+    const applied = await waitForPanel(page, 'applied');
+    assert.equal(applied.version, 2);
+    const doc = await shaderDoc(server);
+    assert.equal(doc.lighting.origin, 'room');
+    assert.equal(doc.lighting.source, toon.lighting);
+
+    const after = shades(await framePng(server, 1));
+    t.diagnostic(`90% of the scene's pixels: ${lecture.colours} colours with the lecture's shader, ${after.colours} with toon`);
+    assert.ok(lecture.sceneShare > 0.05, `the scene fills ${lecture.sceneShare} of the picture`);
+    // Measured: 90% of the lecture's per-fragment Phong takes about 150 colours, toon's 4.
+    assert.ok(after.colours <= 12, `toon: 90% of the scene's pixels in ${after.colours} colours (lecture: ${lecture.colours})`);
+    assert.ok(lecture.colours >= 5 * after.colours, `the lecture's shading takes ${lecture.colours} colours, toon ${after.colours}`);
+    // The page's own picture (the server's JPEG frames) changed too.
+    await until(async () => signatureDistance(await viewPixels(page), viewBefore) > 2, 'the picture in #view to change', 20000);
+  }, { path: `/?room=${ROOM}`, beforeLoad: english });
+});
+
+test('another viewer follows the room\'s shader, or is offered it over unapplied edits; Reset', { timeout: scaled(180000) }, async () => {
+  await withSession(async ({ server, browser, page, pages }) => {
+    const other = await browser.newPage();
+    pages.push(other);
+    await english(other);
+    await other.goto(`${server.url}/?room=${ROOM}`);
+    await Promise.all([waitForLive(page), waitForLive(other)]);
+    await Promise.all([waitForPanel(page, 'live'), waitForPanel(other, 'live')]);
+    const { SHADER_PRESETS } = await import('../../web_client/js/shader-presets.js');
+    const preset = (id) => SHADER_PRESETS.find((p) => p.id === id);
+
+    // The first tab applies rim light: the second, with no edits, shows it.
+    await page.locator('#shader-preset').selectOption('rim');
+    await page.locator('#shader-preset-load').click();
+    await page.locator('#shader-apply').click();
+    await waitForPanel(page, 'applied');
+    await until(async () => (await editorText(other, 'lighting')) === preset('rim').lighting, 'the second tab to show rim light');
+    const seen = await waitForPanel(other, 'live');
+    assert.equal(seen.version, 2);
+    assert.match(seen.status, /version 2, the room’s own/);
+
+    // The second tab has unapplied edits when the first applies half-Lambert: they are kept,
+    // and the room's version is offered.
+    await typeAtEndOfLine(other, 'lighting', 1, ' (my note)');
+    const mine = await editorText(other, 'lighting');
+    await page.locator('#shader-preset').selectOption('half-lambert');
+    await page.locator('#shader-preset-load').click();
+    await page.locator('#shader-apply').click();
+    await waitForPanel(page, 'applied');
+    await until(() => other.locator('#shader-offer').isVisible(), 'the offer of the room\'s version');
+    assert.match(await other.locator('#shader-offer').textContent(), /changed the room’s shader \(version 3\)/);
+    assert.equal(await editorText(other, 'lighting'), mine, 'the edits are kept');
+    await other.locator('#shader-load-room').click();
+    assert.equal(await editorText(other, 'lighting'), preset('half-lambert').lighting);
+    assert.ok(await other.locator('#shader-offer').isHidden());
+
+    // Reset to the lecture's (after the confirmation): both tabs get the lecture's files.
+    page.once('dialog', (dialog) => dialog.accept());
+    await page.locator('#shader-reset').click();
+    await waitForPanel(page, 'applied');
+    const reset = await shaderDoc(server);
+    assert.equal(reset.lighting.origin, 'lecture');
+    assert.equal(reset.version, 4);
+    assert.equal(await editorText(page, 'lighting'), reset.lighting.source);
+    await until(async () => (await editorText(other, 'lighting')) === reset.lighting.source, 'the second tab back on the lecture\'s');
+  }, { path: `/?room=${ROOM}`, beforeLoad: english });
+});
+
+test('keys: Tab indents, Shift+Tab unindents, Escape then Tab leaves; the difference from the lecture\'s', { timeout: scaled(120000) }, async () => {
+  await withSession(async ({ page }) => {
+    await waitForPanel(page, 'live');
+    const ta = page.locator('#shader-text-lighting');
+    await ta.focus();
+    await page.keyboard.press('Control+Home');
+    await page.keyboard.press('Tab');
+    assert.ok((await editorText(page, 'lighting')).startsWith('  // The lecture'), 'Tab put two spaces in front');
+    assert.equal(await page.evaluate(() => document.activeElement.id), 'shader-text-lighting', 'and kept the focus');
+    await page.keyboard.press('Shift+Tab');
+    assert.ok((await editorText(page, 'lighting')).startsWith('// The lecture'), 'Shift+Tab took them off');
+    await page.keyboard.press('Escape');
+    await page.keyboard.press('Tab');
+    assert.notEqual(await page.evaluate(() => document.activeElement.id), 'shader-text-lighting', 'Escape, Tab: out of the box');
+    assert.ok((await editorText(page, 'lighting')).startsWith('// The lecture'), 'and no indent typed');
+
+    // The difference: a changed line is shown removed and added, marked by sign, not only colour.
+    await typeAtEndOfLine(page, 'lighting', 5, ' // mine');
+    await page.locator('#shader-diff-toggle').click();
+    await until(() => page.locator('#shader-diff .diff-add').count(), 'the difference');
+    const diff = await page.evaluate(() => ({
+      summary: document.querySelector('#shader-diff .diff-summary').textContent,
+      changed: [...document.querySelectorAll('#shader-diff .diff-add, #shader-diff .diff-del')].map((l) => l.textContent),
+    }));
+    assert.match(diff.summary, /lines added 1, removed 1/);
+    assert.deepEqual(diff.changed, ['5−removed: precision highp float;', '5+added: precision highp float; // mine']);
+  }, { beforeLoad: english });
+});
+
+// typing: the viewport while the editor has the caret (a phone's keyboard takes the rest).
+for (const { name, viewport, typing } of [
+  { name: '1366x768', viewport: { width: 1366, height: 768 }, typing: { width: 1366, height: 768 } },
+  { name: 'a phone (390x844)', viewport: { width: 390, height: 844 }, typing: { width: 390, height: 520 } },
+]) {
+  test(`layout at ${name}: the panel beside or under the picture, never over it`, { timeout: scaled(90000) }, async () => {
+    await withSession(async ({ page }) => {
+      await waitForPanel(page, 'live');
+      const box = (sel) => page.locator(sel).boundingBox();
+      const [view, shader] = [await box('#view'), await box('#shader-panel')];
+      const overlap = !(shader.x >= view.x + view.width || shader.x + shader.width <= view.x
+        || shader.y >= view.y + view.height || shader.y + shader.height <= view.y);
+      assert.ok(!overlap, `the panel ${JSON.stringify(shader)} and the picture ${JSON.stringify(view)} do not overlap`);
+      const editor = await box('#shader-text-lighting');
+      assert.ok(editor.width >= Math.min(300, viewport.width - 80), `the editor is ${editor.width} px wide`);
+      assert.equal(await page.evaluate(() => document.documentElement.scrollWidth <= window.innerWidth), true, 'no sideways scrolling of the page');
+      // In use (the caret in it, a phone's keyboard up), the whole editor is in sight below the
+      // picture, which stays in sight too (smaller, on a phone).
+      await page.locator('#shader-text-lighting').focus();
+      await page.setViewportSize(typing);
+      await page.locator('#shader-text-lighting').evaluate((el) => el.scrollIntoView({ block: 'end' }));
+      const seen = await page.evaluate(() => {
+        const r = document.querySelector('#shader-text-lighting').getBoundingClientRect();
+        const at = (y) => document.elementFromPoint(r.left + r.width / 2, y)?.id;
+        return { top: at(r.top + 4), bottom: at(Math.min(window.innerHeight, r.bottom) - 4), fits: r.top >= -1 && r.bottom <= window.innerHeight + 1 };
+      });
+      assert.deepEqual(seen, { top: 'shader-text-lighting', bottom: 'shader-text-lighting', fits: true },
+        'the editor shows whole, nothing over it');
+      const picture = await page.evaluate(() => {
+        const r = document.querySelector('#view').getBoundingClientRect();
+        return { height: r.height, inSight: r.top >= -1 && r.bottom <= window.innerHeight + 1 };
+      });
+      assert.ok(picture.inSight && picture.height > 80, `and the picture is in sight (${JSON.stringify(picture)})`);
+    }, { viewport, beforeLoad: english });
+  });
+}
