@@ -217,8 +217,8 @@ test('another viewer follows the room\'s shader, or is offered it over unapplied
   }, { path: `/?room=${ROOM}`, beforeLoad: english });
 });
 
-test('keys: Tab indents, Shift+Tab unindents, Escape then Tab leaves; the difference from the lecture\'s', { timeout: scaled(120000) }, async () => {
-  await withSession(async ({ page }) => {
+test('keys: Tab indents, Shift+Tab unindents, Escape then Tab leaves; the difference; a preset\'s params', { timeout: scaled(120000) }, async () => {
+  await withSession(async ({ server, page }) => {
     await waitForPanel(page, 'live');
     const ta = page.locator('#shader-text-lighting');
     await ta.focus();
@@ -243,6 +243,15 @@ test('keys: Tab indents, Shift+Tab unindents, Escape then Tab leaves; the differ
     }));
     assert.match(diff.summary, /lines added 1, removed 1/);
     assert.deepEqual(diff.changed, ['5−removed: precision highp float;', '5+added: precision highp float; // mine']);
+
+    // A preset that is a parameter too: per-fragment's Apply also sets shading to "fragment".
+    assert.equal((await getJson(`${server.url}/api/params`)).shading, 'vertex');
+    await page.locator('#shader-preset').selectOption('per-fragment');
+    assert.match(await page.locator('#shader-preset-hint').textContent(), /Apply also sets shading = "fragment"/);
+    await page.locator('#shader-preset-load').click();
+    await page.locator('#shader-apply').click();
+    await waitForPanel(page, 'applied');
+    await until(async () => (await getJson(`${server.url}/api/params`)).shading === 'fragment', 'shading "fragment" after the Apply');
   }, { beforeLoad: english });
 });
 

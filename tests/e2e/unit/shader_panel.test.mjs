@@ -207,3 +207,18 @@ test('the preset hint names the params an Apply also sets', async () => {
   assert.equal(titleOf(toon, 'en'), toon.title.en);
   assert.equal(titleOf(toon, 'both'), `${toon.title.ja} / ${toon.title.en}`);
 });
+
+test('every string of the panel is in Japanese and English', async () => {
+  const { STRINGS } = await load('i18n.js');
+  const sources = ['shader-panel.js', 'shader-errors-view.js', 'shader-preset-picker.js', 'diff-view.js'];
+  const keys = new Set();
+  for (const name of sources) {
+    for (const [, key] of (await readFile(new URL(name, web), 'utf8')).matchAll(/'(shader\.[a-z.-]+)'/g)) keys.add(key);
+  }
+  const page = await readFile(new URL('../index.html', web), 'utf8');
+  for (const [, key] of page.matchAll(/data-i18n(?:-aria)?="(shader\.[a-z.-]+)"/g)) keys.add(key);
+  for (const origin of ['lecture', 'room']) keys.add(`shader.origin.${origin}`);  // built from the origin
+  assert.ok(keys.size > 30, `${keys.size} keys found`);
+  const missing = [...keys].filter((k) => !STRINGS[k]?.ja || !STRINGS[k]?.en);
+  assert.deepEqual(missing, []);
+});
