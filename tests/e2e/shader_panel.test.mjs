@@ -233,6 +233,21 @@ test('keys: Tab indents, Shift+Tab unindents, Escape then Tab leaves; the differ
     assert.notEqual(await page.evaluate(() => document.activeElement.id), 'shader-text-lighting', 'Escape, Tab: out of the box');
     assert.ok((await editorText(page, 'lighting')).startsWith('// The lecture'), 'and no indent typed');
 
+    // The gutter keeps in step with the text: scrolled, and resized as with the handle.
+    const offBy = () => page.evaluate(() => {
+      const ta = document.querySelector('#shader-text-lighting');
+      const style = getComputedStyle(ta);
+      const line = parseFloat(style.lineHeight);
+      const top = ta.getBoundingClientRect().top + parseFloat(style.paddingTop) - ta.scrollTop;
+      return Math.max(...[...document.querySelectorAll('#shader-file-lighting .code-line-number')]
+        .map((n) => Math.abs(n.getBoundingClientRect().top - (top + (Number(n.dataset.line) - 1) * line))));
+    });
+    await ta.evaluate((el) => { el.scrollTop = 200; });
+    await until(async () => (await offBy()) < 0.5, 'the gutter to follow the scroll');
+    await ta.evaluate((el) => { el.style.height = '9rem'; el.scrollTop = el.scrollHeight; });
+    await until(async () => (await offBy()) < 0.5, 'the gutter to follow a resize');
+    assert.ok(await ta.evaluate((el) => el.scrollTop > 200), 'scrolled further in the smaller box');
+
     // The difference: a changed line is shown removed and added, marked by sign, not only colour.
     await typeAtEndOfLine(page, 'lighting', 5, ' // mine');
     await page.locator('#shader-diff-toggle').click();
