@@ -46,6 +46,7 @@ export function isShaderRefusal(msg, waiting) {
   if (!msg || typeof msg.error !== 'string') return false;
   if (Array.isArray(msg.errors)) return true;
   if (!waiting || msg.retry_after_ms !== undefined) return false;
+  if (msg.error.startsWith('render failed')) return false;  // the room's frames, not the Apply
   const path = String(msg.path ?? '');
   return (path === '' || path.startsWith('/lighting') || path.startsWith('/deform')) && /shader/i.test(msg.error);
 }

@@ -165,7 +165,7 @@ test('refusals: the 400\'s errors by file and line; which errors are the Apply\'
   assert.ok(isShaderRefusal(locked, true));
   assert.ok(!isShaderRefusal(locked, false), 'not waiting: not the panel\'s');
   assert.ok(!isShaderRefusal({ type: 'error', error: 'out of range', path: '/material/shininess' }, true));
-  assert.ok(!isShaderRefusal({ type: 'error', error: 'render failed: …', path: '' }, true));
+  assert.ok(!isShaderRefusal({ type: 'error', error: "render failed: the room's shader does not build: …", path: '' }, true));
   assert.ok(!isShaderRefusal({ type: 'error', error: 'too many messages', path: '', retry_after_ms: 500 }, true));
 });
 
