@@ -24,9 +24,10 @@ add_test(NAME web_client.class_render
          COMMAND ${LITSTREAM_NODE} --test ${e2e_dir}/unit/class_render.test.mjs
          WORKING_DIRECTORY ${e2e_dir})
 set_tests_properties(web_client.class_render PROPERTIES LABELS "unit;web" TIMEOUT 60)
-# The Shader panel's presets (shader-presets.js): the lecture's order, what the checker takes.
+# The Shader panel's presets (shader-presets.js): the lecture's order, what the checker takes;
+# the room's shader on the page (room-shader.js) and the browser view's rebuilds.
 add_test(NAME web_client.shader_presets
-         COMMAND ${LITSTREAM_NODE} --test ${e2e_dir}/unit/shader_presets.test.mjs
+         COMMAND ${LITSTREAM_NODE} --test ${e2e_dir}/unit/shader_presets.test.mjs ${e2e_dir}/unit/room_shader.test.mjs
          WORKING_DIRECTORY ${e2e_dir})
 set_tests_properties(web_client.shader_presets PROPERTIES LABELS "unit;web" TIMEOUT 60)
 # The page's message types (web_client/js/messages.js) against the server's, which

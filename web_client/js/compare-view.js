@@ -1,7 +1,9 @@
 // Compare mode's panel (#compare): the server's lossless frame at the time of the frame the page
 // drew (GET …/frame.png?t=), beside the page's own frame, with the difference image, the PSNR
 // and the share of pixels off by more than 3/255. Refreshed at most every MIN_INTERVAL_MS, one
-// comparison at a time, and only with a server frame of the same params version.
+// comparison at a time, and only with a server frame of the same params version, drawn while
+// the page's programs are those of the room's newest shader (frame.png names no shader
+// version: right after a change the server may be one step ahead of the page for a frame).
 
 import { compareRgba, formatPsnr, formatShare } from './image-compare.js';
 import { fill, STRINGS } from './i18n.js';
@@ -15,10 +17,11 @@ export class CompareView {
    * @param {string} o.framePng  the room's frame.png address
    * @param {import('./live-view.js').LiveView} o.view
    * @param {() => string} o.lang
+   * @param {() => boolean} [o.current]  false while the page's programs are not the room's newest shader
    * @param {typeof fetch} [o.fetch]
    */
-  constructor(doc, { framePng, view, lang, fetch = (...a) => globalThis.fetch(...a) }) {
-    Object.assign(this, { framePng, view, lang, fetch });
+  constructor(doc, { framePng, view, lang, current = () => true, fetch = (...a) => globalThis.fetch(...a) }) {
+    Object.assign(this, { framePng, view, lang, current, fetch });
     const $ = (sel) => doc.querySelector(sel);
     this.section = $('#compare');
     this.canvases = { server: $('#compare-server'), browser: $('#compare-browser'), diff: $('#compare-diff') };
@@ -56,6 +59,10 @@ export class CompareView {
   async run() {
     const state = this.view.lastState;
     if (!state || this.view.drawnBy !== 'browser') return;
+    if (!this.current()) {
+      this.note('compare.shader');  // the next frame, drawn with the new programs, tries again
+      return;
+    }
     this.busy = true;
     this.lastStart = performance.now();
     try {

@@ -28,6 +28,8 @@ export function endpoints(location, room) {
     // so the browser's cache revalidates it (304) instead of loading it again.
     sceneGlb: http(room === 'default' ? 'api/scene.glb?t=0' : `${scoped}scene.glb?t=0`),
     shaders: http('shaders/'),
+    // The room's own lighting.glsl / deform.glsl (or the lecture's), GET / PUT / DELETE.
+    shader: http(room === 'default' ? 'api/shader' : `${scoped}shader`),
     texture: (name) => http(`textures/${encodeURIComponent(name)}`),
     mjpeg: http(room === 'default' ? 'stream.mjpg' : `${scoped}stream.mjpg`),
     websocket: ws.href,

@@ -63,7 +63,7 @@ const link = new ServerLink({
   onClass: (msg) => { teacher.set(msg); modes.followClass(msg.render); },
 });
 const modes = new RenderModes(document, {
-  ep, schema: () => api.schema(), store, view, link, lang, location: window.location,
+  ep, schema: () => api.schema(), store, shader: link.shader, view, link, lang, location: window.location,
   onFallback: (message) => toast.show(message, '', 'error.render'),
   onDrawTime: (ms) => numbers.setDrawTime(ms),
 });

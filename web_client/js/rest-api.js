@@ -69,6 +69,16 @@ export class RestApi {
     return { outcome: 'applied', doc: body, version: versionOf(res) };
   }
 
+  /**
+   * The room's shader: {lighting: {source, origin}, deform: {source, origin}, version[, fallback]}
+   * (GET …/shader); throws with the HTTP status when refused.
+   */
+  async shader() {
+    const res = await this.fetch(this.endpoints.shader, { cache: 'no-store' });
+    if (!res.ok) throw new Error(`GET shader: HTTP ${res.status}`);
+    return res.json();
+  }
+
   /** The room's current frame as a JPEG Blob; throws with the HTTP status when refused. */
   async frame() {
     const res = await this.fetch(this.endpoints.frame, { cache: 'no-store' });

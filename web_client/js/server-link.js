@@ -4,6 +4,7 @@
 
 import { FromServer, authMessage, paramsMessage, viewMessage } from './messages.js';
 import { PatchSender } from './patch-sender.js';
+import { RoomShader } from './room-shader.js';
 
 const POLL_MS = 2000;  // how often params are read over REST while on MJPEG
 // A "view" message unanswered this long is sent again: like any message it may have been
@@ -42,6 +43,8 @@ export class ServerLink {
     onState = () => {}, onView = () => {}, onViewRefused = () => {}, onClass = () => {}, senderOptions = {}, viewRetryMs = VIEW_RETRY_MS,
   }) {
     Object.assign(this, { connection, api, store, token, view, mjpeg });
+    // The room's shader as last heard: "shader" messages, or GET …/shader when first asked for.
+    this.shader = new RoomShader(() => api.shader());
     this.on = {
       status: onStatus, open: onOpen, picture: onPicture, serverStats: onServerStats, error: onError,
       authRefused: onAuthRefused, state: onState, view: onView, viewRefused: onViewRefused, class: onClass,
@@ -171,6 +174,8 @@ export class ServerLink {
       this.on.serverStats(msg);
     } else if (msg.type === FromServer.class) {
       this.on.class(msg);
+    } else if (msg.type === FromServer.shader) {
+      this.shader.set(msg);
     } else if (msg.type === FromServer.auth) {
       if (!msg.ok) this.on.authRefused();
     } else if (msg.type === FromServer.view) {

@@ -149,7 +149,9 @@ and the highlight either on or off, as in a cartoon.`, TO_LIGHT + VIEW + `  cons
     description: { ja: '輪郭が光る: 視線に垂直な面ほど明るい', en: 'A glowing outline: brighter where the surface turns away from the eye' },
     lighting: lighting(`
 Beyond the lecture, rim light: the lecture's Phong plus a glow along the outline, where the
-surface turns away from the eye: (1 - max(n.v, 0))^3, in the specular light's colour.`, TO_LIGHT + VIEW + LAMBERT + PHONG + `  float rimLightWeighting = pow(1.0 - max(dot(normalEye, viewVectorEye), 0.0), 3.0);
+surface turns away from the eye: (1 - max(n.v, 0))^3, in the specular light's colour at half
+strength (at full strength the outline is plain white wherever the light also falls).`, TO_LIGHT + VIEW + LAMBERT + PHONG + `  const float rimStrength = 0.5;
+  float rimLightWeighting = rimStrength * pow(1.0 - max(dot(normalEye, viewVectorEye), 0.0), 3.0);
   return ${AMBIENT_TERM} +
          ${DIFFUSE_TERM} +
          ${SPECULAR_TERM} +

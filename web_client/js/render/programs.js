@@ -63,17 +63,44 @@ export async function fetchShaderSources(base, fetchFn = (...a) => globalThis.fe
  * A room's own lighting.glsl or deform.glsl is passed in `sources` under the same name.
  */
 export function createPrograms(gl, sources) {
-  const vertexIncludes = VERTEX_INCLUDES.map((name) => sources[name]);
-  const fragmentIncludes = FRAGMENT_INCLUDES.map((name) => sources[name]);
-  const scene = VARIANTS.map((defines) => link(gl,
-    compile(gl, gl.VERTEX_SHADER, 'scene.vert', spliceShader(sources['scene.vert'], defines, vertexIncludes), VERTEX_INCLUDES),
-    compile(gl, gl.FRAGMENT_SHADER, 'scene.frag', spliceShader(sources['scene.frag'], defines, fragmentIncludes), FRAGMENT_INCLUDES),
-    'scene.vert + scene.frag'));
+  const scene = createScenePrograms(gl, sources);
   const marker = link(gl,
     compile(gl, gl.VERTEX_SHADER, 'marker.vert', sources['marker.vert']),
     compile(gl, gl.FRAGMENT_SHADER, 'marker.frag', sources['marker.frag']),
     'marker.vert + marker.frag');
   return { scene, marker };
+}
+
+/**
+ * The four scene programs alone (what a room's own lighting.glsl / deform.glsl changes), in
+ * variantIndex() order. Throws "file:line: …" on an error, having deleted what it made.
+ */
+export function createScenePrograms(gl, sources) {
+  const vertexIncludes = VERTEX_INCLUDES.map((name) => sources[name]);
+  const fragmentIncludes = FRAGMENT_INCLUDES.map((name) => sources[name]);
+  const made = [];
+  try {
+    for (const defines of VARIANTS) {
+      const vs = compile(gl, gl.VERTEX_SHADER, 'scene.vert', spliceShader(sources['scene.vert'], defines, vertexIncludes), VERTEX_INCLUDES);
+      let fs;
+      try {
+        fs = compile(gl, gl.FRAGMENT_SHADER, 'scene.frag', spliceShader(sources['scene.frag'], defines, fragmentIncludes), FRAGMENT_INCLUDES);
+      } catch (err) {
+        gl.deleteShader(vs);  // a student may try many: nothing left behind
+        throw err;
+      }
+      made.push(link(gl, vs, fs, 'scene.vert + scene.frag'));
+    }
+  } catch (err) {
+    deletePrograms(gl, made);
+    throw err;
+  }
+  return made;
+}
+
+/** Frees programs made by createScenePrograms(). */
+export function deletePrograms(gl, programs) {
+  for (const { program } of programs) gl.deleteProgram(program);
 }
 
 function compile(gl, type, file, text, includes = []) {
@@ -94,7 +121,10 @@ function link(gl, vs, fs, what) {
   gl.attachShader(program, fs);
   gl.linkProgram(program);
   if (!gl.getProgramParameter(program, gl.LINK_STATUS) && !gl.isContextLost()) {
-    throw new Error(`${what}: shader link error:\n${(gl.getProgramInfoLog(program) ?? '').trim()}`);
+    const log = (gl.getProgramInfoLog(program) ?? '').trim();
+    for (const s of [vs, fs]) gl.deleteShader(s);
+    gl.deleteProgram(program);
+    throw new Error(`${what}: shader link error:\n${log}`);
   }
   gl.detachShader(program, vs);
   gl.detachShader(program, fs);

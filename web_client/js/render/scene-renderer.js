@@ -50,10 +50,12 @@ export class SceneRenderer {
   }
 
   /**
-   * Draws `state` with `params` (the document of the state's version) into the canvas.
-   * False when its texture is still loading (nothing drawn); throws on a mesh it does not know.
+   * Draws `state` with `params` (the document of the state's version) into the canvas, with
+   * the scene programs `scenePrograms` (the room's by default; the side by side view passes
+   * the lecture's). False when its texture is still loading (nothing drawn); throws on a mesh
+   * it does not know.
    */
-  draw(state, params) {
+  draw(state, params, scenePrograms = this.programs.scene) {
     const gl = this.gl;
     const texture = this.textures.get(state.texture);
     if (!texture) return false;
@@ -67,7 +69,7 @@ export class SceneRenderer {
     gl.frontFace(gl.CCW);
     gl.activeTexture(gl.TEXTURE0);
     gl.bindTexture(gl.TEXTURE_2D, texture);
-    const scene = this.programs.scene[variantIndex(params)];
+    const scene = scenePrograms[variantIndex(params)];
     let current = null;
     for (const d of state.draws) {
       const mesh = this.meshes.get(d.mesh);
