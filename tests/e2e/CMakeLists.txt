@@ -40,7 +40,8 @@ set_tests_properties(web_client.protocol PROPERTIES LABELS "unit;web" TIMEOUT 60
                      ENVIRONMENT "LITSTREAM_PROTOCOL_TYPES=$<TARGET_FILE:protocol_types>")
 
 # browser_*: the page draws the scene itself (WebGL 2 on SwiftShader): its pixels against the
-# server's, the Server / Browser / Compare switch, and the fallbacks to server frames.
+# server's, the Server / Browser / Compare switch, and the fallbacks to server frames;
+# shader_render: the same for a room's own shader (the eight presets), and side by side.
 # A suite's time limit is a guard against a hang: about six times what a suite takes against
 # the plain server; against a sanitized server (several times slower, its tests' waits and
 # time limits scaled by LITSTREAM_TEST_SLOWDOWN) on a loaded machine, more.
@@ -49,7 +50,8 @@ if(LITSTREAM_SANITIZE)
   set(e2e_timeout 1200)
 endif()
 foreach(suite view controls recovery fallback scene_glb browser_render browser_modes browser_fallback
-              class teacher teacher_sizes class_render tiers)
+              class teacher teacher_sizes class_render tiers
+              shader_render)
   add_test(NAME e2e.${suite}
            COMMAND ${LITSTREAM_NODE} --test --test-concurrency=1 ${e2e_dir}/${suite}.test.mjs
            WORKING_DIRECTORY ${e2e_dir})

@@ -331,11 +331,11 @@ test('?room=lab1&render=compare: that room compared; labels in ja/en; snapshot (
     assert.ok(compared.psnr >= 40 && compared.off <= 0.01, "the room's own server frame");
 
     await page.locator('[data-lang="en"]').click();
-    assert.deepEqual(await page.locator('#render-switch button').allTextContents(), ['Server', 'Browser', 'Compare']);
+    assert.deepEqual(await page.locator('#render-switch button:not([hidden])').allTextContents(), ['Server', 'Browser', 'Compare']);
     assert.equal(await page.getAttribute('#view', 'aria-label'), 'The scene, rendered in this browser');
     assert.match(await page.locator('#compare h2').textContent(), /Server and browser compared/);
     await page.locator('[data-lang="ja"]').click();
-    assert.deepEqual(await page.locator('#render-switch button').allTextContents(), ['サーバー', 'ブラウザー', '比較']);
+    assert.deepEqual(await page.locator('#render-switch button:not([hidden])').allTextContents(), ['サーバー', 'ブラウザー', '比較']);
 
     await page.locator('#view').focus();
     const [download] = await Promise.all([page.waitForEvent('download', { timeout: scaled(15000) }), page.keyboard.press('s')]);

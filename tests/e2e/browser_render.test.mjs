@@ -8,7 +8,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { closeness, decodePng, viewRgba } from './lib/pictures.mjs';
-import { WEBGL_ARGS, getJson, until, withSession, scaled, waitForLive } from './lib/harness.mjs';
+import { WEBGL_ARGS, getJson, patchVersion, until, withSession, scaled, waitForLive } from './lib/harness.mjs';
 
 const web = new URL('../../web_client/js/', import.meta.url);
 const { Glb } = await import(new URL('render/glb.js', web).href);
@@ -25,18 +25,6 @@ const CASES = [
 ];
 const MIN_WITHIN = 0.99;  // of the pixels within 3/255 in every channel
 const MIN_PSNR = 40;      // dB
-
-/** PATCH over REST; the new params version (from the answer's header). */
-async function patchVersion(url, patch) {
-  const res = await fetch(`${url}/api/params`, {
-    method: 'PATCH',
-    headers: { 'Content-Type': 'application/merge-patch+json' },
-    body: JSON.stringify(patch),
-    signal: AbortSignal.timeout(scaled(10000)),
-  });
-  assert.equal(res.status, 200, `PATCH ${JSON.stringify(patch)}: ${await res.text()}`);
-  return Number(res.headers.get('X-Litstream-Version'));
-}
 
 /** What #view shows: who drew it and the frame's seq, version and time (exact, as a string). */
 function drawnFrame(page) {

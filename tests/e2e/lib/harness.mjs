@@ -228,6 +228,18 @@ export async function patchJson(url, patch) {
   return body;
 }
 
+/** PATCHes the default room's params over REST (200 expected); the new params version, from the answer's header. */
+export async function patchVersion(url, patch) {
+  const res = await fetch(`${url}/api/params`, {
+    method: 'PATCH',
+    headers: { 'Content-Type': 'application/merge-patch+json' },
+    body: JSON.stringify(patch),
+    signal: AbortSignal.timeout(scaled(10000)),
+  });
+  assert.equal(res.status, 200, `PATCH ${JSON.stringify(patch)}: ${await res.text()}`);
+  return Number(res.headers.get('X-Litstream-Version'));
+}
+
 /** How many frames the page has drawn into #view. */
 export function framesDrawn(page) {
   return page.evaluate(() => Number(document.querySelector('#view').dataset.frames || 0));
