@@ -24,9 +24,10 @@ add_test(NAME web_client.class_render
          COMMAND ${LITSTREAM_NODE} --test ${e2e_dir}/unit/class_render.test.mjs
          WORKING_DIRECTORY ${e2e_dir})
 set_tests_properties(web_client.class_render PROPERTIES LABELS "unit;web" TIMEOUT 60)
-# The Shader panel's presets (shader-presets.js): the lecture's order, what the checker takes.
+# The Shader panel's presets (shader-presets.js): the lecture's order, what the checker takes;
+# the room's shader on the page (room-shader.js) and the browser view's rebuilds.
 add_test(NAME web_client.shader_presets
-         COMMAND ${LITSTREAM_NODE} --test ${e2e_dir}/unit/shader_presets.test.mjs
+         COMMAND ${LITSTREAM_NODE} --test ${e2e_dir}/unit/shader_presets.test.mjs ${e2e_dir}/unit/room_shader.test.mjs
          WORKING_DIRECTORY ${e2e_dir})
 set_tests_properties(web_client.shader_presets PROPERTIES LABELS "unit;web" TIMEOUT 60)
 # The Shader panel's DOM-free parts: the line diff, Tab indenting, what Apply sends and which
@@ -45,7 +46,8 @@ set_tests_properties(web_client.protocol PROPERTIES LABELS "unit;web" TIMEOUT 60
                      ENVIRONMENT "LITSTREAM_PROTOCOL_TYPES=$<TARGET_FILE:protocol_types>")
 
 # browser_*: the page draws the scene itself (WebGL 2 on SwiftShader): its pixels against the
-# server's, the Server / Browser / Compare switch, and the fallbacks to server frames.
+# server's, the Server / Browser / Compare switch, and the fallbacks to server frames;
+# shader_render: the same for a room's own shader (the eight presets), and side by side.
 # A suite's time limit is a guard against a hang: about six times what a suite takes against
 # the plain server; against a sanitized server (several times slower, its tests' waits and
 # time limits scaled by LITSTREAM_TEST_SLOWDOWN) on a loaded machine, more.
@@ -55,7 +57,7 @@ if(LITSTREAM_SANITIZE)
 endif()
 foreach(suite view controls recovery fallback scene_glb browser_render browser_modes browser_fallback
               class teacher teacher_sizes class_render tiers
-              shader_panel)
+              shader_panel shader_render)
   add_test(NAME e2e.${suite}
            COMMAND ${LITSTREAM_NODE} --test --test-concurrency=1 ${e2e_dir}/${suite}.test.mjs
            WORKING_DIRECTORY ${e2e_dir})
