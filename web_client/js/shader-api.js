@@ -1,7 +1,7 @@
-// The room's shader over REST, for the Shader panel: GET /api/rooms/{room}/shader (the room's
-// files at start and after a reconnect), PUT and DELETE (an Apply or a reset while the
-// WebSocket does not get through) and the lecture's own files (/shaders/lighting.glsl, the
-// reference of "Show the difference"). DOM-free: fetch is injectable.
+// The Shader panel's writes over REST: PUT and DELETE /api/rooms/{room}/shader (an Apply or a
+// reset while the WebSocket does not get through), and the lecture's own files
+// (/shaders/lighting.glsl, the reference of "Show the difference"); the room's shader is read
+// with RestApi.shader(). DOM-free: fetch is injectable.
 
 export class ShaderApi {
   /**
@@ -13,13 +13,6 @@ export class ShaderApi {
     this.endpoints = endpoints;
     this.token = token;
     this.fetch = fetch;
-  }
-
-  /** The room's shader document; throws when the server does not give one. */
-  async get() {
-    const res = await this.fetch(this.endpoints.shader, { cache: 'no-store' });
-    if (!res.ok) throw new Error(`HTTP ${res.status}`);
-    return res.json();
   }
 
   /** The text of the lecture's file `name` ("lighting" or "deform"); throws when it cannot be read. */

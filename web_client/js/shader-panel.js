@@ -1,8 +1,8 @@
 // The Shader panel (#shader-panel): the room's lighting.glsl and deform.glsl in two editor
 // tabs, the starting points, Apply, Reset to the lecture's and Show the difference. It reads
-// the room's shader at start and after every reconnect (GET …/shader), follows the "shader"
-// messages of the room's WebSocket, and applies over it ({"type":"shader",…}; PUT when the
-// WebSocket does not get through). A refusal's errors go to the student's own lines; a change
+// the room's shader at start and after every reconnect (GET …/shader, into the page's store
+// of it, room-shader.js), follows that store (the "shader" messages of the room's WebSocket),
+// and applies over the WebSocket ({"type":"shader",…}; PUT when it does not get through). A refusal's errors go to the student's own lines; a change
 // by another viewer replaces the editors' text unless the student has unapplied edits, when
 // the panel offers the room's version instead.
 
@@ -28,8 +28,8 @@ export class ShaderPanel {
    * @param {object} o
    * @param {ReturnType<import('./endpoints.js').endpoints>} o.ep  the room's paths
    * @param {() => string} o.token  the room's token (for a PUT when the WebSocket is down)
-   * @param {import('./server-link.js').ServerLink} o.link  its WebSocket carries the shader;
-   *        its edit() the params patch of a preset
+   * @param {import('./server-link.js').ServerLink} o.link  its WebSocket carries the shader,
+   *        its `shader` holds the room's as last heard, its edit() sends a preset's params
    * @param {import('./preferences.js').Preferences} o.prefs  the page's language, followed
    * @param {Storage} [o.storage]  remembers whether the panel is folded
    * @param {(message: string) => boolean} [o.confirm]  asks before the room's own shader is dropped
@@ -37,7 +37,7 @@ export class ShaderPanel {
   constructor(doc, { ep, token, link, prefs, storage, confirm = (m) => window.confirm(m) }) {
     const connection = link.connection;
     const lang = () => prefs.lang;
-    Object.assign(this, { connection, lang, storage, confirm });
+    Object.assign(this, { connection, link, lang, storage, confirm });
     this.api = new ShaderApi(ep, { token });
     this.edit = (patch) => link.edit(patch);
     prefs.onLanguage(() => this.setLanguage());
@@ -53,6 +53,7 @@ export class ShaderPanel {
     this.state = { key: 'shader.loading' };  // what the status line says: a key and its values
     this.presetParams = null;  // the params patch of the preset in the lighting editor
     this.sentTexts = null;     // the editors' texts when the Apply in flight went out
+    this.reading = false;      // a GET's answer is going into link.shader
     this.answerTimer = 0;
     this.diffTimer = 0;
     this.editors = Object.fromEntries(FILES.map((file) => [file, new CodeEditor($(`#shader-file-${file}`), {
@@ -77,6 +78,10 @@ export class ShaderPanel {
     $('#shader-load-room').addEventListener('click', () => this.loadRoom());
     this.diffToggle.addEventListener('click', () => this.toggleDiff());
     this.setUpFold($('#shader-fold'), $('#shader-body'));
+    link.shader.onChange((msg) => {
+      const doc = shaderDocument(msg);
+      if (doc && !this.reading) this.receive(doc);
+    });
     connection.addEventListener('message', (e) => this.onMessage(e.detail));
     connection.addEventListener('state', (e) => {
       if (e.detail.state !== 'open') return;
@@ -99,9 +104,13 @@ export class ShaderPanel {
   async read() {
     const since = this.session.heard;
     try {
-      const doc = shaderDocument(await this.api.get());
+      const answer = await this.link.api.shader();
+      const doc = shaderDocument(answer);
       if (!doc) throw new Error('not a shader document');
       this.receive(doc, { since });
+      // The page's store takes it too (when newer than what it holds), without telling the panel again.
+      this.reading = true;
+      try { this.link.shader.set(answer); } finally { this.reading = false; }
     } catch (err) {
       if (!this.session.room) this.say('shader.load-failed', { error: String(err?.message ?? err) });
     }
@@ -111,16 +120,14 @@ export class ShaderPanel {
     return Object.fromEntries(FILES.map((file) => [file, this.editors[file].value]));
   }
 
+  /** The room's WebSocket: the errors that refuse an Apply ("shader" messages come through link.shader). */
   onMessage(msg) {
-    if (!msg || typeof msg !== 'object') return;
-    if (msg.type === FromServer.shader) {
-      const doc = shaderDocument(msg);
-      if (doc) this.receive(doc);
-    } else if (msg.type === FromServer.error && this.session.sent && msg.retry_after_ms !== undefined) {
+    if (!msg || msg.type !== FromServer.error) return;
+    if (this.session.sent && msg.retry_after_ms !== undefined) {
       this.session.refused();
       this.settle();
       this.say('shader.rate');
-    } else if (msg.type === FromServer.error && isShaderRefusal(msg, Boolean(this.session.sent))) {
+    } else if (isShaderRefusal(msg, Boolean(this.session.sent))) {
       this.refuse(msg.error, Array.isArray(msg.errors) ? msg.errors : []);
     }
   }

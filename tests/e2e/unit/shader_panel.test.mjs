@@ -169,10 +169,9 @@ test('refusals: the 400\'s errors by file and line; which errors are the Apply\'
   assert.ok(!isShaderRefusal({ type: 'error', error: 'too many messages', path: '', retry_after_ms: 500 }, true));
 });
 
-test('REST: GET, PUT with the token, DELETE, the lecture\'s files; a 400\'s errors come back', async () => {
+test('REST: PUT with the token, DELETE, the lecture\'s files; a 400\'s errors come back', async () => {
   const calls = [];
   const answers = [
-    { status: 200, body: doc('a', 'b', 1) },
     { status: 400, body: { error: 'the shader was not applied', errors: [{ file: 'lighting', line: 2, column: 1, message: 'x' }] } },
     { status: 200, body: doc('L', 'D', 2, ['lecture', 'lecture']) },
     { status: 200, text: 'lecture text' },
@@ -183,19 +182,18 @@ test('REST: GET, PUT with the token, DELETE, the lecture\'s files; a 400\'s erro
     return { ok: a.status < 400, status: a.status, json: async () => a.body, text: async () => a.text };
   };
   const api = new ShaderApi({ shader: 'http://h/api/rooms/r/shader', shaders: 'http://h/shaders/' }, { token: () => 'tok', fetch });
-  assert.equal((await api.get()).version, 1);
   const refused = await api.put({ lighting: 'bad' });
   assert.deepEqual(refused, { ok: false, status: 400, error: 'the shader was not applied', errors: [{ file: 'lighting', line: 2, column: 1, message: 'x' }] });
-  assert.equal(calls[1].init.method, 'PUT');
-  assert.equal(calls[1].init.headers.Authorization, 'Bearer tok');
-  assert.equal(calls[1].init.headers['Content-Type'], 'application/json');
-  assert.deepEqual(JSON.parse(calls[1].init.body), { lighting: 'bad' });
+  assert.equal(calls[0].init.method, 'PUT');
+  assert.equal(calls[0].init.headers.Authorization, 'Bearer tok');
+  assert.equal(calls[0].init.headers['Content-Type'], 'application/json');
+  assert.deepEqual(JSON.parse(calls[0].init.body), { lighting: 'bad' });
   const reset = await api.remove();
   assert.ok(reset.ok);
-  assert.equal(calls[2].init.method, 'DELETE');
-  assert.equal(calls[2].init.body, undefined);
+  assert.equal(calls[1].init.method, 'DELETE');
+  assert.equal(calls[1].init.body, undefined);
   assert.equal(await api.lecture('lighting'), 'lecture text');
-  assert.equal(calls[3].url, 'http://h/shaders/lighting.glsl');
+  assert.equal(calls[2].url, 'http://h/shaders/lighting.glsl');
 });
 
 test('the preset hint names the params an Apply also sets', async () => {
