@@ -46,7 +46,11 @@ export class ShaderPresetPicker {
     });
     const preset = this.chosen;
     fill(this.hint, preset.description, lang);
-    if (preset.params) this.hint.append(' ', text('shader.preset.params', lang, { patch: describePatch(preset.params) }));
+    if (preset.params) {
+      this.hint.append(Object.assign(document.createElement('span'), {
+        className: 'preset-params', textContent: text('shader.preset.params', lang, { patch: describePatch(preset.params) }),
+      }));
+    }
   }
 }
 
