@@ -203,6 +203,7 @@ export const STRINGS = {
   'shader.diff.added': { ja: '追加', en: 'added' },
   'shader.diff.removed': { ja: '削除', en: 'removed' },
   'shader.diff.skipped': { ja: '… 変更のない {n} 行 …', en: '… {n} unchanged lines …' },
+  'shader.diff.loading': { ja: '講義の {file} を読み込み中…', en: 'Reading the lecture’s {file}…' },
   'shader.diff.failed': { ja: '講義の {file} を読めません', en: 'Cannot read the lecture’s {file}' },
   'shader.errors': { ja: 'エラー (押すとその行へ)', en: 'Errors (press one to go to its line)' },
   'shader.error.line': { ja: '{file} {line} 行目', en: '{file} line {line}' },

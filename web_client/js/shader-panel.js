@@ -54,6 +54,8 @@ export class ShaderPanel {
     this.presetParams = null;  // the params patch of the preset in the lighting editor
     this.sentTexts = null;     // the editors' texts when the Apply in flight went out
     this.reading = false;      // a GET's answer is going into link.shader
+    this.lectureReads = {};    // the lecture's files being read, by name
+    this.preparing = false;    // an Apply waits for the lecture's text
     this.answerTimer = 0;
     this.diffTimer = 0;
     this.editors = Object.fromEntries(FILES.map((file) => [file, new CodeEditor($(`#shader-file-${file}`), {
@@ -90,15 +92,26 @@ export class ShaderPanel {
     });
   }
 
-  /** Reads the room's shader and the lecture's files; again with every reconnect. */
+  /** Reads the room's shader; again with every reconnect. */
   start() {
     this.read();
-    for (const file of FILES.filter((f) => this.session.lecture[f] === undefined)) {
-      this.api.lecture(file).then((source) => {
-        this.session.lecture[file] = source;
-        this.renderDiff();
-      }, () => {});  // the diff says it cannot read them
-    }
+  }
+
+  /**
+   * The lecture's text of `file`: known from the room's document while the room draws the
+   * lecture's file (the common case: no request), else read once from /shaders/ when first
+   * needed (the difference, an Apply); tried again after a failure.
+   */
+  lectureText(file) {
+    if (this.session.lecture[file] !== undefined) return Promise.resolve(this.session.lecture[file]);
+    this.lectureReads[file] ??= this.api.lecture(file).then((source) => {
+      this.session.lecture[file] = source;
+      return source;
+    }, (err) => {
+      delete this.lectureReads[file];
+      throw err;
+    });
+    return this.lectureReads[file];
   }
 
   async read() {
@@ -205,8 +218,13 @@ export class ShaderPanel {
   }
 
   /** Apply: the edited files go to the room (over the WebSocket, else PUT). */
-  apply() {
-    if (this.session.sent || !this.session.room) return;
+  async apply() {
+    if (this.session.sent || !this.session.room || this.preparing) return;
+    // Whether an edited file is the lecture's text again needs the lecture's text.
+    this.preparing = true;
+    const edited = this.session.edited(this.texts());
+    await Promise.all(edited.map((file) => this.lectureText(file).catch(() => null)));
+    this.preparing = false;
     const request = this.session.request(this.texts());
     if (request) {
       this.send(request);
@@ -328,7 +346,10 @@ export class ShaderPanel {
     const lecture = this.session.lecture[file];
     const lang = this.lang();
     if (lecture === undefined) {
-      this.diffBox.textContent = text('shader.diff.failed', lang, { file: FILE_NAMES[file] });
+      this.diffBox.textContent = text('shader.diff.loading', lang, { file: FILE_NAMES[file] });
+      this.lectureText(file).then(() => this.renderDiff(), () => {
+        if (this.tabs.current === file) this.diffBox.textContent = text('shader.diff.failed', this.lang(), { file: FILE_NAMES[file] });
+      });
       return;
     }
     showDiff(this.diffBox, { lecture, mine: this.editors[file].value, name: FILE_NAMES[file], lang });

@@ -54,7 +54,7 @@ export function isShaderRefusal(msg, waiting) {
 export class ShaderSession {
   constructor() {
     this.room = null;     // the room's shader document as last heard
-    this.lecture = {};    // the lecture's files, by name, once read
+    this.lecture = {};    // the lecture's files, by name, once known
     this.sent = null;     // the request of the Apply in flight: {lighting?, deform?} (null: the lecture's)
     this.heard = 0;       // "shader" messages received, to tell a GET's answer overtaken by one
     this.floor = -Infinity;  // a version below this one is older than what is known
@@ -114,6 +114,8 @@ export class ShaderSession {
     if (since === undefined) this.heard += 1;
     else if (since !== this.heard && doc.version < this.floor) return 'stale';
     this.floor = doc.version;
+    // A file the room draws from the lecture is the lecture's text: no need to read it.
+    for (const file of FILES) if (doc[file].origin === 'lecture') this.lecture[file] = doc[file].source;
     const ours = this.answers(doc);
     if (ours) this.sent = null;
     this.room = doc;

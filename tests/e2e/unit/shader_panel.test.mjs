@@ -125,6 +125,14 @@ test('Apply sends only the edited files; the lecture\'s own text goes back to th
   assert.deepEqual(s.edited({ lighting: 'mine', deform: 'D2' }), ['deform']);
 });
 
+test('the lecture\'s text is known from a document while the room draws the lecture\'s file', () => {
+  const s = new ShaderSession();
+  s.received(doc('mine', 'D', 2), { since: 0 });
+  assert.deepEqual(s.lecture, { deform: 'D' }, 'only the file of the lecture\'s');
+  s.received(doc('L', 'D', 3, ['lecture', 'lecture']));
+  assert.deepEqual(s.lecture, { lighting: 'L', deform: 'D' });
+});
+
 test('a "shader" message answers the Apply only when it holds what was sent', () => {
   const s = new ShaderSession();
   s.received(doc('a', 'D', 1), { since: 0 });
