@@ -270,6 +270,30 @@ test('keys: Tab indents, Shift+Tab unindents, Escape then Tab leaves; the differ
   }, { beforeLoad: english });
 });
 
+test('without WebSockets the panel applies and is refused over REST (PUT), the same way', { timeout: scaled(120000) }, async () => {
+  await withSession(async ({ server, page }) => {
+    await until(async () => (await page.evaluate(() => document.body.dataset.connection)) === 'mjpeg', 'the MJPEG fallback');
+    await waitForPanel(page, 'live');
+    await typeAtEndOfLine(page, 'lighting', 20, ' brightness = 1.0;');
+    await page.keyboard.press('Control+Enter');
+    await waitForPanel(page, 'refused');
+    assert.deepEqual((await markedLines(page, 'lighting')).map((m) => m.line), [20]);
+    const { SHADER_PRESETS } = await import('../../web_client/js/shader-presets.js');
+    const lambert = SHADER_PRESETS.find((p) => p.id === 'lambert');
+    await page.locator('#shader-preset').selectOption('lambert');
+    await page.locator('#shader-preset-load').click();
+    await page.locator('#shader-apply').click();
+    assert.equal((await waitForPanel(page, 'applied')).version, 2);
+    assert.equal((await getJson(`${server.url}/api/shader`)).lighting.source, lambert.lighting);
+    assert.deepEqual(await markedLines(page, 'lighting'), [], 'the markers went with the refusal');
+  }, {
+    beforeLoad: async (page) => {
+      await english(page);
+      await page.addInitScript(() => Object.defineProperty(window, 'WebSocket', { value: undefined, configurable: true, writable: true }));
+    },
+  });
+});
+
 // typing: the viewport while the editor has the caret (a phone's keyboard takes the rest).
 for (const { name, viewport, typing } of [
   { name: '1366x768', viewport: { width: 1366, height: 768 }, typing: { width: 1366, height: 768 } },
