@@ -6,7 +6,8 @@
 // lecture's (two different pictures, the lecture's equal to a lecture-shaded room's frame.png);
 // a shader the server takes but this browser cannot compile sends the page back to server
 // frames, saying so, and the next one that compiles brings it back; and a page opened on a
-// room that has its own shader draws it from the first frame (GET …/shader at start).
+// room that has its own shader draws it from the first frame (GET …/shader at start), and
+// its Compare view agrees.
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
@@ -197,5 +198,13 @@ test('the eight presets drawn by the page equal frame.png, per vertex and per fr
     const first = await compareWithServer(page, server.url, version, rim.doc.version);
     console.log(`a page opened with the rim shader in place: ${figures(first)}`);
     assertAgrees(first, 'the first frame of a new page');
+    // Compare works for a room's own shader too: the page's own figures, within the thresholds.
+    await page.click('#render-switch [data-render="compare"]');
+    const shown = await until(() => page.evaluate(() => {
+      const d = document.querySelector('#compare').dataset;
+      return d.count ? { psnr: Number(d.psnr), offShare: Number(d.offShare) } : null;
+    }), 'the Compare figures of the rim shader');
+    console.log(`Compare on the page: PSNR ${shown.psnr.toFixed(2)} dB, ${(100 * shown.offShare).toFixed(3)} % off`);
+    assert.ok(shown.psnr >= MIN_PSNR && shown.offShare <= 1 - MIN_WITHIN, JSON.stringify(shown));
   }, { path: '/?render=browser', browserArgs: WEBGL_ARGS, serverArgs: SERVER_ARGS });
 });
