@@ -20,7 +20,7 @@ import { SideBySideView } from './side-by-side-view.js';
 
 export const MODES = ['server', 'browser', 'compare', 'side'];
 
-/** The mode named by ?render=server|browser|compare (case-insensitive); "server" otherwise. */
+/** The mode named by ?render=server|browser|compare|side (case-insensitive); "server" otherwise. */
 export function renderModeFromLocation(location) {
   const mode = (new URLSearchParams(location.search).get('render') ?? '').trim().toLowerCase();
   return MODES.includes(mode) ? mode : 'server';
