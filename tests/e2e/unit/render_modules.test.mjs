@@ -424,6 +424,7 @@ test('?render= picks the mode; anything else is server', async () => {
   assert.equal(renderModeFromLocation(at('')), 'server');
   assert.equal(renderModeFromLocation(at('?render=browser')), 'browser');
   assert.equal(renderModeFromLocation(at('?room=lab1&render=Compare')), 'compare');
+  assert.equal(renderModeFromLocation(at('?render=side')), 'side', 'side by side (browser where the room has no shader of its own)');
   assert.equal(renderModeFromLocation(at('?render=gpu')), 'server');
 });
 
