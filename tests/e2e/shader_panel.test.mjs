@@ -294,6 +294,39 @@ test('without WebSockets the panel applies and is refused over REST (PUT), the s
   });
 });
 
+test('a protected room takes the Apply with its token; locked by the teacher, the Apply is refused and says why', { timeout: scaled(120000) }, async () => {
+  const ADMIN = 'e2e-Admin-Token-5c2e';
+  const admin = (server, method, path, body) => fetch(server.url + path, {
+    method,
+    headers: { Authorization: `Bearer ${ADMIN}`, ...(body ? { 'Content-Type': 'application/json' } : {}) },
+    body: body ? JSON.stringify(body) : undefined,
+    signal: AbortSignal.timeout(scaled(10000)),
+  });
+  await withSession(async ({ server, page }) => {
+    const made = await admin(server, 'POST', '/api/class/rooms', { prefix: 'lab', count: 1 });
+    assert.equal(made.status, 201);
+    const [{ name, token }] = (await made.json()).rooms;
+    await page.evaluate(([room, t]) => sessionStorage.setItem(`litstream.token.${room}`, t), [name, token]);
+    await page.goto(`${server.url}/?room=${name}`);
+    await waitForLive(page);
+    await waitForPanel(page, 'live');
+    await page.locator('#shader-preset').selectOption('lambert');
+    await page.locator('#shader-preset-load').click();
+    await page.locator('#shader-apply').click();
+    assert.equal((await waitForPanel(page, 'applied')).version, 2, 'the token\'s room takes it');
+
+    assert.equal((await admin(server, 'POST', `/api/rooms/${name}/lock`)).status, 200);
+    await page.locator('#shader-preset').selectOption('ambient');
+    await page.locator('#shader-preset-load').click();
+    await page.locator('#shader-apply').click();
+    const refused = await waitForPanel(page, 'refused.why');
+    assert.match(refused.status, /Not applied: .*locked by the teacher.*keeps drawing the last good shader \(version 2\)/);
+    const kept = await getJson(`${server.url}/api/rooms/${name}/shader`);
+    assert.equal(kept.version, 2);
+    assert.equal(kept.lighting.origin, 'room');
+  }, { serverEnv: { LITSTREAM_ADMIN_TOKEN: ADMIN }, beforeLoad: english });
+});
+
 // typing: the viewport while the editor has the caret (a phone's keyboard takes the rest).
 for (const { name, viewport, typing } of [
   { name: '1366x768', viewport: { width: 1366, height: 768 }, typing: { width: 1366, height: 768 } },
