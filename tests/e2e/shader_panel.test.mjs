@@ -327,6 +327,34 @@ test('a protected room takes the Apply with its token; locked by the teacher, th
   }, { serverEnv: { LITSTREAM_ADMIN_TOKEN: ADMIN }, beforeLoad: english });
 });
 
+test('the watchdog\'s fallback shows in the panel, and the editors go back to the lecture\'s', { timeout: scaled(180000) }, async () => {
+  // With the cost check off (and the probe's deadline far off: a loaded machine), a legal
+  // shader of many times the lecture's cost per pixel goes live (as in
+  // tests/integration/shader_probe_test.cpp); its per-fragment frames at 60 fps take far over
+  // 4x the room's budget, and the watchdog puts the room back on the lecture's.
+  const round = '    c = sin(c * 1.7 + vec3(float(i))) * cos(c.yzx * 2.3) + pow(abs(c), vec3(1.3));\n'
+    + '    c = normalize(c + exp(-c * c)) * inversesqrt(dot(c, c) + 1.0);\n';
+  const expensive = 'precision highp float;\nuniform vec3 uAmbientLightColor;\n'
+    + 'vec3 lightWeighting(vec3 positionEye, vec3 normalEye) {\n  vec3 c = normalEye;\n'
+    + `  for (int i = 0; i < 64; i++) {\n${round.repeat(2)}  }\n  return uAmbientLightColor + 0.1 * c;\n}\n`;
+  await withSession(async ({ server, page }) => {
+    await waitForLive(page);
+    await waitForPanel(page, 'live');
+    const lecture = await editorText(page, 'lighting');
+    await patchJson(`${server.url}/api/rooms/${ROOM}/params`, { shading: 'fragment', stream: { fps: 60, width: 640, height: 480 } });
+    await page.locator('#shader-text-lighting').fill(expensive);
+    await page.locator('#shader-apply').click();
+    await waitForPanel(page, 'applied', 'the expensive shader to go live');
+    await until(() => page.locator('#shader-fallback').isVisible(), 'the watchdog\'s note', 60000);
+    assert.match(await page.locator('#shader-fallback').textContent(),
+      /The watchdog put the room back on the lecture’s shader: the room's shader made 3 frames in a row take \d+ ms or more/);
+    const back = await waitForPanel(page, 'live');
+    assert.equal(back.version, 3);
+    assert.match(back.status, /the lecture’s/);
+    assert.equal(await editorText(page, 'lighting'), lecture, 'the editor holds the lecture\'s file again');
+  }, { path: `/?room=${ROOM}`, serverArgs: ['--shader-cost-factor', '0', '--shader-probe-timeout', '60'], beforeLoad: english });
+});
+
 // typing: the viewport while the editor has the caret (a phone's keyboard takes the rest).
 for (const { name, viewport, typing } of [
   { name: '1366x768', viewport: { width: 1366, height: 768 }, typing: { width: 1366, height: 768 } },
