@@ -352,7 +352,7 @@ test('the watchdog\'s fallback shows in the panel, and the editors go back to th
     assert.equal(back.version, 3);
     assert.match(back.status, /the lecture’s/);
     assert.equal(await editorText(page, 'lighting'), lecture, 'the editor holds the lecture\'s file again');
-  }, { path: `/?room=${ROOM}`, serverArgs: ['--shader-cost-factor', '0', '--shader-probe-timeout', '60'], beforeLoad: english });
+  }, { path: `/?room=${ROOM}`, serverArgs: ['--shader-cost-factor', '0', '--shader-probe-timeout', String(Math.round(scaled(20)))], beforeLoad: english });
 });
 
 // typing: the viewport while the editor has the caret (a phone's keyboard takes the rest).

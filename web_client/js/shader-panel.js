@@ -16,7 +16,9 @@ import { ShaderPresetPicker, describePatch, titleOf } from './shader-preset-pick
 import { FILES, ShaderSession, isShaderRefusal, shaderDocument } from './shader-session.js';
 import { TabStrip } from './tab-strip.js';
 
-const ANSWER_MS = 30000;  // an Apply unanswered this long is given up (the probe's deadline is 5 s)
+// An Apply unanswered this long is given up (a lost message): the server answers every one,
+// after its checker's and probe's deadlines (5 s each by default) and the render thread's build.
+const ANSWER_MS = 60000;
 const DIFF_DELAY_MS = 150;
 const FOLD_KEY = 'litstream.shader-panel';
 // What the status line keeps while the student types: the answer to the last Apply that did not go live.
