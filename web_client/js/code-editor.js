@@ -88,6 +88,8 @@ export class CodeEditor {
   }
 
   onKey(e) {
+    // A key that an input method is composing with (Japanese comments) is the input method's.
+    if (e.isComposing || e.keyCode === 229) return;
     const escaped = this.escaped;
     this.escaped = e.key === 'Escape';
     if (e.key === 'Tab' && !escaped && !e.ctrlKey && !e.altKey && !e.metaKey) {
