@@ -1,5 +1,6 @@
 // A room's own shader drawn by the page (WebGL 2 on SwiftShader) equals the server's picture:
-// each of the Shader panel's eight presets (shader-presets.js) PUT to the room, in both shading
+// each of the Shader panel's eight presets (shader-presets.js) PUT to the room (the server's
+// checker, probe and cost check with their defaults take each one: 200), in both shading
 // modes, #view as the page drew it against the lossless frame.png of the same t, compared from
 // the raw pixels (lib/pictures.mjs) with the thresholds of e2e.browser_render. One server, one
 // page, paused (a fixed t). Then: the side by side view shows the room's picture beside the
@@ -19,11 +20,6 @@ const { SHADER_PRESETS, shaderPreset } = await import(new URL('../../web_client/
 const MIN_WITHIN = 0.99;  // of the pixels within 3/255 in every channel (as e2e.browser_render)
 const MIN_PSNR = 40;      // dB
 const SIZE = { width: 640, height: 480 };
-// No cost check (--shader-cost-factor 0; the probe still compiles and draws every variant):
-// this suite is about pixels, and the check's 64x64 timings on a loaded machine refused even
-// the lecture's own lighting.glsl, PUT back as it is, at 4.6x (load 11 on 2 cores). The cost
-// check has its own tests (tests/integration).
-const SERVER_ARGS = ['--shader-cost-factor', '0'];
 
 /** PUT …/shader with `body`; the answer's status and document. */
 async function putShader(url, body) {
@@ -206,5 +202,5 @@ test('the eight presets drawn by the page equal frame.png, per vertex and per fr
     }), 'the Compare figures of the rim shader');
     console.log(`Compare on the page: PSNR ${shown.psnr.toFixed(2)} dB, ${(100 * shown.offShare).toFixed(3)} % off`);
     assert.ok(shown.psnr >= MIN_PSNR && shown.offShare <= 1 - MIN_WITHIN, JSON.stringify(shown));
-  }, { path: '/?render=browser', browserArgs: WEBGL_ARGS, serverArgs: SERVER_ARGS });
+  }, { path: '/?render=browser', browserArgs: WEBGL_ARGS });
 });
