@@ -2,8 +2,8 @@
 // each of the Shader panel's eight presets (shader-presets.js) PUT to the room (the server's
 // checker, probe and cost check with their defaults take each one: 200), in both shading
 // modes, #view as the page drew it against the lossless frame.png of the same t, compared from
-// the raw pixels (lib/pictures.mjs) with the thresholds of e2e.browser_render. One server, one
-// page, paused (a fixed t). Then: the side by side view shows the room's picture beside the
+// the raw pixels (lib/pictures.mjs) with the thresholds of e2e.browser_render, and a deform.glsl
+// of the room's own. One server, one page, paused (a fixed t). Then: the side by side view shows the room's picture beside the
 // lecture's (two different pictures, the lecture's equal to a lecture-shaded room's frame.png);
 // a shader the server takes but this browser cannot compile sends the page back to server
 // frames, saying so, and the next one that compiles brings it back; and a page opened on a
@@ -129,6 +129,20 @@ test('the eight presets drawn by the page equal frame.png, per vertex and per fr
       const same = closeness(rgba, pictures.get('fragment')[k].rgba, SIZE.width, SIZE.height, 0).within === 1;
       assert.equal(same, name.startsWith('ambient '), `${name} and its per-fragment picture`);
     });
+
+    // A deform.glsl of the room's own too (the wave twice as high, on top of the rim light): the
+    // page splices it where the server does.
+    const lectureDeform = await (await fetch(`${server.url}/shaders/deform.glsl`)).text();
+    const higher = lectureDeform.replace('float h = uDeform * weight.x * s;', 'float h = 2.0 * uDeform * weight.x * s;');
+    assert.notEqual(higher, lectureDeform);
+    const deformed = await putShader(server.url, { deform: higher });
+    assert.equal(deformed.status, 200, JSON.stringify(deformed.doc));
+    assert.deepEqual([deformed.doc.lighting.origin, deformed.doc.deform.origin], ['room', 'room']);
+    const waves = await compareWithServer(page, server.url, await patchVersion(server.url, { shading: 'vertex' }), deformed.doc.version);
+    console.log(`rim + a wave twice as high, per vertex: ${figures(waves)}`);
+    assertAgrees(waves, 'the room\'s deform.glsl');
+    assert.ok(closeness(waves.theirs, pictures.get('vertex').at(-1).rgba, SIZE.width, SIZE.height).within < 0.99, 'the wave moved the surface');
+    assert.equal((await putShader(server.url, { deform: null })).status, 200);
 
     // Side by side: offered only now that the room has a shader of its own (toon, per vertex).
     const toon = await putShader(server.url, { lighting: shaderPreset('toon').lighting });
