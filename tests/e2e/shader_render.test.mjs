@@ -1,8 +1,9 @@
 // A room's own shader drawn by the page (WebGL 2 on SwiftShader) equals the server's picture:
-// each of the Shader panel's eight presets (shader-presets.js) PUT to the room, in both shading
+// each of the Shader panel's eight presets (shader-presets.js) PUT to the room (the server's
+// checker, probe and cost check with their defaults take each one: 200), in both shading
 // modes, #view as the page drew it against the lossless frame.png of the same t, compared from
-// the raw pixels (lib/pictures.mjs) with the thresholds of e2e.browser_render. One server, one
-// page, paused (a fixed t). Then: the side by side view shows the room's picture beside the
+// the raw pixels (lib/pictures.mjs) with the thresholds of e2e.browser_render, and a deform.glsl
+// of the room's own. One server, one page, paused (a fixed t). Then: the side by side view shows the room's picture beside the
 // lecture's (two different pictures, the lecture's equal to a lecture-shaded room's frame.png);
 // a shader the server takes but this browser cannot compile sends the page back to server
 // frames, saying so, and the next one that compiles brings it back; and a page opened on a
@@ -19,11 +20,6 @@ const { SHADER_PRESETS, shaderPreset } = await import(new URL('../../web_client/
 const MIN_WITHIN = 0.99;  // of the pixels within 3/255 in every channel (as e2e.browser_render)
 const MIN_PSNR = 40;      // dB
 const SIZE = { width: 640, height: 480 };
-// No cost check (--shader-cost-factor 0; the probe still compiles and draws every variant):
-// this suite is about pixels, and the check's 64x64 timings on a loaded machine refused even
-// the lecture's own lighting.glsl, PUT back as it is, at 4.6x (load 11 on 2 cores). The cost
-// check has its own tests (tests/integration).
-const SERVER_ARGS = ['--shader-cost-factor', '0'];
 
 /** PUT …/shader with `body`; the answer's status and document. */
 async function putShader(url, body) {
@@ -134,6 +130,20 @@ test('the eight presets drawn by the page equal frame.png, per vertex and per fr
       assert.equal(same, name.startsWith('ambient '), `${name} and its per-fragment picture`);
     });
 
+    // A deform.glsl of the room's own too (the wave twice as high, on top of the rim light): the
+    // page splices it where the server does.
+    const lectureDeform = await (await fetch(`${server.url}/shaders/deform.glsl`)).text();
+    const higher = lectureDeform.replace('float h = uDeform * weight.x * s;', 'float h = 2.0 * uDeform * weight.x * s;');
+    assert.notEqual(higher, lectureDeform);
+    const deformed = await putShader(server.url, { deform: higher });
+    assert.equal(deformed.status, 200, JSON.stringify(deformed.doc));
+    assert.deepEqual([deformed.doc.lighting.origin, deformed.doc.deform.origin], ['room', 'room']);
+    const waves = await compareWithServer(page, server.url, await patchVersion(server.url, { shading: 'vertex' }), deformed.doc.version);
+    console.log(`rim + a wave twice as high, per vertex: ${figures(waves)}`);
+    assertAgrees(waves, 'the room\'s deform.glsl');
+    assert.ok(closeness(waves.theirs, pictures.get('vertex').at(-1).rgba, SIZE.width, SIZE.height).within < 0.99, 'the wave moved the surface');
+    assert.equal((await putShader(server.url, { deform: null })).status, 200);
+
     // Side by side: offered only now that the room has a shader of its own (toon, per vertex).
     const toon = await putShader(server.url, { lighting: shaderPreset('toon').lighting });
     assert.equal(toon.status, 200);
@@ -206,5 +216,5 @@ test('the eight presets drawn by the page equal frame.png, per vertex and per fr
     }), 'the Compare figures of the rim shader');
     console.log(`Compare on the page: PSNR ${shown.psnr.toFixed(2)} dB, ${(100 * shown.offShare).toFixed(3)} % off`);
     assert.ok(shown.psnr >= MIN_PSNR && shown.offShare <= 1 - MIN_WITHIN, JSON.stringify(shown));
-  }, { path: '/?render=browser', browserArgs: WEBGL_ARGS, serverArgs: SERVER_ARGS });
+  }, { path: '/?render=browser', browserArgs: WEBGL_ARGS });
 });
