@@ -247,6 +247,9 @@ test('keys: Tab indents, Shift+Tab unindents, Escape then Tab leaves; the differ
     await ta.evaluate((el) => { el.style.height = '9rem'; el.scrollTop = el.scrollHeight; });
     await until(async () => (await offBy()) < 0.5, 'the gutter to follow a resize');
     assert.ok(await ta.evaluate((el) => el.scrollTop > 200), 'scrolled further in the smaller box');
+    const heights = await page.evaluate(() => [document.querySelector('#shader-text-lighting'),
+      document.querySelector('#shader-file-lighting .code-gutter-clip')].map((el) => el.getBoundingClientRect().height));
+    assert.ok(Math.abs(heights[0] - heights[1]) < 1, `the gutter is as tall as the box, not as its text (${heights})`);
 
     // The difference: a changed line is shown removed and added, marked by sign, not only colour.
     await typeAtEndOfLine(page, 'lighting', 5, ' // mine');
@@ -369,7 +372,7 @@ for (const { name, viewport, typing } of [
         || shader.y >= view.y + view.height || shader.y + shader.height <= view.y);
       assert.ok(!overlap, `the panel ${JSON.stringify(shader)} and the picture ${JSON.stringify(view)} do not overlap`);
       const editor = await box('#shader-text-lighting');
-      assert.ok(editor.width >= Math.min(300, viewport.width - 80), `the editor is ${editor.width} px wide`);
+      assert.ok(editor.width >= Math.min(300, 0.7 * viewport.width), `the editor is ${editor.width} px wide`);
       assert.equal(await page.evaluate(() => document.documentElement.scrollWidth <= window.innerWidth), true, 'no sideways scrolling of the page');
       // In use (the caret in it, a phone's keyboard up), the whole editor is in sight below the
       // picture, which stays in sight too (smaller, on a phone).

@@ -125,6 +125,7 @@ export class CodeEditor {
         numbers.push(line);
       }
       this.gutter.replaceChildren(...numbers);
+      this.box.style.setProperty('--gutter-digits', String(Math.max(2, String(count).length)));
       this.lines = count;
       this.showMarkers();
     }
