@@ -19,6 +19,7 @@ import { RestApi } from './rest-api.js';
 import { createRoomToken } from './room-token.js';
 import { showRoomFooter } from './room-footer.js';
 import { ServerLink } from './server-link.js';
+import { ShaderPanel } from './shader-panel.js';
 import { listenForShortcuts } from './shortcuts.js';
 import { createSnapshot } from './snapshot.js';
 import { StreamNumbers } from './stream-numbers.js';
@@ -63,7 +64,7 @@ const link = new ServerLink({
   onClass: (msg) => { teacher.set(msg); modes.followClass(msg.render); },
 });
 const modes = new RenderModes(document, {
-  ep, schema: () => api.schema(), store, view, link, lang, location: window.location,
+  ep, schema: () => api.schema(), store, shader: link.shader, view, link, lang, location: window.location,
   onFallback: (message) => toast.show(message, '', 'error.render'),
   onDrawTime: (ms) => numbers.setDrawTime(ms),
 });
@@ -113,6 +114,7 @@ function renderNumbers() {
 prefs.apply();
 panel.load();
 link.start();
+new ShaderPanel(document, { ep, token: token.get, link, prefs, storage: window.localStorage }).start();
 modes.set(renderModeFromLocation(window.location));
 setInterval(renderNumbers, 500);
 renderNumbers();
