@@ -2,7 +2,7 @@
 add_library(litstream_net STATIC routes.cpp static_files.cpp origin_policy.cpp request_guard.cpp
             responses.cpp etag.cpp client_message.cpp server_state.cpp api.cpp http_session.cpp
             websocket_session.cpp mjpeg_session.cpp listener.cpp server.cpp stream_probe.cpp
-            auth_throttle.cpp request_auth.cpp class_api.cpp room_listing.cpp
+            auth_throttle.cpp request_auth.cpp class_api.cpp class_shader.cpp room_listing.cpp
             process_cpu.cpp server_load.cpp
             teacher_session.cpp client_address.cpp request_client.cpp client_rates.cpp
             link_estimator.cpp viewer_link.cpp viewer_list.cpp shader_jobs.cpp

@@ -8,6 +8,7 @@
 
 #include "log.hpp"
 #include "net/class_api.hpp"
+#include "net/class_shader.hpp"
 #include "net/etag.hpp"
 #include "net/request_auth.hpp"
 #include "net/responses.hpp"
@@ -374,6 +375,8 @@ void handle_request(ServerState& state, const Route& route, Request&& req, Send 
     case Resource::RoomLock: return send(handle_room_lock(state, route, req, client));
     case Resource::RoomViewers: return send(handle_room_viewers(state, route, req, client));
     case Resource::Class: return send(handle_class(state, route, req, client));
+    case Resource::ClassShader:
+      return handle_class_shader(state, route, std::move(req), std::move(send), client);
     case Resource::Static:
       return send(handle_file(state.config().web_root, route.path, route, req));
     case Resource::Shader:

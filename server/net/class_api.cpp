@@ -5,6 +5,7 @@
 #include <set>
 
 #include "log.hpp"
+#include "net/class_actions.hpp"
 #include "net/request_auth.hpp"
 #include "net/responses.hpp"
 #include "net/room_listing.hpp"
@@ -14,16 +15,7 @@
 
 namespace litstream::net {
 
-namespace {
-
 using nlohmann::json;
-
-// A refusal of the whole request; nothing has changed.
-struct BadRequest {
-  http::status status = http::status::bad_request;
-  std::string message;
-  std::string path;
-};
 
 // The JSON object of a POST body, with only the `allowed` fields.
 json object_body(const Request& req, std::initializer_list<std::string_view> allowed,
@@ -47,6 +39,8 @@ json object_body(const Request& req, std::initializer_list<std::string_view> all
   return doc;
 }
 
+namespace {
+
 bool in_class(std::string_view room, const std::string& klass) {
   return klass.empty() || stream::class_of(room) == klass;
 }
@@ -63,6 +57,8 @@ std::shared_ptr<stream::Room> class_room(ServerState& state, const std::string& 
                                     : "no room '" + name + "'"}});
   return nullptr;
 }
+
+}  // namespace
 
 // The rooms of "rooms": "*" (every room of the class, or of the server) or a list of names.
 std::vector<std::string> target_rooms(ServerState& state, const json& doc,
@@ -119,6 +115,8 @@ Response each_room(ServerState& state, const Request& req, const json& doc,
                             {"applied", applied},
                             {"refused", static_cast<int>(names.size()) - applied}});
 }
+
+namespace {
 
 // POST /api/class/patch: the same change to each room, atomic and versioned per room.
 Response class_patch(ServerState& state, const Request& req, const std::string& klass) {

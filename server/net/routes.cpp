@@ -57,6 +57,8 @@ Route route(std::string_view target) {
     }
   } else if (p == "/api/class/ws") {
     r.resource = Resource::ClassStream;
+  } else if (p == "/api/class/shader") {
+    r.resource = Resource::ClassShader;
   } else if (p == "/api/class/render" || p == "/api/class/load") {
     r.resource = Resource::Class;
   } else if (p == "/api/class/patch" || p == "/api/class/spotlight" || p == "/api/class/rooms" ||

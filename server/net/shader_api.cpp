@@ -86,9 +86,8 @@ void apply(ServerState& state, stream::Room& room, shader::SceneShader next, con
 
 // The probe child's verdict on what the checker passed (shader/probe_child.hpp): true when
 // the shader may go on to the render thread, else the answer is sent.
-bool probe_passes(const ServerState& state, const stream::Room& room,
-                  const shader::SceneShader& next, const shader::ShaderSet& set,
-                  const Reply& reply) {
+bool probe_passes(const ServerState& state, const std::string& who, const shader::SceneShader& next,
+                  const shader::ShaderSet& set, const Reply& reply) {
   using Outcome = shader::ProbeVerdict::Outcome;
   const auto probed = state.prober().probe(next);
   const File first = set.edited.empty() ? File::Lighting : *set.edited.begin();
@@ -97,7 +96,7 @@ bool probe_passes(const ServerState& state, const stream::Room& room,
     case Outcome::Drawn: {
       const auto costly = shader::too_costly(probed, state.config().shader_cost_factor);
       if (!costly) return true;
-      log::info("shader", "room " + room.name() + ": refused: " + *costly + took);
+      log::info("shader", who + ": refused: " + *costly + took);
       refused(reply, {{first, 0, 0, *costly}});
       return false;
     }
@@ -112,35 +111,34 @@ bool probe_passes(const ServerState& state, const stream::Room& room,
       return false;
     case Outcome::TimedOut:
     case Outcome::Crashed:
-      log::warn("shader", "room " + room.name() + ": refused: " + probed.message + took);
+      log::warn("shader", who + ": refused: " + probed.message + took);
       refused(reply, {{first, 0, 0, probed.message}});
       return false;
     case Outcome::Unavailable: break;
   }
-  log::error("shader",
-             "room " + room.name() + ": the shader probe could not run: " + probed.message);
+  log::error("shader", who + ": the shader probe could not run: " + probed.message);
   reply(http::status::service_unavailable,
         error_body("the shader probe could not run: " + probed.message));
   return false;
 }
 
 // On the worker: check, probe in a child process, then build every variant on the render
-// thread (the programs the room's frames will use), then apply.
-void check_and_apply(ServerState& state, std::shared_ptr<stream::Room> room,
-                     shader::SceneShader next, shader::ShaderSet set, Reply reply) {
+// thread (the programs the rooms' frames will use), then `passed`.
+void check_and_build(ServerState& state, const std::string& who, std::shared_ptr<stream::Room> room,
+                     shader::SceneShader next, shader::ShaderSet set, Reply reply,
+                     std::function<void()> passed) {
   const auto checked = state.shader_checker()->check(set);
   if (checked.unavailable) {
-    log::error("shader",
-               "room " + room->name() + ": the checker could not run: " + *checked.unavailable);
+    log::error("shader", who + ": the checker could not run: " + *checked.unavailable);
     return reply(http::status::service_unavailable,
                  error_body("the shader checker could not run: " + *checked.unavailable));
   }
   if (!checked.errors.empty()) return refused(reply, checked.errors);
-  if (!probe_passes(state, *room, next, set, reply)) return;
+  if (!probe_passes(state, who, next, set, reply)) return;
   auto shader = std::make_shared<const shader::SceneShader>(next);
   auto trials = std::make_shared<Trials>();
   for (std::size_t v = 0; v < shader::kSceneVariants; ++v) {
-    auto built = [&state, room, next, set, reply, trials](std::exception_ptr error) {
+    auto built = [set, reply, passed, trials](std::exception_ptr error) {
       std::unique_lock lock(trials->mutex);
       if (error) {
         try {
@@ -164,7 +162,7 @@ void check_and_apply(ServerState& state, std::shared_ptr<stream::Room> room,
         return reply(http::status::service_unavailable,
                      error_body("the shader could not be tried: " + *trials->unavailable));
       if (!trials->errors.empty()) return refused(reply, trials->errors);
-      apply(state, *room, next, reply);
+      passed();
     };
     if (!state.try_shader(room, shader, v, built)) {
       // The variants queued before this one still answer into `trials`: count this and the
@@ -190,31 +188,65 @@ std::string shader_message(const ServerState& state, const stream::ShaderState& 
   return protocol::wire_text(message_of(state, shader));
 }
 
-void change_shader(ServerState& state, std::shared_ptr<stream::Room> room,
-                   const protocol::ShaderRequest& request, ShaderReply reply) {
-  if (!state.shader_checker())
-    return reply(http::status::service_unavailable,
-                 error_body("rooms cannot have their own shaders: the lecture's shaders could not "
-                            "be read at start (see the server's log)"));
-  shader::SceneShader next = room->shader()->sources;
+shader::ShaderSet shader_set(const ServerState& state, const shader::SceneShader& next,
+                             const protocol::ShaderRequest& request) {
   const auto& lecture = state.shader_checker()->lecture();
-  if (request.lighting) next.lighting = *request.lighting;
-  if (request.deform) next.deform = *request.deform;
   shader::ShaderSet set;
   set.lighting = next.lighting.value_or(lecture.lighting);
   set.deform = next.deform.value_or(lecture.deform);
   if (request.lighting && *request.lighting) set.edited.insert(File::Lighting);
   if (request.deform && *request.deform) set.edited.insert(File::Deform);
+  return set;
+}
+
+std::optional<std::string> shaders_unavailable(const ServerState& state) {
+  if (state.shader_checker()) return std::nullopt;
+  return "rooms cannot have their own shaders: the lecture's shaders could not be read at start "
+         "(see the server's log)";
+}
+
+void try_shader_set(ServerState& state, std::string who, std::shared_ptr<stream::Room> trial_room,
+                    shader::SceneShader next, shader::ShaderSet set, ShaderReply reply,
+                    std::function<void()> passed) {
+  const bool queued = state.post_shader_check([&state, who, trial_room, next, set, reply, passed] {
+    check_and_build(state, who, trial_room, next, set, reply, passed);
+  });
+  if (!queued)
+    reply(http::status::service_unavailable,
+          error_body("too many shaders are being checked; retry shortly"));
+}
+
+std::string first_error(const nlohmann::json& refusal) {
+  const auto errors = refusal.find("errors");
+  if (errors == refusal.end() || !errors->is_array() || errors->empty())
+    return refusal.value("error", std::string());
+  const json& e = errors->front();
+  const int line = e.value("line", 0);
+  return e.value("file", std::string()) + ".glsl" +
+         (line > 0 ? " line " + std::to_string(line) : std::string()) + ": " +
+         e.value("message", std::string());
+}
+
+void change_shader(ServerState& state, std::shared_ptr<stream::Room> room,
+                   const protocol::ShaderRequest& request, ShaderReply reply) {
+  if (const auto why = shaders_unavailable(state))
+    return reply(http::status::service_unavailable, error_body(*why));
+  shader::SceneShader next = room->shader()->sources;
+  if (request.lighting) next.lighting = *request.lighting;
+  if (request.deform) next.deform = *request.deform;
+  shader::ShaderSet set = shader_set(state, next, request);
   if (set.edited.empty()) return apply(state, *room, next, reply);  // back to the lecture's
   // Another own file of the room's (not in this change) was checked when it was applied;
   // errors in it are told as in it, all the same.
   if (next.lighting) set.edited.insert(File::Lighting);
   if (next.deform) set.edited.insert(File::Deform);
-  const bool queued = state.post_shader_check(
-      [&state, room, next, set, reply] { check_and_apply(state, room, next, set, reply); });
-  if (!queued)
-    reply(http::status::service_unavailable,
-          error_body("too many shaders are being checked; retry shortly"));
+  // A refusal stays with the room until the next success (the teacher's tile shows it).
+  auto recorded = [room, reply](http::status status, const json& body) {
+    if (status == http::status::bad_request) room->shader_refused(first_error(body));
+    reply(status, body);
+  };
+  try_shader_set(state, "room " + room->name(), room, next, std::move(set), recorded,
+                 [&state, room, next, recorded] { apply(state, *room, next, recorded); });
 }
 
 void handle_shader(ServerState& state, std::shared_ptr<stream::Room> room, const Request& req,

@@ -113,7 +113,26 @@ ShaderStatePtr Room::shader() const {
 
 ShaderStatePtr Room::set_shader(shader::SceneShader sources) {
   std::unique_lock lock(mutex_);
+  shader_refusal_.reset();
   return replace_shader(lock, ShaderState{shader_->version + 1, std::move(sources)});
+}
+
+void Room::shader_refused(std::string first_error) {
+  // Kept small: the listing goes to every teacher's page once a second.
+  constexpr std::size_t kMaxError = 300;
+  if (first_error.size() > kMaxError) {
+    std::size_t cut = kMaxError;
+    while (cut > 0 && (static_cast<unsigned char>(first_error[cut]) & 0xC0) == 0x80) --cut;
+    first_error.resize(cut);
+    first_error += "…";
+  }
+  std::lock_guard lock(mutex_);
+  shader_refusal_ = ShaderRefusal{std::chrono::system_clock::now(), std::move(first_error)};
+}
+
+std::optional<Room::ShaderRefusal> Room::shader_refusal() const {
+  std::lock_guard lock(mutex_);
+  return shader_refusal_;
 }
 
 ShaderStatePtr Room::shader_frame(std::uint64_t version, double seconds, double budget) {

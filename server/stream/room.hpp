@@ -106,6 +106,15 @@ class Room {
   // every viewer (Subscriber::on_shader) and saves. Returns the new state.
   ShaderStatePtr shader() const;
   ShaderStatePtr set_shader(shader::SceneShader sources);
+  // The last change of the room's shader that was refused (a bad source), kept until the next
+  // one applies (set_shader): when, and its first error (cut at 300 bytes). The teacher's tile
+  // shows it; it is not saved.
+  struct ShaderRefusal {
+    std::chrono::system_clock::time_point at;
+    std::string error;
+  };
+  void shader_refused(std::string first_error);
+  std::optional<ShaderRefusal> shader_refusal() const;
   // The watchdog, after each frame drawn with the room's own shader `version`: the frame took
   // `seconds` against the room's budget (1 / stream.fps). After kWatchdogFrames frames in a
   // row over kWatchdogFactor times the budget, the room goes back to the lecture's shader as
@@ -200,6 +209,7 @@ class Room {
   mutable std::mutex mutex_;
   ParamsStatePtr state_;
   ShaderStatePtr shader_;
+  std::optional<ShaderRefusal> shader_refusal_;
   int slow_frames_ = 0;        // the watchdog's: frames in a row over its limit
   double slow_fastest_ = 0.0;  // the quickest of them, seconds
   AnimationClock clock_;

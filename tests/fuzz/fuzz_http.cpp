@@ -55,7 +55,8 @@ ServerState& admin_server() {
 
 // Requests with a token, and the teacher's paths, go to the server in admin mode.
 ServerState& server_for(const Route& r, const Request& req) {
-  const bool teacher = r.resource == Resource::Class || r.resource == Resource::RoomLock ||
+  const bool teacher = r.resource == Resource::Class || r.resource == Resource::ClassShader ||
+                       r.resource == Resource::RoomLock ||
                        req.count(http::field::authorization) > 0;
   return teacher ? admin_server() : open_server();
 }

@@ -6,11 +6,10 @@
 #include <unistd.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "clients.hpp"
 #include "server_process.hpp"
+#include "shader_sources.hpp"
 
 namespace litstream::itest {
 namespace {
@@ -27,30 +26,6 @@ Headers bearer(const std::string& token) {
   h.emplace_back("Authorization", "Bearer " + token);
   return h;
 }
-
-std::string file_text(const std::string& name) {
-  std::ifstream in(std::string(LITSTREAM_SOURCE_DIR) + "/shaders/" + name, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// Ambient only, the first of the lecture's steps: every surface lit by La * Ka alone.
-const std::string kAmbient =
-    "precision highp float;\n"
-    "uniform vec3 uAmbientLightColor;\n"
-    "uniform vec3 uAmbientReflection;\n"
-    "vec3 lightWeighting(vec3 positionEye, vec3 normalEye) {\n"
-    "  return uAmbientLightColor * uAmbientReflection;\n"
-    "}\n";
-
-// Line 4 refers to a name nobody declares.
-const std::string kUndeclared =
-    "precision highp float;\n"
-    "// a comment line\n"
-    "vec3 lightWeighting(vec3 positionEye, vec3 normalEye) {\n"
-    "  return positionEye * brightness;\n"
-    "}\n";
 
 // Makes `room` in a server in admin mode, writable with `token` only.
 bool protected_room(std::uint16_t port, const std::string& room, const std::string& token) {
@@ -88,9 +63,9 @@ TEST(Shader, GetShowsTheLecturesFiles) {
     const json doc = r.json();
     EXPECT_EQ(doc["version"], 1);
     EXPECT_EQ(doc["lighting"]["origin"], "lecture");
-    EXPECT_EQ(doc["lighting"]["source"], file_text("lighting.glsl"));
+    EXPECT_EQ(doc["lighting"]["source"], lecture_file("lighting.glsl"));
     EXPECT_EQ(doc["deform"]["origin"], "lecture");
-    EXPECT_EQ(doc["deform"]["source"], file_text("deform.glsl"));
+    EXPECT_EQ(doc["deform"]["source"], lecture_file("deform.glsl"));
   }
   EXPECT_EQ(http(server.port(), "PATCH", "/api/shader", "{}", kJson).status, 405);
   EXPECT_EQ(http(server.port(), "GET", "/api/rooms/Bad_Name/shader").status, 400);
@@ -194,7 +169,8 @@ TEST(Shader, AProtectedRoomNeedsItsTokenAndALockedOneTheAdmin) {
   ASSERT_EQ(put(port, target, {{"lighting", kAmbient}}, bearer(student)).status, 200);
 
   ASSERT_EQ(http(port, "POST", "/api/rooms/lab-01/lock", "", bearer(kAdmin)).status, 200);
-  EXPECT_EQ(put(port, target, {{"deform", file_text("deform.glsl")}}, bearer(student)).status, 423);
+  EXPECT_EQ(put(port, target, {{"deform", lecture_file("deform.glsl")}}, bearer(student)).status,
+            423);
   EXPECT_EQ(http(port, "DELETE", target, "", bearer(student)).status, 423);
   EXPECT_EQ(http(port, "GET", target).json()["version"], 2);
   const auto reset = http(port, "DELETE", target, "", bearer(kAdmin));
@@ -250,7 +226,7 @@ TEST(Shader, ViewersAreToldAndAJoiningViewerGetsTheRoomsShader) {
   ASSERT_TRUE(back);
   EXPECT_EQ((*back)["version"], 3);
   EXPECT_EQ((*back)["lighting"]["origin"], "lecture");
-  EXPECT_EQ((*back)["lighting"]["source"], file_text("lighting.glsl"));
+  EXPECT_EQ((*back)["lighting"]["source"], lecture_file("lighting.glsl"));
 }
 
 TEST(Shader, AShaderMessageOnTheWebSocketDoesWhatAPutDoes) {
