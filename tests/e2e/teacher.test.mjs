@@ -1,7 +1,9 @@
 // The teacher's page and a student's page in two browser contexts (docs/classroom.md): the grid
 // shows every room of the class and its pictures move, and the watched room's worst viewer; a lecture step applied to all rooms
 // reaches the student's page; a lock from the page disables the student's controls; the
-// spotlight switches the student's view and ending it switches back.
+// spotlight switches the student's view and ending it switches back. And the rooms' shaders: a
+// tile says a room runs its own and that its last try failed, the source opens read-only, Push
+// and Reset reach the rooms, and the spotlight shows the spotlit room's shader.
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
@@ -12,16 +14,39 @@ const editAreaOff = (page) => page.evaluate(() => document.querySelector('#edit-
 
 const ADMIN = 'e2e-Teacher-Token-5d0c';
 
-test('the teacher’s page: every room at a glance, and the class in hand', { timeout: scaled(180000) }, async () => {
+/** A class NAME-01 … (POST /api/class/rooms): the sheet, each room with its token. */
+async function makeClass(server, prefix, count) {
+  const made = await fetch(`${server.url}/api/class/rooms`, {
+    method: 'POST',
+    headers: { Authorization: `Bearer ${ADMIN}`, 'Content-Type': 'application/json' },
+    body: JSON.stringify({ prefix, count }),
+  });
+  assert.equal(made.status, 201);
+  return made.json();
+}
+
+/**
+ * Runs `body(server, browsers)` against a server in admin mode: on a failure the server's log
+ * goes with it; then the browsers it opened are closed and the server must exit 0 on SIGTERM.
+ */
+async function withTeacherServer(body) {
   const server = await startServer({ env: { LITSTREAM_ADMIN_TOKEN: ADMIN } });
   const browsers = [];
   try {
-    const made = await fetch(`${server.url}/api/class/rooms`, {
-      method: 'POST',
-      headers: { Authorization: `Bearer ${ADMIN}`, 'Content-Type': 'application/json' },
-      body: JSON.stringify({ prefix: 'k', count: 3 }),
-    });
-    assert.equal(made.status, 201);
+    await body(server, browsers);
+  } catch (err) {
+    err.message += `\n--- server stderr (tail) ---\n${server.log().slice(-4000)}`;
+    throw err;
+  } finally {
+    for (const b of browsers) await b.close();
+    const status = await server.stop();
+    assert.equal(status.code, 0, `the server exits 0 on SIGTERM (got ${JSON.stringify(status)})`);
+  }
+}
+
+test('the teacher’s page: every room at a glance, and the class in hand', { timeout: scaled(180000) },
+  () => withTeacherServer(async (server, browsers) => {
+    await makeClass(server, 'k', 3);
 
     const studentBrowser = await launchBrowser();
     browsers.push(studentBrowser);
@@ -112,15 +137,7 @@ test('the teacher’s page: every room at a glance, and the class in hand', { ti
     await until(() => student.locator('#view').isVisible(), 'the student’s own room back');
 
     for (const page of [student, teacher]) assert.deepEqual(page.errors, [], 'uncaught errors in the page');
-  } catch (err) {
-    err.message += `\n--- server stderr (tail) ---\n${server.log().slice(-4000)}`;
-    throw err;
-  } finally {
-    for (const b of browsers) await b.close();
-    const status = await server.stop();
-    assert.equal(status.code, 0, `the server exits 0 on SIGTERM (got ${JSON.stringify(status)})`);
-  }
-});
+  }));
 
 test('without admin mode the teacher’s page says how to start the server', { timeout: scaled(60000) }, async () => {
   const server = await startServer();
@@ -142,12 +159,7 @@ test('on a tablet, with the keyboard alone: sign in, tick a room, lock it', { ti
   const server = await startServer({ env: { LITSTREAM_ADMIN_TOKEN: ADMIN } });
   const browser = await launchBrowser({ viewport: { width: 820, height: 1180 } });
   try {
-    const made = await fetch(`${server.url}/api/class/rooms`, {
-      method: 'POST',
-      headers: { Authorization: `Bearer ${ADMIN}`, 'Content-Type': 'application/json' },
-      body: JSON.stringify({ prefix: 't', count: 4 }),
-    });
-    assert.equal(made.status, 201);
+    await makeClass(server, 't', 4);
     const page = await browser.newPage();
     await page.goto(`${server.url}/teacher?class=t`);
     await page.locator('#admin-token').focus();
@@ -175,3 +187,115 @@ test('on a tablet, with the keyboard alone: sign in, tick a room, lock it', { ti
     await server.stop();
   }
 });
+
+// Ambient only (La * Ka), and a source whose line 4 names what nobody declares.
+const AMBIENT = [
+  'precision highp float;',
+  'uniform vec3 uAmbientLightColor;',
+  'uniform vec3 uAmbientReflection;',
+  'vec3 lightWeighting(vec3 positionEye, vec3 normalEye) {',
+  '  return uAmbientLightColor * uAmbientReflection;',
+  '}',
+  '',
+].join('\n');
+const UNDECLARED = [
+  'precision highp float;',
+  '// a comment line',
+  'vec3 lightWeighting(vec3 positionEye, vec3 normalEye) {',
+  '  return positionEye * brightness;',
+  '}',
+  '',
+].join('\n');
+
+test('the rooms’ shaders on the teacher’s page: the tiles, the source, Push and Reset, the spotlight',
+  { timeout: scaled(180000) }, () => withTeacherServer(async (server, browsers) => {
+    const made = await makeClass(server, 's', 2);
+    const tokens = Object.fromEntries(made.rooms.map((r) => [r.name, r.token]));
+    const putShader = (room, lighting) => fetch(`${server.url}/api/rooms/${room}/shader`, {
+      method: 'PUT',
+      headers: { Authorization: `Bearer ${tokens[room]}`, 'Content-Type': 'application/json' },
+      body: JSON.stringify({ lighting }),
+    });
+    const shaderOf = async (room) => (await fetch(`${server.url}/api/rooms/${room}/shader`)).json();
+
+    const teacherBrowser = await launchBrowser({ viewport: { width: 1280, height: 900 } });
+    browsers.push(teacherBrowser);
+    const teacher = await teacherBrowser.newPage();
+    const confirmations = [];
+    teacher.on('dialog', (d) => { confirmations.push(d.message()); d.accept(); });
+    await teacher.goto(`${server.url}/teacher?class=s`);
+    await teacher.locator('#admin-token').fill(ADMIN);
+    await teacher.locator('#sign-in-form button[type="submit"]').click();
+    const tile = (room) => teacher.locator(`#grid .room-tile[data-room="${room}"]`);
+    await until(async () => (await teacher.locator('#grid .room-tile').count()) === 2, 'two tiles');
+    assert.equal(await tile('s-01').getAttribute('data-shader'), 'lecture');
+    assert.equal(await tile('s-01').locator('.room-tile-shader').isVisible(), false, 'nothing to say yet');
+
+    // a student's own shader, then a refused try: the tile says both
+    assert.equal((await putShader('s-01', AMBIENT)).status, 200);
+    await until(async () => (await tile('s-01').getAttribute('data-shader')) === 'own', 'the tile to show the own shader');
+    assert.match(await tile('s-01').locator('.room-tile-shader').textContent(), /lighting · v2/);
+    assert.equal((await putShader('s-01', UNDECLARED)).status, 400);
+    await until(async () => (await tile('s-01').getAttribute('data-shader-failed')) === 'true', 'the tile to show the failure');
+    const failed = await tile('s-01').locator('.room-tile-shader span[data-failed="true"]').textContent();
+    assert.match(failed, /lighting\.glsl line 4: .*brightness/, failed);
+    assert.equal(await tile('s-02').getAttribute('data-shader-failed'), 'false');
+
+    // the room's source, read-only, at its own line numbers
+    await tile('s-01').locator('button.source').click();
+    const dialog = teacher.locator('#shader-dialog');
+    await until(async () => (await dialog.getAttribute('data-version')) === '2', 'the dialog to show the room’s shader');
+    const line = (file, n) => dialog.locator(`.source-view-file[data-file="${file}"] .source-line[data-line="${n}"]`);
+    assert.equal(await line('lighting', 5).textContent(), '  return uAmbientLightColor * uAmbientReflection;');
+    assert.equal(await dialog.locator('.source-view-file[data-file="lighting"]').getAttribute('data-origin'), 'room');
+    assert.equal(await dialog.locator('.source-view-file[data-file="deform"]').getAttribute('data-origin'), 'lecture');
+    assert.equal(await dialog.locator('textarea, [contenteditable="true"]').count(), 0, 'nothing to edit there');
+    assert.match(await teacher.locator('#shader-dialog-title').textContent(), /s-01/);
+
+    // start the class's shader from it, change it, and push it to the class
+    await teacher.locator('#shader-dialog-use').click();
+    assert.equal(await dialog.isVisible(), false);
+    assert.equal(await teacher.locator('#class-shader-lighting').inputValue(), AMBIENT);
+    const pushed = AMBIENT.replace('uAmbientLightColor * uAmbientReflection', 'vec3(0.5) * uAmbientReflection');
+    await teacher.locator('#class-shader-lighting').fill(pushed);
+    await teacher.locator('#class-shader-push').click();
+    await until(async () => (await shaderOf('s-02')).lighting.source === pushed, 'the pushed shader in room s-02');
+    assert.equal((await shaderOf('s-02')).deform.origin, 'lecture', 'the lecture’s deform, as it was in the box');
+    assert.equal((await shaderOf('s-01')).version, 3);
+    await until(async () => /2/.test(await teacher.locator('#class-shader-status').textContent()), 'the result said');
+    assert.equal(confirmations.length, 1, 'asked first');
+    assert.match(confirmations[0], /s/);
+    await until(async () => (await tile('s-01').getAttribute('data-shader-failed')) === 'false', 'the success clears the failure');
+
+    // a bad source is pushed nowhere, and the errors are at its lines
+    await teacher.locator('#class-shader-lighting').fill(UNDECLARED);
+    await teacher.locator('#class-shader-push').click();
+    await until(async () => (await teacher.locator('#class-shader-errors li').count()) > 0, 'the errors listed');
+    assert.match(await teacher.locator('#class-shader-errors li').first().textContent(), /lighting\.glsl (line 4|4 行目)/);
+    assert.equal((await shaderOf('s-02')).lighting.source, pushed, 'nothing changed');
+
+    // the spotlight shows the spotlit room's shader on the student's page
+    const studentBrowser = await launchBrowser();
+    browsers.push(studentBrowser);
+    const student = await studentBrowser.newPage();
+    await student.goto(`${server.url}/?room=s-02`);
+    await waitForLive(student, 'the student page to be live');
+    assert.equal(await student.locator('#spotlight-shader').isVisible(), false);
+    await tile('s-01').locator('button.spot').click();
+    await until(() => student.locator('#spotlight-shader').isVisible(), 'the spotlit room’s shader on the student’s page');
+    await until(async () => (await student.locator('#spotlight-shader').getAttribute('data-version')) === '3', 'its version');
+    assert.equal(await student.locator('#spotlight-shader .source-view-file[data-file="lighting"] .source-line[data-line="5"]').textContent(),
+      '  return vec3(0.5) * uAmbientReflection;');
+    assert.match(await student.locator('#spotlight-shader-title').textContent(), /s-01/);
+    await teacher.locator('#act-unspot').click();
+    await until(async () => !(await student.locator('#spotlight-shader').isVisible()), 'gone with the spotlight');
+
+    // Reset: the class on the lecture's shader again
+    await teacher.locator('#class-shader-reset').click();
+    await until(async () => (await shaderOf('s-01')).lighting.origin === 'lecture', 'the lecture’s shader in s-01');
+    assert.equal((await shaderOf('s-02')).lighting.origin, 'lecture');
+    assert.equal(confirmations.length, 3, 'Push, Push, Reset: each asked first');
+    await until(async () => (await tile('s-01').getAttribute('data-shader')) === 'lecture', 'the tile back on the lecture’s');
+
+    for (const page of [student, teacher]) assert.deepEqual(page.errors, [], 'uncaught errors in the page');
+  }));

@@ -1,12 +1,14 @@
 // What the teacher does to this page's room, from the server's "class" messages
 // (docs/classroom.md): a lock disables the controls and says so; a spotlight shows another
 // room's scene (its MJPEG stream) in place of this one, with a banner naming it, until the
-// teacher ends it. The page's own room is untouched meanwhile and comes back as it was.
+// teacher ends it, and that room's shader under it (spotlight-shader.js). The page's own room
+// is untouched meanwhile and comes back as it was.
 // "Follow the class" (on unless the student turns it off, remembered for the tab) decides
 // whether a spotlight takes over the view.
 
 import { endpoints } from './endpoints.js';
 import { safeGet, safeSet, text } from './i18n.js';
+import { SpotlightShader } from './spotlight-shader.js';
 
 const FOLLOW_KEY = 'litstream.follow-class';
 
@@ -30,6 +32,9 @@ export class ClassState {
     this.play = doc.querySelector('#btn-play');
     this.wrap = doc.querySelector('#stage .view-wrap');
     this.spotView = doc.querySelector('#view-spotlight');
+    // The spotlit room's shader, read-only, under the picture.
+    this.spotShader = new SpotlightShader(doc, { base: new URL('./', location.href), lang: this.lang });
+    prefs.onLanguage(() => this.spotShader.render());
     this.locked = false;
     this.spotlight = null;
     this.shown = null;  // the room whose stream #view-spotlight shows
@@ -74,6 +79,7 @@ export class ClassState {
   showSpotlight(room) {
     if (room === this.shown) return;
     this.shown = room;
+    this.spotShader.show(room);
     this.wrap.classList.toggle('spotlit', room !== null);
     if (room === null) {
       this.spotView.removeAttribute('src');  // ends the stream

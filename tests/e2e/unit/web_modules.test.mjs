@@ -554,6 +554,22 @@ test("teacher tile: the room's worst viewer, in ja and en", async () => {
     'MJPEG (or no pong yet): no RTT');
 });
 
+test('teacher tile: the room’s own shader, then its failed try or the watchdog’s fallback', async () => {
+  const { shaderLines } = await load('teacher/shader-line.js');
+  const lecture = { lighting: 'lecture', deform: 'lecture', version: 1, fallback: null, refused: null };
+  assert.deepEqual(shaderLines(lecture, 'en'), [], 'the lecture’s, nothing wrong: no line');
+  assert.deepEqual(shaderLines(undefined, 'en'), [], 'an older server');
+  assert.deepEqual(shaderLines({ ...lecture, lighting: 'room', deform: 'room', version: 4 }, 'en'),
+    [{ text: 'own shader: lighting + deform · v4', failed: false }]);
+  const refused = { at: '2026-12-20T08:31:07Z', seconds_ago: 12.4, error: 'lighting.glsl line 4: x' };
+  assert.deepEqual(shaderLines({ ...lecture, deform: 'room', version: 2, refused }, 'en'), [
+    { text: 'own shader: deform · v2', failed: false },
+    { text: 'last try failed 12 s ago: lighting.glsl line 4: x', failed: true },
+  ]);
+  assert.deepEqual(shaderLines({ ...lecture, version: 3, fallback: 'too slow' }, 'ja'),
+    [{ text: '講義のシェーダーに戻りました: too slow', failed: true }]);
+});
+
 test('tier badge: reduced only for live frames below full; small frames drawn at twice their size', async () => {
   const { isReduced, drawSize } = await load('tier-badge.js');
   assert.equal(isReduced({ tier: 'full', role: 'live' }), false);

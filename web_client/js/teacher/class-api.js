@@ -1,5 +1,5 @@
 // The teacher's REST calls (docs/classroom.md), each with the admin token: the class patch,
-// locks, the spotlight and a new class. Every answer comes back as {status, body}; the caller
+// locks, the spotlight, the class's shader and a new class. Every answer comes back as {status, body}; the caller
 // says what happened. DOM-free: fetch is injectable.
 
 export class ClassApi {
@@ -44,5 +44,8 @@ export class ClassApi {
   lock(rooms, on) { return this.call(on ? 'POST' : 'DELETE', 'api/class/lock', { rooms }); }
   spotlight(room) { return this.call('POST', 'api/class/spotlight', { room }); }
   endSpotlight() { return this.call('DELETE', 'api/class/spotlight'); }
+  /** {lighting, deform} (null: the lecture's) to every room of the class, or to none. */
+  pushShader(files) { return this.call('POST', 'api/class/shader', files); }
+  resetShader() { return this.call('DELETE', 'api/class/shader'); }
   makeClass(prefix, count) { return this.call('POST', 'api/class/rooms', { prefix, count }); }
 }

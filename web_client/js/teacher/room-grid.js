@@ -1,10 +1,13 @@
 // The grid of rooms on the teacher's page: one tile per room with its moving picture, name,
 // viewers, fps, params version, time since its last change, and whether it is protected,
-// locked or in the spotlight, and a line on its worst viewer's link; a checkbox selects it for the class actions, a button puts it in
-// the spotlight, and the picture opens the room large in a new tab.
+// locked or in the spotlight, a line on its worst viewer's link and what runs of its shader
+// (its own files, a failed try); a checkbox selects it for the class actions, a button puts it
+// in the spotlight, another shows its shader's source, and the picture opens the room large in
+// a new tab.
 
 import { text } from '../i18n.js';
 import { linkLine } from './link-line.js';
+import { shaderLines } from './shader-line.js';
 
 // What of a long name's end stays in sight: a class's room number ("-07"), else 4 letters.
 const nameEnd = (name) => /-\d+$/.exec(name)?.[0] ?? name.slice(-4);
@@ -35,13 +38,14 @@ export class RoomGrid {
   /**
    * @param {HTMLElement} list  the <ul>
    * @param {{lang: () => string, pageUrl: (room: string) => string,
-   *          onSpotlight: (room: string) => void}} o
+   *          onSpotlight: (room: string) => void, onSource: (room: string) => void}} o
    */
-  constructor(list, { lang, pageUrl, onSpotlight }) {
+  constructor(list, { lang, pageUrl, onSpotlight, onSource }) {
     this.list = list;
     this.lang = lang;
     this.pageUrl = pageUrl;
     this.onSpotlight = onSpotlight;
+    this.onSource = onSource;
     this.tiles = new Map();  // room → {li, img, info, check, version, changedAt, url}
   }
 
@@ -95,14 +99,20 @@ export class RoomGrid {
     const title = nameElement(name);
     const spot = Object.assign(document.createElement('button'), { type: 'button', className: 'tool spot' });
     spot.addEventListener('click', () => this.onSpotlight(name));
-    head.append(check, title, spot);
+    const source = Object.assign(document.createElement('button'), { type: 'button', className: 'tool source' });
+    source.addEventListener('click', () => this.onSource(name));
+    const buttons = Object.assign(document.createElement('div'), { className: 'room-tile-buttons' });
+    buttons.append(source, spot);
+    head.append(check, title, buttons);
     const info = document.createElement('p');
     info.className = 'room-tile-info';
     const viewers = document.createElement('p');
     viewers.className = 'room-tile-link';
-    li.append(link, head, info, viewers);
+    const shader = document.createElement('p');
+    shader.className = 'room-tile-shader';
+    li.append(link, head, info, viewers, shader);
     this.list.append(li);
-    const tile = { li, img, info, check, spot, viewers };
+    const tile = { li, img, info, check, spot, source, viewers, shader };
     this.tiles.set(name, tile);
     return tile;
   }
@@ -125,6 +135,22 @@ export class RoomGrid {
     tile.li.dataset.link = line ? (line.behind ? 'behind' : 'ok') : 'none';
   }
 
+  /** The room's own shader and its last failed try (shader-line.js); empty on the lecture's. */
+  describeShader(tile, shader, lang) {
+    const lines = shaderLines(shader, lang);
+    tile.shader.replaceChildren(...lines.map((line) => {
+      const span = Object.assign(document.createElement('span'), { textContent: line.text, title: line.text });
+      span.dataset.failed = String(line.failed);
+      return span;
+    }));
+    tile.shader.hidden = lines.length === 0;
+    tile.shader.dataset.failed = String(lines.some((line) => line.failed));
+    tile.li.dataset.shader = shader?.lighting === 'room' || shader?.deform === 'room' ? 'own' : 'lecture';
+    tile.li.dataset.shaderFailed = String(lines.some((line) => line.failed));
+    tile.source.textContent = text('teacher.tile.source', lang);
+    tile.source.setAttribute('aria-label', `${text('teacher.tile.source', lang)}: ${tile.check.getAttribute('aria-label')}`);
+  }
+
   describe(tile, room, spotlight) {
     const lang = this.lang();
     const ago = room.changed_seconds_ago;
@@ -138,6 +164,7 @@ export class RoomGrid {
     if (room.locked) parts.push(text('teacher.locked', lang));
     tile.info.textContent = parts.join(' · ');
     this.describeLink(tile, room.link, lang);
+    this.describeShader(tile, room.shader, lang);
     tile.li.dataset.locked = String(room.locked === true);
     tile.li.dataset.spotlight = String(spotlight === room.name);
     tile.spot.textContent = text('teacher.spot', lang);

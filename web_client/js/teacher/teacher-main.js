@@ -1,15 +1,18 @@
 // The teacher's page (/teacher[?class=NAME]; docs/classroom.md): sign in with the admin token
 // (kept in the tab's sessionStorage), then every room of the class at a glance — one stream of
 // small pictures and numbers — and the class in hand: a lecture step, any merge patch or the
-// defaults for the selected rooms, lock and unlock, the spotlight, and a new class with its printable sheet.
+// defaults for the selected rooms, lock and unlock, the spotlight, the class's shader (and each
+// room's, read-only), and a new class with its printable sheet.
 
 import { safeGet, safeSet, text } from '../i18n.js';
 import { buildPresets } from '../presets.js';
 import { Preferences } from '../preferences.js';
 import { Toast } from '../toast.js';
 import { ClassApi } from './class-api.js';
+import { ClassShader } from './class-shader.js';
 import { LoadPanel } from './load-panel.js';
 import { RoomGrid } from './room-grid.js';
+import { ShaderDialog } from './shader-dialog.js';
 import { TeacherLink } from './teacher-link.js';
 
 const TOKEN_KEY = 'litstream.admin-token';
@@ -28,6 +31,7 @@ const grid = new RoomGrid($('#grid'), {
   lang,
   pageUrl: (room) => new URL(`./?room=${encodeURIComponent(room)}`, base).href,
   onSpotlight: (room) => act(() => (known.spotlight === room ? api.endSpotlight() : api.spotlight(room))),
+  onSource: (room) => shaderDialog.open(room),
 });
 
 const wsUrl = new URL('api/class/ws', base);
@@ -87,6 +91,12 @@ const appliedText = (body) => {
   const line = text('teacher.applied', lang(), { n: body.applied, m: body.applied + body.refused });
   return refused.length ? `${line}; ${text('teacher.refused-rooms', lang())}: ${refused.join(', ')}` : line;
 };
+
+const classShader = new ClassShader(document, {
+  api, base, klass, lang, confirm: (message) => window.confirm(message), onApplied: appliedText,
+});
+const shaderDialog = new ShaderDialog(document, { base, lang, onUse: (shader) => classShader.startFrom(shader) });
+prefs.onLanguage(() => shaderDialog.render());
 
 $('#select-all').addEventListener('change', (e) => grid.selectAll(e.target.checked));
 $('#act-preset').addEventListener('click', () => {
