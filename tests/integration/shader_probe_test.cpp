@@ -190,6 +190,8 @@ TEST(ShaderProbe, TheWatchdogPutsARoomWhoseFramesTakeFarTooLongBackOnTheLectures
   const json now = http(port, "GET", "/api/rooms/slow/shader").json();
   EXPECT_EQ(now["lighting"]["origin"], "lecture");
   EXPECT_EQ(now["fallback"], why) << "GET says why too";
+  EXPECT_EQ(http(port, "GET", "/api/rooms/slow").json()["shader"]["fallback"], why)
+      << "and the room listing (the teacher's tile)";
   EXPECT_TRUE(slow.read_frame(10s)) << "the room streams again, with the lecture's shader";
   EXPECT_TRUE(other.read_frame(10s));
 }
