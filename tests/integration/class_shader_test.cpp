@@ -269,6 +269,16 @@ TEST(ClassShader, TheListingSaysARoomsOwnShaderAndItsLastRefusedTry) {
   EXPECT_TRUE(s["refused"].is_null()) << "a success clears it";
   EXPECT_EQ(s["lighting"], "room");
   EXPECT_EQ(s["version"], 2);
+
+  // A refused "shader" message on the room's WebSocket counts the same.
+  WsClient ws(port, "/api/rooms/lab-01/ws");
+  ASSERT_TRUE(ws.send_text(json{{"type", "auth"}, {"token", c.tokens["lab-01"]}}.dump()));
+  ASSERT_EQ((*ws.read_type("auth", 5s))["ok"], true);
+  ASSERT_TRUE(ws.send_text(json{{"type", "shader"}, {"deform", "void deform() {}\n"}}.dump()));
+  ASSERT_TRUE(ws.read_type("error", 5s));
+  s = listed(port, "lab-01")["shader"];
+  ASSERT_TRUE(s["refused"].is_object()) << s;
+  EXPECT_EQ(s["refused"]["error"].get<std::string>().rfind("deform.glsl", 0), 0u) << s["refused"];
 }
 
 }  // namespace
