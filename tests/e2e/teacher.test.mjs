@@ -26,11 +26,12 @@ async function makeClass(server, prefix, count) {
 }
 
 /**
- * Runs `body(server, browsers)` against a server in admin mode: on a failure the server's log
- * goes with it; then the browsers it opened are closed and the server must exit 0 on SIGTERM.
+ * Runs `body(server, browsers)` against a server in admin mode (with `args`): on a failure the
+ * server's log goes with it; then the browsers it opened are closed and the server must exit 0
+ * on SIGTERM.
  */
-async function withTeacherServer(body) {
-  const server = await startServer({ env: { LITSTREAM_ADMIN_TOKEN: ADMIN } });
+async function withTeacherServer(body, args = []) {
+  const server = await startServer({ args, env: { LITSTREAM_ADMIN_TOKEN: ADMIN } });
   const browsers = [];
   try {
     await body(server, browsers);
@@ -207,6 +208,8 @@ const UNDECLARED = [
   '',
 ].join('\n');
 
+// Without the probe's cost check, which is not tested here: on a loaded machine it can refuse
+// even the ambient-only shader (seen: 4.4x the lecture's at load 10).
 test('the rooms’ shaders on the teacher’s page: the tiles, the source, Push and Reset, the spotlight',
   { timeout: scaled(180000) }, () => withTeacherServer(async (server, browsers) => {
     const made = await makeClass(server, 's', 2);
@@ -298,4 +301,4 @@ test('the rooms’ shaders on the teacher’s page: the tiles, the source, Push 
     await until(async () => (await tile('s-01').getAttribute('data-shader')) === 'lecture', 'the tile back on the lecture’s');
 
     for (const page of [student, teacher]) assert.deepEqual(page.errors, [], 'uncaught errors in the page');
-  }));
+  }, ['--shader-cost-factor', '0']));

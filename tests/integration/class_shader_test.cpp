@@ -43,11 +43,18 @@ json listed(std::uint16_t port, const std::string& room) {
   return r.status == 200 ? r.json() : json();
 }
 
+// The probe's cost check is not what these tests are about, and on a loaded machine it can
+// find even an ambient-only shader over 4x the lecture's (seen: 4.4x and 5.2x at load 10).
+std::vector<std::string> without_cost_check(std::vector<std::string> args) {
+  args.insert(args.end(), {"--shader-cost-factor", "0"});
+  return args;
+}
+
 // A server in admin mode with the class lab-01 … lab-03 and a room of another class.
 struct ClassServer {
   ServerProcess server;
   explicit ClassServer(std::vector<std::string> args = {})
-      : server(std::move(args), {{"LITSTREAM_ADMIN_TOKEN", kAdmin}}) {
+      : server(without_cost_check(std::move(args)), {{"LITSTREAM_ADMIN_TOKEN", kAdmin}}) {
     const auto r =
         http(port(), "POST", "/api/class/rooms", R"({"prefix":"lab","count":3})", as(kAdmin));
     EXPECT_TRUE(r.status == 201 || r.status == 409) << r.body;  // 409: restored from its state
