@@ -6,7 +6,7 @@ add_library(litstream_net STATIC routes.cpp static_files.cpp origin_policy.cpp r
             process_cpu.cpp server_load.cpp
             teacher_session.cpp client_address.cpp request_client.cpp client_rates.cpp
             link_estimator.cpp viewer_link.cpp viewer_list.cpp shader_jobs.cpp
-            shader_api.cpp)
+            shader_api.cpp saved_page.cpp saved_page_api.cpp)
 litstream_expose(litstream_net net PUBLIC)
 target_compile_definitions(litstream_net PUBLIC BOOST_ASIO_NO_DEPRECATED)
 target_link_libraries(litstream_net PUBLIC litstream_stream litstream_shader litstream_params litstream_protocol

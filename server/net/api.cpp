@@ -12,6 +12,7 @@
 #include "net/request_auth.hpp"
 #include "net/responses.hpp"
 #include "net/room_listing.hpp"
+#include "net/saved_page_api.hpp"
 #include "net/shader_api.hpp"
 #include "net/static_files.hpp"
 #include "net/viewer_list.hpp"
@@ -396,6 +397,7 @@ void handle_request(ServerState& state, const Route& route, Request&& req, Send 
     case Resource::FramePng:
     case Resource::SceneGlb:
     case Resource::RoomShader:
+    case Resource::SavedPage:
     case Resource::BadRoom: break;
   }
   std::optional<Response> err;
@@ -410,6 +412,12 @@ void handle_request(ServerState& state, const Route& route, Request&& req, Send 
   if (route.resource == Resource::SceneGlb) return send(handle_scene_glb(state, *room, route, req));
   if (route.resource == Resource::RoomShader)
     return handle_shader(state, std::move(room), req, std::move(send), client);
+  if (route.resource == Resource::SavedPage) {
+    if (req.method() != http::verb::get) return send(method_not_allowed(req, "GET"));
+    std::optional<double> t;
+    if (!time_query(route, req, t, err)) return send(std::move(*err));
+    return send(handle_saved_page(state, *room, req, t));
+  }
   handle_frame(state, std::move(room), route, req, std::move(send));
 }
 

@@ -17,6 +17,7 @@ Resource room_resource(std::string_view rest) {
   if (rest == "lock") return Resource::RoomLock;
   if (rest == "viewers") return Resource::RoomViewers;
   if (rest == "shader") return Resource::RoomShader;
+  if (rest == "page.html") return Resource::SavedPage;
   return Resource::NotFound;
 }
 
@@ -34,6 +35,7 @@ Route route(std::string_view target) {
   else if (p == "/api/schema") r.resource = Resource::Schema;
   else if (p == "/api/params") r.resource = Resource::Params;
   else if (p == "/api/shader") r.resource = Resource::RoomShader;
+  else if (p == "/api/page.html") r.resource = Resource::SavedPage;
   else if (p == "/api/frame.jpg") r.resource = Resource::Frame;
   else if (p == "/api/frame.png") r.resource = Resource::FramePng;
   else if (p == "/api/scene.glb") r.resource = Resource::SceneGlb;

@@ -136,6 +136,13 @@ export const STRINGS = {
   'btn.play': { ja: '再生', en: 'Play' },
   'btn.pause': { ja: '一時停止', en: 'Pause' },
   'btn.snapshot': { ja: 'スナップショット', en: 'Snapshot' },
+  'btn.save-page': { ja: 'ページとして保存', en: 'Save as a page' },
+  'btn.save-page.title': { ja: 'このルームのシーンとシェーダーを 1 つの HTML ファイルに保存します (ネットワークなしで開けます。レポートの提出用)', en: "Saves this room's scene and shader as one HTML file that opens with no network (to hand in the report)" },
+  'savepage.caption': { ja: 'ルーム {room} · {date} に保存 · 照明: {lighting} · 変形: {deform} · シェーダー 第 {version} 版', en: 'Room {room} · saved {date} · lighting: {lighting} · deformation: {deform} · shader version {version}' },
+  'savepage.own': { ja: '自作', en: 'own' },
+  'savepage.lecture': { ja: '講義のもの', en: "the lecture's" },
+  'savepage.frozen': { ja: 't = {t} 秒で静止', en: 'still at t = {t} s' },
+  'savepage.failed': { ja: 'このブラウザーではこのルームのシェーダーで描画できません:', en: "This browser cannot draw the room with its shader:" },
   'btn.fullscreen': { ja: '全画面', en: 'Full screen' },
   'presets.title': { ja: '演習のステップ', en: 'Exercise steps' },
   'presets.hint': {
