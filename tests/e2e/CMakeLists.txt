@@ -43,7 +43,7 @@ if(LITSTREAM_SANITIZE)
   set(e2e_timeout 1200)
 endif()
 foreach(suite view controls recovery fallback scene_glb browser_render browser_modes browser_fallback
-              class teacher teacher_sizes class_render tiers)
+              class teacher teacher_sizes class_render tiers save_page)
   add_test(NAME e2e.${suite}
            COMMAND ${LITSTREAM_NODE} --test --test-concurrency=1 ${e2e_dir}/${suite}.test.mjs
            WORKING_DIRECTORY ${e2e_dir})

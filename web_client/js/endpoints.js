@@ -30,6 +30,7 @@ export function endpoints(location, room) {
     shaders: http('shaders/'),
     texture: (name) => http(`textures/${encodeURIComponent(name)}`),
     mjpeg: http(room === 'default' ? 'stream.mjpg' : `${scoped}stream.mjpg`),
+    savedPage: http(room === 'default' ? 'api/page.html' : `${scoped}page.html`),
     websocket: ws.href,
   };
 }

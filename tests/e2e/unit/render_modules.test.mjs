@@ -534,3 +534,29 @@ test('snapshot names: a PNG for a frame the page drew', async () => {
   assert.equal(snapshotName('default', at, 42, 'png'), 'litstream-default-20240506-070809-v42.png');
   assert.equal(snapshotName('default', at, 42), 'litstream-default-20240506-070809-v42.jpg');
 });
+
+test('the saved page: its frozen time from #t= or ?t=, its inlined bytes, its fetch over them', async () => {
+  const { frozenTime, dataUrlBytes, inlineFetch } = await load('saved-page/main.js');
+  const at = (href) => new URL(href);
+  assert.equal(frozenTime(at('file:///tmp/p.html#t=2.75')), 2.75);
+  assert.equal(frozenTime(at('file:///tmp/p.html?t=-1')), -1);
+  assert.equal(frozenTime(at('file:///tmp/p.html?t=1#t=3')), 3, 'the hash first');
+  for (const href of ['file:///tmp/p.html', 'file:///tmp/p.html#t=', 'file:///tmp/p.html#t=soon', 'file:///tmp/p.html#x=1']) {
+    assert.equal(frozenTime(at(href)), null, href);
+  }
+  assert.deepEqual([...dataUrlBytes('data:image/png;base64,AAEC/w==')], [0, 1, 2, 255]);
+  assert.throws(() => dataUrlBytes('data:text/plain,hi'), /base64/);
+  const fetch = inlineFetch({
+    shaders: { 'scene.vert': 'V' },
+    shader: { lighting: { source: 'L' }, deform: { source: 'D' } },
+    scene_glb: 'data:model/gltf-binary;base64,Z2xURg==',
+    texture: { name: 'checker', url: 'data:image/png;base64,iVBO' },
+  });
+  assert.equal(await (await fetch(new URL('lighting.glsl', 'inline:/shaders/').href)).text(), 'L', "the room's own lighting.glsl");
+  assert.equal(await (await fetch('inline:/shaders/deform.glsl')).text(), 'D');
+  assert.equal(await (await fetch('inline:/shaders/scene.vert')).text(), 'V');
+  assert.equal(new TextDecoder().decode(await (await fetch('inline:/scene.glb')).arrayBuffer()), 'glTF');
+  const texture = await (await fetch('inline:/textures/checker')).blob();
+  assert.equal(texture.type, 'image/png');
+  assert.equal((await fetch('inline:/textures/white')).status, 404, 'only what the page holds');
+});

@@ -200,12 +200,14 @@ test('rooms: bare paths for default, /api/rooms/NAME/... otherwise', () => {
   assert.equal(d.params, 'http://h:8080/api/params');
   assert.equal(d.websocket, 'ws://h:8080/ws');
   assert.equal(d.mjpeg, 'http://h:8080/stream.mjpg');
+  assert.equal(d.savedPage, 'http://h:8080/api/page.html');
   const loc = at('https://h/lit/?room=lab-2');
   assert.equal(roomFromLocation(loc), 'lab-2');
   const r = endpoints(loc, 'lab-2');
   assert.equal(r.params, 'https://h/lit/api/rooms/lab-2/params');
   assert.equal(r.websocket, 'wss://h/lit/api/rooms/lab-2/ws');
   assert.equal(r.frame, 'https://h/lit/api/rooms/lab-2/frame.jpg');
+  assert.equal(r.savedPage, 'https://h/lit/api/rooms/lab-2/page.html');
   assert.equal(r.schema, 'https://h/lit/api/schema');
   assert.equal(roomFromLocation(at('http://h/?room=../x')), 'default', 'odd names are refused');
   assert.equal(roomFromLocation(at('http://h/?room=Lab-3')), 'lab-3', 'case folded as the server wants');
