@@ -26,6 +26,9 @@ TEST(Routes, ApiPathsAndRooms) {
   EXPECT_EQ(route("/api/rooms/x/other").resource, Resource::NotFound);
   EXPECT_EQ(route("/api/rooms/x/viewers").resource, Resource::RoomViewers);
   EXPECT_EQ(route("/api/rooms/BAD/viewers").resource, Resource::BadRoom);
+  EXPECT_EQ(route("/api/page.html").resource, Resource::SavedPage);
+  EXPECT_EQ(route("/api/page.html").room, "default");
+  EXPECT_EQ(route("/api/rooms/x/page.html?t=2").resource, Resource::SavedPage);
   EXPECT_EQ(route("/api/rooms").resource, Resource::RoomList);
   EXPECT_EQ(route("/api/unknown").resource, Resource::NotFound);
   EXPECT_EQ(route("/js/app.js").resource, Resource::Static);
