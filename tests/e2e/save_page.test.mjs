@@ -3,9 +3,10 @@
 // opened from file:// in Chromium with every request that is not file:, data: or blob:
 // aborted (and none made to the server): at a frozen t its picture equals the server's
 // frame.png of the same t (>= 99 % of pixels within 3/255, PSNR >= 40 dB, from raw pixels in
-// lib/pictures.mjs); unfrozen it animates; a shader this browser cannot compile is said in the
-// body. The frame states the page computes itself (render/scene-layout.js) are the server's,
-// for every model. And the student page's button downloads it under the server's name.
+// lib/pictures.mjs), and so does a per-fragment Blinn torus saved with ?t=; unfrozen it
+// animates; a shader this browser cannot compile is said in the body. The frame states the
+// page computes itself (render/scene-layout.js) are the server's, for every model. And the
+// student page's button downloads it under the server's name.
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
@@ -84,6 +85,21 @@ const pageState = (page) => page.evaluate(() => ({
   status: document.querySelector('#status').hidden ? '' : document.querySelector('#status').textContent,
 }));
 
+/** The page's canvas, held to the server's frame.png at `frameUrl` (the same t); its pixels. */
+async function sameAsFrame(page, frameUrl, what) {
+  const mine = await viewRgba(page);
+  const png = await fetch(frameUrl, { signal: AbortSignal.timeout(scaled(30000)) });
+  assert.equal(png.status, 200);
+  const theirs = decodePng(new Uint8Array(await png.arrayBuffer()));
+  assert.deepEqual([mine.width, mine.height], [theirs.width, theirs.height], 'the canvas at the frame\'s size');
+  const c = closeness(mine.rgba, theirs.rgba, theirs.width, theirs.height);
+  console.log(`${what}: saved page vs ${new URL(frameUrl).pathname}${new URL(frameUrl).search}: ${(100 * c.within).toFixed(3)} % within 3/255, ` +
+    `PSNR ${c.psnr.toFixed(2)} dB, max diff ${c.maxDiff} at (${c.worst})`);
+  assert.ok(c.within >= MIN_WITHIN, `${what}: ${(100 * c.within).toFixed(3)} % of pixels within 3/255 (at least ${100 * MIN_WITHIN} %)`);
+  assert.ok(c.psnr >= MIN_PSNR, `${what}: PSNR ${c.psnr.toFixed(2)} dB (at least ${MIN_PSNR})`);
+  return mine;
+}
+
 async function drawnOnce(page, what) {
   return until(async () => {
     const s = await pageState(page);
@@ -117,15 +133,7 @@ test('page.html from file:// with no network draws frame.png of the same t, and 
     try {
       const drawn = await drawnOnce(frozen.page, 'the saved page to draw');
       assert.equal(drawn.time, T, 'drawn at the frozen t');
-      const mine = await viewRgba(frozen.page);
-      const png = await fetch(`${room}/frame.png?t=${T}`, { signal: AbortSignal.timeout(scaled(30000)) });
-      assert.equal(png.status, 200);
-      const theirs = decodePng(new Uint8Array(await png.arrayBuffer()));
-      assert.deepEqual([mine.width, mine.height], [theirs.width, theirs.height], 'the canvas at the frame\'s size');
-      const c = closeness(mine.rgba, theirs.rgba, theirs.width, theirs.height);
-      console.log(`saved page vs frame.png at t = ${T}: ${(100 * c.within).toFixed(3)} % within 3/255, PSNR ${c.psnr.toFixed(2)} dB, max diff ${c.maxDiff} at (${c.worst})`);
-      assert.ok(c.within >= MIN_WITHIN, `${(100 * c.within).toFixed(3)} % of pixels within 3/255 (at least ${100 * MIN_WITHIN} %)`);
-      assert.ok(c.psnr >= MIN_PSNR, `PSNR ${c.psnr.toFixed(2)} dB (at least ${MIN_PSNR})`);
+      const mine = await sameAsFrame(frozen.page, `${room}/frame.png?t=${T}`, 'the spiral, per vertex');
       // The toon shader drew it, not the lecture's: the lecture's picture is another one.
       const lecture = decodePng(new Uint8Array(await (await fetch(`${server.url}/api/frame.png?t=${T}`)).arrayBuffer()));
       assert.ok(closeness(mine.rgba, lecture.rgba, lecture.width, lecture.height).within < 0.9, 'unlike the lecture\'s shader');
@@ -171,6 +179,35 @@ test('page.html from file:// with no network draws frame.png of the same t, and 
       assert.match(said, /missingName/);
     } finally {
       await bad.close();
+    }
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+    const status = await server.stop();
+    assert.equal(status.code, 0, `the server exits 0 (got ${JSON.stringify(status)}); stderr:\n${server.log().slice(-3000)}`);
+  }
+});
+
+test('page.html?t= of a per-fragment Blinn torus with its own shader stays at that t, as frame.png draws it', { timeout: scaled(120000) }, async () => {
+  const server = await startServer();
+  const dir = mkdtempSync(join(tmpdir(), 'litstream-page-'));
+  const room = `${server.url}/api/rooms/${ROOM}`;
+  try {
+    await patchJson(`${room}/params`, { model: 'torus', shading: 'fragment', material: { specular_model: 'blinn' }, texture: 'seigaiha' });
+    await put(`${room}/shader`, { lighting: TOON });
+    const T = 1.25;
+    const res = await fetch(`${room}/page.html?t=${T}`, { signal: AbortSignal.timeout(scaled(30000)) });
+    assert.equal(res.status, 200);
+    const file = join(dir, 'still.html');
+    writeFileSync(file, await res.text());
+    const still = await openOffline(file);
+    try {
+      const first = await drawnOnce(still.page, 'the saved page to draw');
+      assert.equal(first.time, T, 'frozen by the request\'s ?t=');
+      await sameAsFrame(still.page, `${room}/frame.png?t=${T}`, 'the torus, per fragment, Blinn, a JPEG texture');
+      assert.deepEqual(still.blocked, [], 'no request left the file');
+      assert.deepEqual(still.page.errors, [], 'no uncaught error');
+    } finally {
+      await still.close();
     }
   } finally {
     rmSync(dir, { recursive: true, force: true });
