@@ -6,11 +6,14 @@ add_library(litstream_net STATIC routes.cpp static_files.cpp origin_policy.cpp r
             process_cpu.cpp server_load.cpp
             teacher_session.cpp client_address.cpp request_client.cpp client_rates.cpp
             link_estimator.cpp viewer_link.cpp viewer_list.cpp shader_jobs.cpp
-            shader_api.cpp saved_page.cpp saved_page_api.cpp)
+            shader_api.cpp)
 litstream_expose(litstream_net net PUBLIC)
 target_compile_definitions(litstream_net PUBLIC BOOST_ASIO_NO_DEPRECATED)
 target_link_libraries(litstream_net PUBLIC litstream_stream litstream_shader litstream_params litstream_protocol
                       litstream_common litstream_ws Boost::boost Threads::Threads)
+
+# The saved page (GET /api/rooms/{room}/page.html): its builder and its handler.
+target_sources(litstream_net PRIVATE saved_page.cpp saved_page_api.cpp)
 
 # litstream-probe: fps and change-to-frame latency of a running server (see stream_probe.hpp).
 add_executable(litstream-probe probe_main.cpp)
