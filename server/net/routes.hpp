@@ -18,6 +18,7 @@ enum class Resource {
   Frame,
   FramePng,
   SceneGlb,
+  SavedPage,  // /api/page.html, /api/rooms/{room}/page.html: the room as one offline HTML file
   Mjpeg,
   WebSocket,
   RoomList,
@@ -32,7 +33,6 @@ enum class Resource {
   Texture,      // /textures/{name}: a texture's exact texels (PNG, or the JPEG file)
   RoomViewers,  // /api/rooms/{room}/viewers: each viewer's link (the teacher)
   RoomShader,   // /api/shader, /api/rooms/{room}/shader: the room's own lighting/deform source
-  SavedPage,    // /api/page.html, /api/rooms/{room}/page.html: the room as one offline HTML file
 };
 
 struct Route {
