@@ -12,6 +12,9 @@ target_compile_definitions(litstream_net PUBLIC BOOST_ASIO_NO_DEPRECATED)
 target_link_libraries(litstream_net PUBLIC litstream_stream litstream_shader litstream_params litstream_protocol
                       litstream_common litstream_ws Boost::boost Threads::Threads)
 
+# The saved page (GET /api/rooms/{room}/page.html): its builder and its handler.
+target_sources(litstream_net PRIVATE saved_page.cpp saved_page_api.cpp)
+
 # litstream-probe: fps and change-to-frame latency of a running server (see stream_probe.hpp).
 add_executable(litstream-probe probe_main.cpp)
 set_target_properties(litstream-probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

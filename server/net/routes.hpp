@@ -18,6 +18,7 @@ enum class Resource {
   Frame,
   FramePng,
   SceneGlb,
+  SavedPage,  // /api/page.html, /api/rooms/{room}/page.html: the room as one offline HTML file
   Mjpeg,
   WebSocket,
   RoomList,

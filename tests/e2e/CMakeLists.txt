@@ -57,7 +57,7 @@ if(LITSTREAM_SANITIZE)
 endif()
 foreach(suite view controls recovery fallback scene_glb browser_render browser_modes browser_fallback
               class teacher teacher_sizes class_render tiers
-              shader_panel shader_render)
+              shader_panel shader_render save_page)
   add_test(NAME e2e.${suite}
            COMMAND ${LITSTREAM_NODE} --test --test-concurrency=1 ${e2e_dir}/${suite}.test.mjs
            WORKING_DIRECTORY ${e2e_dir})

@@ -32,6 +32,7 @@ export function endpoints(location, room) {
     shader: http(room === 'default' ? 'api/shader' : `${scoped}shader`),
     texture: (name) => http(`textures/${encodeURIComponent(name)}`),
     mjpeg: http(room === 'default' ? 'stream.mjpg' : `${scoped}stream.mjpg`),
+    savedPage: http(room === 'default' ? 'api/page.html' : `${scoped}page.html`),
     websocket: ws.href,
   };
 }
