@@ -3,7 +3,8 @@
 // a shader that now hangs or fails would otherwise be drawn unchecked. Until its check is
 // done a restored room draws with the lecture's shader; then it gets its own back (the
 // shader's version goes up by one, its viewers are told), or stays on the lecture's with a
-// `fallback` saying why. One room at a time, in the checker's single worker.
+// `fallback` saying why. One check for the rooms that saved the same files (a class push),
+// one after another in the checker's single worker.
 #pragma once
 
 #include <memory>

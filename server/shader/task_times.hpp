@@ -18,10 +18,11 @@ struct TaskTimes {
   TaskTimes operator-(const TaskTimes& before) const {
     return {ran - before.ran, waited - before.waited, known && before.known};
   }
-  // It waited for a CPU longer than it ran, and for a good part of `window`: what it did in
-  // the window says little of its own cost (a thread asleep in a hung driver waits for none).
+  // Over `window` it ran less than a quarter of it and waited for a CPU at least a quarter:
+  // what it did not finish says little of its own cost. (A probe of a fair shader needs far
+  // under a quarter of its deadline; a thread asleep in a hung driver waits for no CPU.)
   bool starved(std::chrono::nanoseconds window) const {
-    return known && waited > ran && waited * 4 >= window;
+    return known && ran * 4 < window && waited * 4 >= window;
   }
 };
 

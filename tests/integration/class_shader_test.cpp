@@ -10,6 +10,7 @@
 #include "clients.hpp"
 #include "server_process.hpp"
 #include "shader_sources.hpp"
+#include "timing.hpp"
 
 namespace litstream::itest {
 namespace {
@@ -231,11 +232,19 @@ TEST(ClassShader, APushedShaderIsSavedAcrossARestart) {
     ASSERT_EQ(pushed.status, 200) << pushed.body;
     EXPECT_EQ(c.server.terminate(), 0);
   }
+  // Checked again at start (one check for the three: the same files), then each room's own
+  // again as its next version.
   ClassServer c({"--state-dir", dir.path.string()});
   for (const std::string room : {"lab-01", "lab-02", "lab-03"}) {
-    const json doc = shader_of(c.port(), room);
-    EXPECT_EQ(doc["version"], 2) << room;
-    EXPECT_EQ(doc["lighting"]["source"], kAmbient) << room;
+    json doc;
+    EXPECT_TRUE(wait_until(
+        [&] {
+          doc = shader_of(c.port(), room);
+          return doc["lighting"]["source"] == kAmbient;
+        },
+        std::chrono::seconds(30)))
+        << room << ": " << doc.dump();
+    EXPECT_EQ(doc["version"], 3) << room;
   }
   EXPECT_EQ(c.server.terminate(), 0);
 }
