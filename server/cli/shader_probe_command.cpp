@@ -4,6 +4,8 @@
 // lecture's at 64x64 and times both; prints its steps and a verdict as JSON lines on stdout.
 // Internal: not for people, not in the usage text.
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -18,6 +20,7 @@
 #include "cli/commands.hpp"
 #include "render/renderer.hpp"
 #include "shader/probe_child.hpp"
+#include "shader/task_times.hpp"
 
 namespace litstream::cli {
 
@@ -45,9 +48,9 @@ void injected_fault() {
   }
 }
 
-// The fastest of a program's frames: another process can only make a frame slower, so on a
-// busy server the fastest is the nearest to what the program itself costs (a median still
-// moved 4x for a shader cheaper than the lecture's while four builds ran beside it).
+// The least of a program's frames: the first ones may still compile (llvmpipe builds a
+// shader's machine code per state on first use), and on a GPU another process's work only
+// ever adds to a frame's time.
 double fastest(const std::vector<double>& v) {
   return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end());
 }
@@ -69,9 +72,39 @@ void warm_up(render::Renderer& renderer) {
     renderer.render(probe_params(v), 1.0, frame, nullptr);
 }
 
+// Draws one probe frame and says what it cost (ProbeTiming): the CPU time of this process's
+// threads where the renderer is software (llvmpipe draws on them; load from other processes
+// only delays them, and timing to glFinish then measured the scheduler, up to 16 ms a frame
+// for either program), else the time to glFinish (the draw is on the GPU).
+class FrameCost {
+ public:
+  explicit FrameCost(render::Renderer& renderer)
+      : renderer_(renderer), cpu_(is_software(renderer.info().gl_renderer)) {}
+  bool cpu() const { return cpu_; }
+  double draw(const params::Params& p, double t, render::RgbaFrame& frame,
+              const shader::SceneShader* shader) {
+    const auto before = shader::task_times(::getpid());
+    renderer_.render(p, t, frame, shader);
+    if (!cpu_) return renderer_.last_times().draw_ms;
+    const auto ran = shader::task_times(::getpid()).ran - before.ran;
+    return std::chrono::duration<double, std::milli>(ran).count();
+  }
+
+ private:
+  static bool is_software(const std::string& gl_renderer) {
+    for (const char* name : {"llvmpipe", "softpipe", "SwiftShader"})
+      if (gl_renderer.find(name) != std::string::npos) return true;
+    return false;
+  }
+  render::Renderer& renderer_;
+  const bool cpu_;
+};
+
 ProbeVerdict probe(render::Renderer& renderer, const shader::SceneShader& own) {
   ProbeVerdict verdict;
   render::RgbaFrame frame;
+  FrameCost cost(renderer);
+  verdict.cpu_cost = cost.cpu();
   for (std::size_t v = 0; v < shader::kSceneVariants; ++v) {
     verdict.variant = v;
     step("building the " + shader::variant_name(v) + " variant");
@@ -96,10 +129,8 @@ ProbeVerdict probe(render::Renderer& renderer, const shader::SceneShader& own) {
       if (v == 0) injected_fault();
       renderer.render(p, 1.0, frame, &own);  // its first frame compiles it (llvmpipe): not timed
       for (int i = 0; i < shader::kProbeFrames; ++i) {  // interleaved: the same load for both
-        renderer.render(p, 1.0 + 0.1 * i, frame, &own);
-        own_ms.push_back(renderer.last_times().draw_ms);
-        renderer.render(p, 1.0 + 0.1 * i, frame, nullptr);
-        lecture_ms.push_back(renderer.last_times().draw_ms);
+        own_ms.push_back(cost.draw(p, 1.0 + 0.1 * i, frame, &own));
+        lecture_ms.push_back(cost.draw(p, 1.0 + 0.1 * i, frame, nullptr));
       }
     } catch (const std::exception& e) {  // e.g. std::bad_alloc at the memory limit
       verdict.outcome = Outcome::Crashed;

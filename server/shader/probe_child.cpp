@@ -67,7 +67,7 @@ SceneShader parse_probe_input(const std::string& text) {
 std::string probe_step_line(const std::string& step) { return json{{"step", step}}.dump() + "\n"; }
 
 std::string probe_verdict_line(const ProbeVerdict& v) {
-  json out{{"verdict", outcome_name(v.outcome)}, {"variant", v.variant}};
+  json out{{"verdict", outcome_name(v.outcome)}, {"variant", v.variant}, {"cpu_cost", v.cpu_cost}};
   if (v.outcome == Outcome::CompileError)
     out.update({{"file", v.file}, {"line", v.line}, {"log", v.log}, {"vertex", v.vertex}});
   if (!v.message.empty()) out["message"] = v.message;
@@ -93,6 +93,7 @@ ProbeVerdict parse_probe_output(const std::string& output) {
     if (!outcome) continue;
     v.outcome = *outcome;
     v.variant = j.value("variant", std::size_t(0));
+    v.cpu_cost = j.value("cpu_cost", false);
     v.file = j.value("file", std::string());
     v.line = j.value("line", 0);
     v.log = j.value("log", std::string());
@@ -239,10 +240,10 @@ std::optional<std::string> too_costly(const ProbeVerdict& verdict, double factor
   if (!worst || worst_ratio <= factor) return std::nullopt;
   char text[400];
   std::snprintf(text, sizeof text,
-                "the shader is too costly: a %dx%d frame took %.2f ms with it against %.2f ms "
+                "the shader is too costly: a %dx%d frame took %.2f ms%s with it against %.2f ms "
                 "with the lecture's (%s shading), %.1fx; at most %gx is allowed",
-                kProbeSize, kProbeSize, worst->own_ms, worst->lecture_ms,
-                variant_name(worst->variant).c_str(), worst_ratio, factor);
+                kProbeSize, kProbeSize, worst->own_ms, verdict.cpu_cost ? " of CPU" : "",
+                worst->lecture_ms, variant_name(worst->variant).c_str(), worst_ratio, factor);
   return std::string(text);
 }
 

@@ -59,7 +59,9 @@ struct ProbeOptions {
   unsigned cpu_seconds = 20;  // every thread of the child together
 };
 
-// One variant's timings: the fastest draw (to glFinish) of kProbeFrames frames, milliseconds.
+// One variant's cost, the least of kProbeFrames frames, milliseconds: on a software renderer
+// (llvmpipe: the draw runs on the child's own threads) the CPU time of the child's threads per
+// frame, which other processes cannot change; on a GPU the time to glFinish.
 struct ProbeTiming {
   std::size_t variant = 0;
   double lecture_ms = 0.0;
@@ -76,6 +78,7 @@ struct ProbeVerdict {
     Unavailable,   // the probe could not run at all (no renderer, no binary): `message`
   };
   Outcome outcome = Outcome::Unavailable;
+  bool cpu_cost = false;  // the timings are CPU time (a software renderer), else wall time
   std::size_t variant = 0;
   std::string file;  // CompileError: ShaderCompileError's fields
   int line = 0;
