@@ -5,7 +5,8 @@ add_library(litstream_relay STATIC pacing_relay.cpp)
 litstream_expose(litstream_relay bench PUBLIC)
 target_link_libraries(litstream_relay PUBLIC Threads::Threads)
 add_library(litstream_bench STATIC bare_loop.cpp server_child.cpp ws_viewer.cpp http_request.cpp
-            scenarios.cpp report.cpp table.cpp targets.cpp stats.cpp link_figures.cpp)
+            scenarios.cpp report.cpp table.cpp targets.cpp stats.cpp link_figures.cpp
+            epoll_crowd.cpp scale_scenario.cpp)
 litstream_expose(litstream_bench bench PUBLIC)
 target_compile_definitions(litstream_bench PUBLIC BOOST_ASIO_NO_DEPRECATED)
 target_link_libraries(litstream_bench PUBLIC litstream_render litstream_encode litstream_stream litstream_params

@@ -155,6 +155,26 @@ json to_json(const BenchResult& r) {
           {"still_tier", l.still_tier}}},
         {"error", l.error}};
   }
+  if (r.ran("scale")) {
+    j["scale"] = json::array();
+    for (const auto& p : r.scale.points)
+      j["scale"].push_back({{"mode", p.mode},
+                            {"viewers", p.viewers},
+                            {"rooms", p.rooms},
+                            {"upgraded", p.upgraded},
+                            {"upgrade_s", p.upgrade_s},
+                            {"min_rate", p.min_rate},
+                            {"median_rate", p.median_rate},
+                            {"server_cpu_cores", p.server_cpu},
+                            {"bench_cpu_cores", p.client_cpu},
+                            {"us_per_message", p.us_per_message},
+                            {"server_rss_kib", p.rss_kib},
+                            {"server_rss_start_kib", p.rss_start_kib},
+                            {"rss_per_viewer_kib", p.rss_per_viewer_kib},
+                            {"healthz_p50_ms", p.healthz_p50_ms},
+                            {"healthz_max_ms", p.healthz_max_ms},
+                            {"error", p.error}});
+  }
   j["memory"] = json::array();
   for (const auto& m : r.memory)
     j["memory"].push_back({{"section", m.section}, {"peak_rss_kib", m.hwm_kib}, {"held", m.what}});

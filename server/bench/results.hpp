@@ -7,13 +7,14 @@
 #include <iterator>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace litstream::bench {
 
 // Every section --sections may name, in the order they run (rooms includes idle).
-inline constexpr std::string_view kSections[] = {"bare",  "e2e",     "latency", "fanout",
-                                                 "rooms", "browser", "class",   "links"};
+inline constexpr std::string_view kSections[] = {"bare",    "e2e",   "latency", "fanout", "rooms",
+                                                 "browser", "class", "links",   "scale"};
 
 struct Size {
   int width = 0;
@@ -36,6 +37,10 @@ struct BenchOptions {
   std::vector<int> rooms{1, 4, 8, 16};
   int browser_viewers = 500;  // of one room, in browser mode
   int class_rooms = 30;       // of the class section: one viewer each
+  // The scale section: browser-mode viewers across rooms ({viewers, rooms}), then JPEG viewers
+  // of one room (1 first: the ratios are to it). --quick scales the counts down.
+  std::vector<std::pair<int, int>> scale_browser{{1000, 40}, {2000, 80}, {5000, 200}};
+  std::vector<int> scale_jpeg{1, 100, 500};
   std::string server_exe = "/proc/self/exe";
   std::string data_dir;  // holds shaders/ and textures/ for the bare loop
   std::vector<std::string> sections{std::begin(kSections), std::end(kSections)};  // --sections
@@ -160,6 +165,30 @@ struct LinksResult {
   std::string error;
 };
 
+// One point of the scale section (docs/performance.md, "The cost of one more viewer"): a fresh
+// server, `viewers` epoll viewers across `rooms` rooms, in browser mode or JPEG.
+struct ScalePoint {
+  std::string mode;  // "browser" (frame states) or "jpeg"
+  int viewers = 0, rooms = 0;
+  int upgraded = 0;           // of them, upgraded and still open at the end of the window
+  double upgrade_s = 0;       // connect -> last upgrade: one per room first, then the rest
+  double healthz_max_ms = 0;  // GET /healthz, polled while they connected, upgraded and streamed
+  double healthz_p50_ms = 0;
+  double min_rate = 0, median_rate = 0;  // messages/s each, over the window
+  double server_cpu = 0;                 // CPU seconds per second
+  double client_cpu = 0;                 // the bench process (the epoll thread)
+  double us_per_message = 0;             // server CPU / messages received by every viewer
+  // Server VmRSS in the window, and with one viewer per room (the rooms' own memory); the
+  // growth per viewer beyond those: (rss - rss_start) / (viewers - rooms).
+  std::size_t rss_kib = 0, rss_start_kib = 0;
+  double rss_per_viewer_kib = 0;
+  std::string error;
+};
+
+struct ScaleResult {
+  std::vector<ScalePoint> points;
+};
+
 struct SectionMemory {
   std::string section;
   std::size_t hwm_kib = 0;  // server VmHWM (peak RSS) of the section's server process
@@ -188,6 +217,7 @@ struct BenchResult {
   BrowserResult browser;
   ClassRenderResult class_render;
   LinksResult links;
+  ScaleResult scale;
   std::vector<SectionMemory> memory;
 };
 

@@ -29,5 +29,8 @@ ClassRenderResult run_class_render(const BenchOptions& o, std::vector<SectionMem
 // behind 10 Mbit/s + 20 ms (the pacing relay) beside an unshaped one; the tiers' encode cost;
 // then a drag from the 2 Mbit/s viewer and the still after it.
 LinksResult run_links(const BenchOptions& o, std::vector<SectionMemory>& memory);
+// The cost of one more viewer (scale_scenario.cpp): scale_browser browser-mode viewers across
+// rooms, then scale_jpeg JPEG viewers of one room, each point a fresh server and epoll viewers.
+ScaleResult run_scale(const BenchOptions& o);
 
 }  // namespace litstream::bench

@@ -203,6 +203,23 @@ void print_links(const BenchResult& r, Lines& p) {
   if (!l.error.empty()) p("   error: %s\n", l.error.c_str());
 }
 
+void print_scale(const BenchResult& r, Lines& p) {
+  p("\n10. The cost of one more viewer: epoll viewers, a fresh server per point, 640x480 / 30 "
+    "fps%s\n",
+    r.quick ? " (--quick: counts scaled down)" : "");
+  if (skipped(r, p, "scale")) return;
+  p("%-8s %7s %6s %9s %9s %8s %8s %10s %9s %8s %9s %9s %11s\n", "mode", "viewers", "rooms",
+    "upgraded", "upgrade s", "min /s", "median/s", "server CPU", "us/msg", "RSS MiB", "KiB/view",
+    "bench CPU", "healthz max");
+  for (const auto& s : r.scale.points) {
+    p("%-8s %7d %6d %9d %9.2f %8.1f %8.1f %9.3fc %9.1f %8.1f %9.1f %8.3fc %8.1f ms\n",
+      s.mode.c_str(), s.viewers, s.rooms, s.upgraded, s.upgrade_s, s.min_rate, s.median_rate,
+      s.server_cpu, s.us_per_message, s.rss_kib / 1024.0, s.rss_per_viewer_kib, s.client_cpu,
+      s.healthz_max_ms);
+    if (!s.error.empty()) p("   error: %s\n", s.error.c_str());
+  }
+}
+
 void print_memory(const BenchResult& r, Lines& p) {
   p("\nMemory: peak RSS (VmHWM) of each section's server process\n");
   for (const auto& m : r.memory)
@@ -238,6 +255,7 @@ void print_table(const BenchResult& r, std::ostream& out) {
   print_browser(r, p);
   print_class(r, p);
   print_links(r, p);
+  print_scale(r, p);
   print_memory(r, p);
   print_targets(r, p);
 }

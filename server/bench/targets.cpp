@@ -172,6 +172,50 @@ void links_targets(const BenchResult& r, std::vector<Target>& t) {
                                                  : "none came"));
 }
 
+const ScalePoint* find_scale(const ScaleResult& s, const std::string& mode, int viewers) {
+  for (const auto& p : s.points)
+    if (p.mode == mode && p.viewers == viewers && p.error.empty()) return &p;
+  return nullptr;
+}
+
+// The cost of one more viewer (issue 27's goal): 5000 browser viewers, their set-up, JPEG fan-out.
+void scale_targets(const BenchResult& r, std::vector<Target>& t) {
+  const std::string rate = "5000 browser viewers in 200 rooms: each >= 29/s";
+  const std::string cpu = "5000 browser viewers: server <= 1.2 cores";
+  const std::string setup = "5000 viewers connect and upgrade within 10 s";
+  const std::string healthz = "/healthz within 100 ms while 5000 connect";
+  const std::string rss = "RSS <= 20 KiB per viewer at 5000";
+  const std::string fanout = "100 JPEG viewers <= 1.3x the CPU of one";
+  const std::string jpeg500 = "500 JPEG viewers of one room each >= 29 fps";
+  if (none_run(r, "scale", {rate, cpu, setup, healthz, rss, fanout, jpeg500}, t)) return;
+  // A point --quick leaves out is not run; one that failed is missed.
+  const auto absent = [&](const std::string& name) {
+    return r.quick ? not_run(name, "not run (--quick counts)")
+                   : target(name, false, "not measured");
+  };
+  const auto* b = find_scale(r.scale, "browser", 5000);
+  const auto on_5000 = [&](const std::string& name, bool met, const std::string& measured) {
+    t.push_back(b ? target(name, met, measured) : absent(name));
+  };
+  on_5000(rate, b && b->min_rate >= 29,
+          b ? fmt("lowest %.1f/s", b->min_rate) + fmt(", median %.1f/s", b->median_rate) : "");
+  on_5000(cpu, b && b->server_cpu <= 1.2, b ? fmt("%.2f cores", b->server_cpu) : "");
+  on_5000(setup, b && b->upgrade_s <= 10, b ? fmt("%.2f s", b->upgrade_s) : "");
+  on_5000(healthz, b && b->healthz_max_ms <= 100, b ? fmt("max %.1f ms", b->healthz_max_ms) : "");
+  on_5000(rss, b && b->rss_per_viewer_kib <= 20, b ? fmt("%.1f KiB", b->rss_per_viewer_kib) : "");
+  const auto* one = find_scale(r.scale, "jpeg", 1);
+  const auto* hundred = find_scale(r.scale, "jpeg", 100);
+  if (one && hundred && one->server_cpu > 0) {
+    const double ratio = hundred->server_cpu / one->server_cpu;
+    t.push_back(target(fanout, ratio <= 1.3, fmt("%.2fx", ratio)));
+  } else {
+    t.push_back(absent(fanout));
+  }
+  const auto* five = find_scale(r.scale, "jpeg", 500);
+  t.push_back(five ? target(jpeg500, five->min_rate >= 29, fmt("lowest %.1f fps", five->min_rate))
+                   : absent(jpeg500));
+}
+
 }  // namespace
 
 std::vector<Target> targets(const BenchResult& r) {
@@ -213,6 +257,7 @@ std::vector<Target> targets(const BenchResult& r) {
   browser_targets(r, t);
   class_targets(r, t);
   links_targets(r, t);
+  scale_targets(r, t);
   return t;
 }
 

@@ -58,7 +58,8 @@ std::optional<int> read_bench_options(int argc, char** argv, bench::BenchOptions
   po::options_description desc(
       "litstream bench: measure render, readback and encode, then the real server on loopback\n"
       "(end to end, change-to-frame latency, fan-out, rooms, idle, browser rendering, a class "
-      "switched\nto the browser, quality per link through a pacing relay). Prints a "
+      "switched\nto the browser, quality per link through a pacing relay, thousands of viewers). "
+      "Prints a "
       "table.\nOptions");
   desc.add_options()("help,h", "show this help")("json", po::value(&o.json_path),
                                                  "also write the results as JSON to FILE")(
@@ -66,8 +67,8 @@ std::optional<int> read_bench_options(int argc, char** argv, bench::BenchOptions
       "seconds", po::value(&seconds),
       "measuring window of each server point (default 4, --quick 1)")(
       "sections", po::value(&sections)->multitoken(),
-      "run only these: bare,e2e,latency,fanout,rooms,browser,class,links (rooms includes idle; e2e "
-      "ratios need bare)")(
+      "run only these: bare,e2e,latency,fanout,rooms,browser,class,links,scale (rooms includes "
+      "idle; e2e ratios need bare)")(
       "sizes", po::value(&sizes)->multitoken(),
       "sizes of the bare loop and end-to-end runs, e.g. 640x480,1280x720 (default 640x480 1280x720 "
       "1920x1080)");
@@ -86,6 +87,8 @@ std::optional<int> read_bench_options(int argc, char** argv, bench::BenchOptions
     o.bare_seconds = 0.5;
     o.latency_changes = 100;
     o.idle_seconds = 2.0;
+    o.scale_browser = {{100, 4}, {200, 8}};  // the full run's 1000..5000 take a minute
+    o.scale_jpeg = {1, 20};
   }
   if (vm.count("seconds")) {
     if (!(seconds >= 0.2 && seconds <= 60)) {
@@ -99,7 +102,7 @@ std::optional<int> read_bench_options(int argc, char** argv, bench::BenchOptions
     for (const auto& s : o.sections)
       if (std::ranges::find(bench::kSections, s) == std::ranges::end(bench::kSections)) {
         std::cerr << "litstream bench: unknown section '" << s
-                  << "' (bare, e2e, latency, fanout, rooms, browser, class, links)\n";
+                  << "' (bare, e2e, latency, fanout, rooms, browser, class, links, scale)\n";
         return 2;
       }
   }
@@ -134,6 +137,8 @@ bool run_sections(const bench::BenchOptions& o, bench::BenchResult& r) {
     section("a class switched to the browser",
             [&] { r.class_render = bench::run_class_render(o, r.memory); });
   if (r.ran("links")) section("quality per link", [&] { r.links = bench::run_links(o, r.memory); });
+  if (r.ran("scale"))
+    section("the cost of one more viewer", [&] { r.scale = bench::run_scale(o); });
   return ok;
 }
 
@@ -158,6 +163,10 @@ bool has_every_figure(const bench::BenchOptions& o, const bench::BenchResult& r)
   if (r.ran("class"))
     ok = ok && r.class_render.error.empty() && r.class_render.browser.connected == o.class_rooms;
   if (r.ran("links")) ok = ok && r.links.error.empty() && r.links.viewers.size() == 3;
+  if (r.ran("scale")) {
+    ok = ok && r.scale.points.size() == o.scale_browser.size() + o.scale_jpeg.size();
+    for (const auto& p : r.scale.points) ok = ok && p.error.empty();
+  }
   return ok;
 }
 
