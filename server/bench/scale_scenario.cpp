@@ -74,13 +74,19 @@ bool wait_streaming(const EpollCrowd& crowd, SteadyClock::time_point deadline) {
   return false;
 }
 
-// Every viewer of `crowd` upgraded and streaming; its connect + upgrade time added to `p`.
+// Every viewer of `crowd` upgraded (within 30 s) and streaming; its connect + upgrade time
+// added to `p`. Viewers that did not upgrade in time are said in `p.error` and measured anyway,
+// at 0 messages/s (so a crowd the server cannot take in still gets its figures).
 void join_all(const EpollCrowd& crowd, ScalePoint& p) {
-  const bool all = crowd.wait_upgraded(SteadyClock::now() + 30s);
+  const auto start = SteadyClock::now();
+  if (!crowd.wait_upgraded(start + 30s)) {
+    p.upgrade_s += std::chrono::duration<double>(SteadyClock::now() - start).count();
+    p.error += std::to_string(crowd.upgraded()) + " of " + std::to_string(crowd.size()) +
+               " upgraded within 30 s" +
+               (crowd.first_error().empty() ? "" : " (" + crowd.first_error() + ")") + "; ";
+    return;
+  }
   p.upgrade_s += crowd.upgrade_seconds();
-  if (!all)
-    throw std::runtime_error(std::to_string(crowd.upgraded()) + " of " +
-                             std::to_string(crowd.size()) + " upgraded: " + crowd.first_error());
   if (!wait_streaming(crowd, SteadyClock::now() + 15s))
     throw std::runtime_error("a viewer received nothing in 15 s " + crowd.first_error());
 }
@@ -140,7 +146,7 @@ ScalePoint run_point(const BenchOptions& o, const std::string& mode, int viewers
     p.healthz_p50_ms = percentile(ms, 50);
     p.healthz_max_ms = percentile(ms, 100);
     const std::size_t ended = first.ended() + rest.ended();
-    p.upgraded = viewers - int(ended);
+    p.upgraded = int(first.upgraded() + rest.upgraded() - ended);
     if (viewers > rooms)
       p.rss_per_viewer_kib = (double(p.rss_kib) - double(p.rss_start_kib)) / (viewers - rooms);
     if (ended > 0)
