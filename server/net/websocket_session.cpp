@@ -229,9 +229,13 @@ void WebsocketSession::write_next(Next next) {
   pump();
 }
 
+// Most messages go out whole at once (ws::Stream::write_now): no asynchronous write, and the
+// chain goes on here. The others end in on_write as ever.
 void WebsocketSession::write(std::string_view data, bool text) {
-  ws_.write(asio::buffer(data.data(), data.size()), text,
-            beast::bind_front_handler(&WebsocketSession::on_write, shared_from_this()));
+  const auto later = [this]() -> ws::Stream::Transferred {
+    return beast::bind_front_handler(&WebsocketSession::on_write, shared_from_this());
+  };
+  if (ws_.write_now(asio::buffer(data.data(), data.size()), text, later)) on_write({}, data.size());
 }
 
 void WebsocketSession::on_write(beast::error_code ec, std::size_t bytes) {

@@ -1,10 +1,18 @@
 #include "ws/stream.hpp"
 
+#include <sys/socket.h>
+#include <sys/uio.h>
+
 #include <boost/asio/compose.hpp>
+#include <boost/asio/write.hpp>
 #include <boost/beast/core/flat_buffer.hpp>
 #include <boost/beast/core/tcp_stream.hpp>
 #include <boost/beast/websocket/stream.hpp>
+#include <cerrno>
 #include <memory>
+#include <utility>
+
+#include "ws/frame_header.hpp"
 
 namespace litstream::ws {
 
@@ -79,6 +87,12 @@ struct Stream::Impl {
   websocket::stream<TcpStream> ws;
   beast::flat_buffer buffer;  // the last message read
   bool caller_pings = false;  // watch_pongs(): no idle pings of Beast's
+  // What write_now() must not cut across: Beast's own writes, and the rest of a raw message.
+  bool peer_control = false;  // the peer sent a ping or close (Beast answers within a read)
+  bool pinging = false;       // a ping() in flight
+  bool closing = false;       // close() was called
+  bool raw_rest = false;      // the rest of a write_now() message in flight
+  std::function<void()> ping_after_rest;  // a ping() that waits for that rest
 };
 
 Stream::Stream(tcp::socket&& socket) : impl_(std::make_unique<Impl>(std::move(socket))) {}
@@ -113,14 +127,24 @@ void Stream::accept(const UpgradeRequest& req, std::size_t read_limit,
 
 void Stream::watch_pongs(std::function<void(std::string_view payload)> on_pong) {
   impl_->caller_pings = true;
-  impl_->ws.control_callback(
-      [on_pong = std::move(on_pong)](websocket::frame_type kind, beast::string_view payload) {
-        if (kind == websocket::frame_type::pong) on_pong({payload.data(), payload.size()});
-      });
+  impl_->ws.control_callback([impl = impl_.get(), on_pong = std::move(on_pong)](
+                                 websocket::frame_type kind, beast::string_view payload) {
+    if (kind == websocket::frame_type::pong) on_pong({payload.data(), payload.size()});
+    else impl->peer_control = true;
+  });
 }
 
 void Stream::ping(const std::string& payload, Done done) {
-  impl_->ws.async_ping(websocket::ping_data(payload.data(), payload.size()), std::move(done));
+  auto start = [impl = impl_.get(), payload, done = std::move(done)]() mutable {
+    impl->pinging = true;
+    impl->ws.async_ping(websocket::ping_data(payload.data(), payload.size()),
+                        [impl, done = std::move(done)](beast::error_code ec) {
+                          impl->pinging = false;
+                          done(ec);
+                        });
+  };
+  if (impl_->raw_rest) impl_->ping_after_rest = std::move(start);
+  else start();
 }
 
 void Stream::connect(const tcp::endpoint& server, std::chrono::milliseconds timeout, Done done) {
@@ -162,7 +186,48 @@ void Stream::write(asio::const_buffer data, bool text, Transferred done) {
   impl_->ws.async_write(data, std::move(done));
 }
 
+bool Stream::write_now(asio::const_buffer data, bool text,
+                       const std::function<Transferred()>& later) {
+  Impl& impl = *impl_;
+  if (!impl.caller_pings || impl.peer_control || impl.pinging || impl.closing) {
+    write(data, text, later());
+    return false;
+  }
+  const FrameHeader header(text, data.size());
+  const std::size_t total = header.bytes().size() + data.size();
+  iovec iov[2] = {{const_cast<char*>(header.bytes().data()), header.bytes().size()},
+                  {const_cast<void*>(data.data()), data.size()}};
+  msghdr msg{};
+  msg.msg_iov = iov;
+  msg.msg_iovlen = 2;
+  const ssize_t sent = ::sendmsg(socket().native_handle(), &msg, MSG_DONTWAIT | MSG_NOSIGNAL);
+  if (sent == static_cast<ssize_t>(total)) return true;
+  if (sent <= 0) {
+    if (sent == 0 || errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) {
+      write(data, text, later());  // nothing went: Beast waits for room as ever
+    } else {
+      const beast::error_code ec(errno, boost::system::system_category());
+      asio::post(get_executor(), [done = later(), ec] { done(ec, 0); });
+    }
+    return false;
+  }
+  // Part went: the rest, raw, with nothing of Beast's between (a ping waits for it).
+  impl.raw_rest = true;
+  auto rest = std::make_shared<std::string>(header.bytes());
+  rest->append(static_cast<const char*>(data.data()), data.size());
+  rest->erase(0, static_cast<std::size_t>(sent));
+  asio::async_write(socket(), asio::buffer(*rest),
+                    [&impl, rest, size = data.size(), done = later()](beast::error_code ec,
+                                                                      std::size_t) mutable {
+                      impl.raw_rest = false;
+                      if (auto ping = std::exchange(impl.ping_after_rest, nullptr)) ping();
+                      done(ec, ec ? 0 : size);
+                    });
+  return false;
+}
+
 void Stream::close(const websocket::close_reason& reason, Done done) {
+  impl_->closing = true;
   impl_->ws.async_close(reason, std::move(done));
 }
 

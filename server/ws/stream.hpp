@@ -77,6 +77,16 @@ class Stream {
 
   // Writes `data` (which must stay valid until `done`) as one text or binary message.
   void write(boost::asio::const_buffer data, bool text, Transferred done);
+  // Server, after watch_pongs(), no write() in flight: the same message framed here and sent
+  // with one non-blocking sendmsg, without Beast's write machinery (an operation, its
+  // allocations and two completion hops). True when the socket took all of it: done, `done`
+  // is not called. False when it goes on asynchronously, `done` at its end: by Beast's write()
+  // when nothing could go now or when a ping or close of Beast's is in flight or the peer sent
+  // a control frame (Beast may be answering it); the rest by a raw write when the socket took
+  // part (a ping() meanwhile waits for it). Bytes on the wire are the same as write()'s.
+  // `later` makes that `done` only then, so the common case allocates no handler.
+  bool write_now(boost::asio::const_buffer data, bool text,
+                 const std::function<Transferred()>& later);
 
   // The closing handshake: a close frame with `reason`; `done` once it is answered or timed
   // out. The pending read then completes with websocket::error::closed.

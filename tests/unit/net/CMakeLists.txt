@@ -2,6 +2,7 @@ litstream_test(net_unit_test SOURCES origin_policy_test.cpp rate_limiter_test.cp
                auth_throttle_test.cpp class_name_test.cpp outbox_test.cpp
                server_state_test.cpp client_address_test.cpp
                class_render_test.cpp ping_tracker_test.cpp link_estimator_test.cpp
+               frame_header_test.cpp
                LIBS litstream_net LABELS unit)
 # The binary's command line (--version, serve's admin token): starts the real server, with the
 # integration tests' ServerProcess and HTTP client.
