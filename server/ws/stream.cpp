@@ -189,7 +189,10 @@ void Stream::write(asio::const_buffer data, bool text, Transferred done) {
 bool Stream::write_now(asio::const_buffer data, bool text,
                        const std::function<Transferred()>& later) {
   Impl& impl = *impl_;
-  if (!impl.caller_pings || impl.peer_control || impl.pinging || impl.closing) {
+  // Beast's is_open() is false once it started a close of its own (a peer's close frame, a
+  // protocol error, an oversized message), whose frame may still be going out.
+  if (!impl.caller_pings || impl.peer_control || impl.pinging || impl.closing ||
+      !impl.ws.is_open()) {
     write(data, text, later());
     return false;
   }

@@ -81,9 +81,9 @@ class Stream {
   // with one non-blocking sendmsg, without Beast's write machinery (an operation, its
   // allocations and two completion hops). True when the socket took all of it: done, `done`
   // is not called. False when it goes on asynchronously, `done` at its end: by Beast's write()
-  // when nothing could go now or when a ping or close of Beast's is in flight or the peer sent
-  // a control frame (Beast may be answering it); the rest by a raw write when the socket took
-  // part (a ping() meanwhile waits for it). Bytes on the wire are the same as write()'s.
+  // when nothing could go now, when a ping or close of Beast's is in flight or begun, or once
+  // the peer sent a control frame (Beast may be answering it); the rest by a raw write when the
+  // socket took part (a ping() meanwhile waits for it). The bytes are the same as write()'s.
   // `later` makes that `done` only then, so the common case allocates no handler.
   bool write_now(boost::asio::const_buffer data, bool text,
                  const std::function<Transferred()>& later);
