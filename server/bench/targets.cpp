@@ -172,9 +172,11 @@ void links_targets(const BenchResult& r, std::vector<Target>& t) {
                                                  : "none came"));
 }
 
+// The point, when it measured anything: one whose crowd did not all upgrade still has figures
+// (its targets are missed).
 const ScalePoint* find_scale(const ScaleResult& s, const std::string& mode, int viewers) {
   for (const auto& p : s.points)
-    if (p.mode == mode && p.viewers == viewers && p.error.empty()) return &p;
+    if (p.mode == mode && p.viewers == viewers && p.upgraded > 0) return &p;
   return nullptr;
 }
 
@@ -195,24 +197,26 @@ void scale_targets(const BenchResult& r, std::vector<Target>& t) {
   };
   const auto* b = find_scale(r.scale, "browser", 5000);
   const auto on_5000 = [&](const std::string& name, bool met, const std::string& measured) {
-    t.push_back(b ? target(name, met, measured) : absent(name));
+    t.push_back(b ? target(name, met && b->error.empty(), measured) : absent(name));
   };
   on_5000(rate, b && b->min_rate >= 29,
           b ? fmt("lowest %.1f/s", b->min_rate) + fmt(", median %.1f/s", b->median_rate) : "");
   on_5000(cpu, b && b->server_cpu <= 1.2, b ? fmt("%.2f cores", b->server_cpu) : "");
-  on_5000(setup, b && b->upgrade_s <= 10, b ? fmt("%.2f s", b->upgrade_s) : "");
+  on_5000(setup, b && b->upgrade_s <= 10,
+          b ? fmt("%.2f s", b->upgrade_s) + fmt(", %.0f upgraded", double(b->upgraded)) : "");
   on_5000(healthz, b && b->healthz_max_ms <= 100, b ? fmt("max %.1f ms", b->healthz_max_ms) : "");
   on_5000(rss, b && b->rss_per_viewer_kib <= 20, b ? fmt("%.1f KiB", b->rss_per_viewer_kib) : "");
   const auto* one = find_scale(r.scale, "jpeg", 1);
   const auto* hundred = find_scale(r.scale, "jpeg", 100);
-  if (one && hundred && one->server_cpu > 0) {
+  if (one && hundred && one->error.empty() && hundred->error.empty() && one->server_cpu > 0) {
     const double ratio = hundred->server_cpu / one->server_cpu;
     t.push_back(target(fanout, ratio <= 1.3, fmt("%.2fx", ratio)));
   } else {
     t.push_back(absent(fanout));
   }
   const auto* five = find_scale(r.scale, "jpeg", 500);
-  t.push_back(five ? target(jpeg500, five->min_rate >= 29, fmt("lowest %.1f fps", five->min_rate))
+  t.push_back(five ? target(jpeg500, five->error.empty() && five->min_rate >= 29,
+                            fmt("lowest %.1f fps", five->min_rate))
                    : absent(jpeg500));
 }
 
