@@ -4,6 +4,8 @@
 #include <netinet/tcp.h>
 #include <sys/socket.h>
 
+#include <limits>
+
 namespace litstream::net {
 
 using stream::FrameRole;
@@ -31,6 +33,11 @@ void ViewerLink::offered(const stream::Frame& frame, bool superseded) {
   std::lock_guard lock(mutex_);
   estimator_.offered(superseded, bytes, Clock::now());
   publish_locked();
+}
+
+void ViewerLink::writing() {
+  std::lock_guard lock(mutex_);
+  estimator_.writing(Clock::now());
 }
 
 void ViewerLink::sent(std::size_t bytes) {
@@ -72,6 +79,11 @@ void keep_unsent_small(int fd) {
   const int bytes = 16 * 1024;
   // Best effort: without it (an old kernel) the link only looks faster than it is for a while.
   (void)::setsockopt(fd, IPPROTO_TCP, TCP_NOTSENT_LOWAT, &bytes, sizeof bytes);
+}
+
+void lift_unsent_limit(int fd) {
+  const int none = std::numeric_limits<int>::max();  // Linux wakes the socket's writers on a change
+  (void)::setsockopt(fd, IPPROTO_TCP, TCP_NOTSENT_LOWAT, &none, sizeof none);
 }
 
 }  // namespace litstream::net

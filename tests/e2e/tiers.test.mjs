@@ -8,7 +8,7 @@ import assert from 'node:assert/strict';
 import { spawn } from 'node:child_process';
 import { createInterface } from 'node:readline';
 import {
-  connectionState, getJson, launchBrowser, scaled, signatureDistance, startServer, until, viewPixels,
+  getJson, launchBrowser, scaled, signatureDistance, startServer, until, viewPixels, waitForLive,
 } from './lib/harness.mjs';
 
 /** Starts litstream-relay in front of `port`: {url, stop()}. */
@@ -25,6 +25,8 @@ async function startRelay(port, { mbit = 2, delayMs = 40 } = {}) {
       if (m) { clearTimeout(timer); resolve(m[1]); }
     });
     proc.once('exit', (code) => { clearTimeout(timer); reject(new Error(`litstream-relay exited ${code}`)); });
+    // Not built, say: fail at once, with the path (an unhandled 'error' would leave the server up).
+    proc.once('error', (err) => { clearTimeout(timer); reject(new Error(`cannot start litstream-relay (${bin}): ${err.message}`)); });
   });
   const exited = new Promise((resolve) => proc.once('exit', resolve));
   return { url, stop: () => { proc.kill('SIGTERM'); return exited; } };
@@ -38,7 +40,10 @@ const tierOf = (page) => page.evaluate(() => ({
 
 test('behind a slow link the page shows the small tier at full size and says so', { timeout: scaled(180000) }, async () => {
   const server = await startServer();
-  const relay = await startRelay(server.port);
+  const relay = await startRelay(server.port).catch(async (err) => {
+    await server.stop();
+    throw err;
+  });
   const browser = await launchBrowser();
   try {
     const params = await getJson(`${server.url}/api/params`);
@@ -46,7 +51,7 @@ test('behind a slow link the page shows the small tier at full size and says so'
     await slow.goto(relay.url + '/');
     const fast = await browser.newPage();
     await fast.goto(server.url + '/');
-    await until(async () => (await connectionState(slow)) === 'live', 'the slow page to be live', 60000);
+    await waitForLive(slow, 'the slow page to be live', 60000);
     await slow.locator('[data-lang="en"]').click();
     const reduced = await until(async () => {
       const t = await tierOf(slow);
@@ -60,8 +65,10 @@ test('behind a slow link the page shows the small tier at full size and says so'
     assert.equal(first.width, params.stream.width);
     assert.equal(first.height, params.stream.height);
     assert.ok(first.mean > 1, 'not a black picture');
-    const resolution = await slow.evaluate(() => document.querySelector('#stat-resolution').textContent);
-    assert.equal(resolution, `${params.stream.width / 2}×${params.stream.height / 2}`);
+    // The numbers are drawn twice a second (main.js), so they may still show the full frames.
+    const half = `${params.stream.width / 2}×${params.stream.height / 2}`;
+    await until(async () => (await slow.evaluate(() => document.querySelector('#stat-resolution').textContent)) === half,
+      `the numbers to say ${half} came`, 5000);
     // Motion first: the picture keeps moving.
     await until(async () => signatureDistance(first, await viewPixels(slow)) > 0.5,
       'the slow page\'s picture to move', 20000);
