@@ -3,14 +3,19 @@
 #include <sys/socket.h>
 #include <sys/uio.h>
 
+#include <algorithm>
+#include <array>
 #include <boost/asio/compose.hpp>
 #include <boost/asio/write.hpp>
 #include <boost/beast/core/flat_buffer.hpp>
 #include <boost/beast/core/tcp_stream.hpp>
 #include <boost/beast/websocket/stream.hpp>
 #include <cerrno>
+#include <functional>
 #include <memory>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "ws/frame_header.hpp"
 
@@ -23,14 +28,59 @@ using tcp = asio::ip::tcp;
 
 namespace {
 
-// Beast's TCP stream with a teardown (the end of a close, found by Beast through ADL) that
-// reads what the peer still sends until it closes its end. Beast 1.81's own teardown for a TCP
-// socket stops after one read of at most 2 KiB: when it refuses an oversized message, most of
-// that message is still unread, and a socket closed over unread bytes is reset by the kernel,
-// so the peer loses the close frame (1009) just sent to it and sees the connection drop.
+// Beast's TCP stream with two additions: Beast's writes wait for the rest of a raw message
+// (below), and a teardown (the end of a close, found by Beast through ADL) that reads what the
+// peer still sends until it closes its end. Beast 1.81's own teardown for a TCP socket stops
+// after one read of at most 2 KiB: when it refuses an oversized message, most of that message
+// is still unread, and a socket closed over unread bytes is reset by the kernel, so the peer
+// loses the close frame (1009) just sent to it and sees the connection drop.
 class TcpStream : public beast::tcp_stream {
  public:
   using beast::tcp_stream::tcp_stream;
+
+  // The rest of a message that Stream::write_now() began, and Beast's writes that wait for it.
+  struct RawRest {
+    std::string header;                          // the frame's header (the payload is the caller's)
+    std::vector<std::function<void()>> waiting;  // in the order Beast began them
+  };
+
+  // Every write of Beast's (a message, a ping, the pong or close frame it answers a peer with
+  // from within a read, its own close after a protocol error) comes through here. While a raw
+  // rest is in flight it waits for it: its bytes would otherwise go into the middle of that
+  // message, since Beast knows nothing of it.
+  template <class Buffers, class Handler>
+  typename asio::async_result<std::decay_t<Handler>,
+                              void(beast::error_code, std::size_t)>::return_type
+  async_write_some(const Buffers& buffers, Handler&& handler) {
+    return asio::async_initiate<Handler, void(beast::error_code, std::size_t)>(
+        [this](auto h, const Buffers& b) {
+          auto rest = raw_rest_.lock();
+          if (!rest) {
+            beast::tcp_stream& plain = *this;
+            plain.async_write_some(b, std::move(h));
+            return;
+          }
+          // std::function needs a copyable target; the handler is moved out once, when it runs.
+          auto held = std::make_shared<decltype(h)>(std::move(h));
+          rest->waiting.push_back([this, b, held] {
+            beast::tcp_stream& plain = *this;
+            plain.async_write_some(b, std::move(*held));
+          });
+        },
+        handler, buffers);
+  }
+
+  // Held by the rest's own handler alone, so that a handler dropped unrun (its io_context
+  // destroyed) takes Beast's waiting writes with it, and no cycle keeps a session alive.
+  void hold(const std::shared_ptr<RawRest>& rest) { raw_rest_ = rest; }
+  // The rest is written: Beast's writes go on, in their order.
+  void release(RawRest& rest) {
+    raw_rest_.reset();
+    for (auto& start : std::exchange(rest.waiting, {})) start();
+  }
+
+ private:
+  std::weak_ptr<RawRest> raw_rest_;
 };
 
 // How long, in all, a peer may go on sending after the close frames before its socket is closed
@@ -87,12 +137,11 @@ struct Stream::Impl {
   websocket::stream<TcpStream> ws;
   beast::flat_buffer buffer;  // the last message read
   bool caller_pings = false;  // watch_pongs(): no idle pings of Beast's
-  // What write_now() must not cut across: Beast's own writes, and the rest of a raw message.
+  // When write_now() leaves the message to Beast: Beast may be writing (or about to write)
+  // something of its own. (The rest of a raw message holds Beast's writes: TcpStream.)
   bool peer_control = false;  // the peer sent a ping or close (Beast answers within a read)
   bool pinging = false;       // a ping() in flight
   bool closing = false;       // close() was called
-  bool raw_rest = false;      // the rest of a write_now() message in flight
-  std::function<void()> ping_after_rest;  // a ping() that waits for that rest
 };
 
 Stream::Stream(tcp::socket&& socket) : impl_(std::make_unique<Impl>(std::move(socket))) {}
@@ -135,16 +184,12 @@ void Stream::watch_pongs(std::function<void(std::string_view payload)> on_pong) 
 }
 
 void Stream::ping(const std::string& payload, Done done) {
-  auto start = [impl = impl_.get(), payload, done = std::move(done)]() mutable {
-    impl->pinging = true;
-    impl->ws.async_ping(websocket::ping_data(payload.data(), payload.size()),
-                        [impl, done = std::move(done)](beast::error_code ec) {
-                          impl->pinging = false;
-                          done(ec);
-                        });
-  };
-  if (impl_->raw_rest) impl_->ping_after_rest = std::move(start);
-  else start();
+  impl_->pinging = true;
+  impl_->ws.async_ping(websocket::ping_data(payload.data(), payload.size()),
+                       [impl = impl_.get(), done = std::move(done)](beast::error_code ec) {
+                         impl->pinging = false;
+                         done(ec);
+                       });
 }
 
 void Stream::connect(const tcp::endpoint& server, std::chrono::milliseconds timeout, Done done) {
@@ -214,16 +259,18 @@ bool Stream::write_now(asio::const_buffer data, bool text,
     }
     return false;
   }
-  // Part went: the rest, raw, with nothing of Beast's between (a ping waits for it).
-  impl.raw_rest = true;
-  auto rest = std::make_shared<std::string>(header.bytes());
-  rest->append(static_cast<const char*>(data.data()), data.size());
-  rest->erase(0, static_cast<std::size_t>(sent));
-  asio::async_write(socket(), asio::buffer(*rest),
+  // Part went: the rest, raw, straight to the socket; Beast's writes meanwhile wait for it.
+  auto rest = std::make_shared<TcpStream::RawRest>();
+  rest->header = header.bytes();
+  const auto went = static_cast<std::size_t>(sent);
+  const std::size_t header_went = std::min(went, rest->header.size());
+  const std::array<asio::const_buffer, 2> left = {asio::buffer(rest->header) + header_went,
+                                                  data + (went - header_went)};
+  impl.ws.next_layer().hold(rest);
+  asio::async_write(socket(), left,
                     [&impl, rest, size = data.size(), done = later()](beast::error_code ec,
                                                                       std::size_t) mutable {
-                      impl.raw_rest = false;
-                      if (auto ping = std::exchange(impl.ping_after_rest, nullptr)) ping();
+                      impl.ws.next_layer().release(*rest);  // before `done` writes the next
                       done(ec, ec ? 0 : size);
                     });
   return false;

@@ -83,7 +83,8 @@ class Stream {
   // is not called. False when it goes on asynchronously, `done` at its end: by Beast's write()
   // when nothing could go now, when a ping or close of Beast's is in flight or begun, or once
   // the peer sent a control frame (Beast may be answering it); the rest by a raw write when the
-  // socket took part (a ping() meanwhile waits for it). The bytes are the same as write()'s.
+  // socket took part, and every write of Beast's meanwhile waits for that rest (a ping(), a
+  // close(), the pong or close frame it answers the peer with). The bytes are write()'s.
   // `later` makes that `done` only then, so the common case allocates no handler.
   bool write_now(boost::asio::const_buffer data, bool text,
                  const std::function<Transferred()>& later);

@@ -10,3 +10,5 @@ litstream_test(cli_test SOURCES cli_test.cpp LIBS litstream_itest_support LABELS
 target_include_directories(cli_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)
 target_compile_definitions(cli_test PRIVATE LITSTREAM_EXPECTED_VERSION="${PROJECT_VERSION}")
 add_dependencies(cli_test litstream)
+# ws::Stream's partial writes on a real loopback socket, against a peer that parses the frames.
+litstream_test(ws_stream_test SOURCES ws_stream_test.cpp LIBS litstream_net LABELS unit)
