@@ -1,6 +1,6 @@
 // WebSocket errors and shutdown on a real server: a bad message gets an error message and the
 // connection stays usable; an oversized one is closed with 1009; SIGTERM closes every viewer
-// with a close frame and exits 0 within 2 s.
+// with a close frame (one not reading too, JPEG or browser-drawn) and exits 0 within 2 s.
 #include <gtest/gtest.h>
 
 #include "clients.hpp"
@@ -169,6 +169,22 @@ TEST(ServerWebSocket, SigtermClosesAViewerThatIsNotReadingWithACloseFrame) {
   WsClient idle(server.port(), "/ws", 4096);
   ASSERT_TRUE(idle.read_frame(5s));
   std::this_thread::sleep_for(1s);  // frames fill its 4 KiB and the server's 16 kB: a write waits
+  server.send_sigterm();
+  EXPECT_EQ(server.wait_stopped(stop_limit()), 0);
+  for (int i = 0; i < 10000 && !idle.closed(); ++i) idle.read(2s);
+  EXPECT_TRUE(idle.closed());
+  EXPECT_EQ(idle.close_code(), 1001);
+}
+
+// The same for a viewer drawing in the browser: its frame states go out through write_now
+// (ws/stream.hpp), so the write that waits on it may be the raw rest of one that its socket
+// took part of, and the close frame must follow that rest, not cut into it.
+TEST(ServerWebSocket, SigtermClosesABrowserViewerThatIsNotReadingWithACloseFrame) {
+  ServerProcess server;
+  WsClient idle(server.port(), "/ws", 4096);
+  ASSERT_TRUE(idle.send_text(R"({"type":"view","render":"browser"})"));
+  ASSERT_TRUE(idle.read_type("view", 5s));
+  std::this_thread::sleep_for(1500ms);  // 30 states/s of ~900 B fill its 4 KiB and the 16 kB
   server.send_sigterm();
   EXPECT_EQ(server.wait_stopped(stop_limit()), 0);
   for (int i = 0; i < 10000 && !idle.closed(); ++i) idle.read(2s);
