@@ -8,6 +8,13 @@ function(need_positive label value)
     message(FATAL_ERROR "${label} is '${value}', expected a measured value > 0")
   endif()
 endfunction()
+# need_positive_keys(ARRAY INDEX KEY...): each KEY of ARRAY[INDEX] is a measured value > 0.
+function(need_positive_keys array i)
+  foreach(key ${ARGN})
+    string(JSON v GET "${doc}" ${array} ${i} ${key})
+    need_positive("${array}[${i}].${key}" "${v}")
+  endforeach()
+endfunction()
 function(need_length array expected)
   string(JSON n LENGTH "${doc}" ${array})
   if(NOT n EQUAL expected)
@@ -21,8 +28,8 @@ function(need_no_error)
   endif()
 endfunction()
 
-foreach(section machine bare e2e latency fanout rooms idle browser class links shader memory
-        targets)
+foreach(section machine bare e2e latency fanout rooms idle browser class links scale shader
+        memory targets)
   string(JSON type ERROR_VARIABLE missing TYPE "${doc}" ${section})
   if(missing)
     message(FATAL_ERROR "section '${section}' missing from ${OUT}")
@@ -39,10 +46,7 @@ foreach(i RANGE 2)
   string(JSON v GET "${doc}" bare ${i} encode median_ms)
   need_positive("bare[${i}].encode.median_ms" "${v}")
   need_no_error(e2e ${i})
-  foreach(key fps ratio jpeg_bytes server_cpu_cores)
-    string(JSON v GET "${doc}" e2e ${i} ${key})
-    need_positive("e2e[${i}].${key}" "${v}")
-  endforeach()
+  need_positive_keys(e2e ${i} fps ratio jpeg_bytes server_cpu_cores)
 endforeach()
 
 need_no_error(latency)
@@ -150,6 +154,14 @@ foreach(key full_ms box_ms dct_ms)
 endforeach()
 string(JSON v GET "${doc}" links drag p50_ms)
 need_positive("links.drag.p50_ms" "${v}")
+
+# The cost of one more viewer (--quick: 100 and 200 browser viewers, 1 and 20 JPEG viewers):
+# every viewer upgraded and receiving, the server's cost per message measured.
+need_length(scale 4)
+foreach(i RANGE 3)
+  need_no_error(scale ${i})
+  need_positive_keys(scale ${i} upgraded min_rate us_per_message server_rss_kib)
+endforeach()
 
 # A room's own shader: applies timed to their first frame, the load's rooms drawn.
 need_no_error(shader)
