@@ -165,9 +165,11 @@ ProbeVerdict verdict_of(const ProbeOptions& options, const ChildRun& run) {
       v.message += "; it may also have used more than " +
                    std::to_string(options.memory_bytes >> 20) + " MiB, the probe's limit";
   }
-  // Before the shader: the renderer or the lecture's programs failed, not the student's code.
+  // Before the shader: the child's start, its renderer or the lecture's programs failed, not
+  // the student's code (no step at all: it died before its first line, e.g. too little memory
+  // for a sanitizer's shadow).
   if ((v.outcome == Outcome::TimedOut || v.outcome == Outcome::Crashed) &&
-      (v.step == kStepRenderer || v.step == kStepLecture)) {
+      (v.step.empty() || v.step == kStepRenderer || v.step == kStepLecture)) {
     v.outcome = Outcome::Unavailable;
     const auto last = run.errors.find_last_not_of('\n');
     const auto line = last == std::string::npos ? std::string() : run.errors.substr(0, last + 1);

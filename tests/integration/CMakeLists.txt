@@ -29,6 +29,7 @@ litstream_server_test(server_viewers_test viewers_test.cpp)
 litstream_server_test(server_shader_test shader_test.cpp)
 litstream_server_test(server_class_shader_test class_shader_test.cpp)
 litstream_server_test(server_shader_probe_test shader_probe_test.cpp)
+target_link_libraries(server_shader_probe_test PRIVATE litstream_shader)  # kSanitizedBuild
 litstream_server_test(server_saved_page_test saved_page_test.cpp)
 litstream_server_test(server_tiers_test tiers_test.cpp)
 target_link_libraries(server_tiers_test PRIVATE litstream_relay)

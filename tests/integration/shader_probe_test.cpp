@@ -18,6 +18,7 @@
 
 #include "clients.hpp"
 #include "server_process.hpp"
+#include "shader/probe_child.hpp"
 #include "timing.hpp"
 
 namespace litstream::itest {
@@ -150,13 +151,14 @@ TEST(ShaderProbe, AProbeThatHangsIsKilledAtItsDeadlineAndTheServerCarriesOn) {
 }
 
 TEST(ShaderProbe, AProbeThatCrashesOrRunsOutOfMemoryIsRefusedAndTheServerCarriesOn) {
+  // A sanitizer build's probe has no memory limit, and its sanitizer catches the SIGSEGV and
+  // exits 1 (shader/probe_child.hpp).
+  const std::string crashed = "the shader crashed the GL driver in the probe process (";
   for (const auto& [fault, says] : std::vector<std::pair<std::string, std::string>>{
-           {"crash", "the shader crashed the GL driver in the probe process (signal 11"},
+           {"crash", shader::kSanitizedBuild ? crashed : crashed + "signal 11"},
            {"memory", "bad_alloc"}}) {
     SCOPED_TRACE(fault);
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-    if (fault == "memory") continue;  // a sanitizer build's probe has no memory limit
-#endif
+    if (fault == "memory" && shader::kSanitizedBuild) continue;
     ServerProcess server({}, {{"LITSTREAM_PROBE_FAULT", fault}});
     const auto port = server.port();
     WsClient other(port, "/api/rooms/other/ws");
@@ -217,6 +219,12 @@ TEST(ShaderProbe, AFrameThatHangsInTheDriverPutsTheRoomBackAndEndsTheServerForIt
   WsClient lab(port, "/api/rooms/lab/ws");
   ASSERT_TRUE(other.read_frame(10s));
   ASSERT_TRUE(lab.read_frame(10s));
+  // Small, so that one render thread draws it at 30 fps on a loaded machine and in a
+  // sanitizer build too: the point is that it goes on while the other thread is stuck.
+  ASSERT_EQ(http(port, "PATCH", "/api/rooms/other/params",
+                 R"({"stream":{"width":160,"height":120}})", kJson)
+                .status,
+            200);
   const ServerRate before = server_frame_rate(other, 2.0, scaled(30s));
   const auto start = std::chrono::steady_clock::now();
   ASSERT_EQ(put_shader(port, "lab", kAmbient).status, 200);
