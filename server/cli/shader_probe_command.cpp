@@ -41,7 +41,10 @@ void injected_fault() {
   if (f == "spin")  // busy, as llvmpipe drawing a shader that never ends
     for (std::atomic<unsigned long> i = 0;; i.fetch_add(1, std::memory_order_relaxed)) {
     }
-  if (f == "crash") std::raise(SIGSEGV);
+  if (f == "crash") {  // as a driver's crash: no handler in between (a sanitizer's has one)
+    std::signal(SIGSEGV, SIG_DFL);
+    std::raise(SIGSEGV);
+  }
   if (f == "memory") {
     std::vector<std::vector<char>> hog;
     for (;;) hog.emplace_back(std::size_t(64) << 20, char(1));  // until RLIMIT_AS: bad_alloc

@@ -151,11 +151,9 @@ TEST(ShaderProbe, AProbeThatHangsIsKilledAtItsDeadlineAndTheServerCarriesOn) {
 }
 
 TEST(ShaderProbe, AProbeThatCrashesOrRunsOutOfMemoryIsRefusedAndTheServerCarriesOn) {
-  // A sanitizer build's probe has no memory limit, and its sanitizer catches the SIGSEGV and
-  // exits 1 (shader/probe_child.hpp).
-  const std::string crashed = "the shader crashed the GL driver in the probe process (";
+  // A sanitizer build's probe has no memory limit (shader/probe_child.hpp).
   for (const auto& [fault, says] : std::vector<std::pair<std::string, std::string>>{
-           {"crash", shader::kSanitizedBuild ? crashed : crashed + "signal 11"},
+           {"crash", "the shader crashed the GL driver in the probe process (signal 11"},
            {"memory", "bad_alloc"}}) {
     SCOPED_TRACE(fault);
     if (fault == "memory" && shader::kSanitizedBuild) continue;

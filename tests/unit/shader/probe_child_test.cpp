@@ -179,8 +179,7 @@ TEST(ShaderProbe, ACrashingChildIsACrashNamedWithItsSignal) {
   const auto v = run_probe(options(), own_lighting("  return uAmbientLightColor;"));
   ASSERT_EQ(v.outcome, Outcome::Crashed) << v.message;
   EXPECT_NE(v.message.find("crashed the GL driver"), std::string::npos) << v.message;
-  // A sanitizer build's child: the sanitizer catches the SIGSEGV, reports it and exits 1.
-  if (!kSanitizedBuild) EXPECT_NE(v.message.find("signal 11"), std::string::npos) << v.message;
+  EXPECT_NE(v.message.find("signal 11"), std::string::npos) << v.message;
 }
 
 TEST(ShaderProbe, AChildOutOfMemoryIsRefusedAtItsLimit) {
