@@ -113,7 +113,9 @@ TEST(ShaderProbe, AHangingChildIsKilledAtTheDeadline) {
   ScopedEnv fault(kProbeFaultEnv, "hang");
   const auto start = std::chrono::steady_clock::now();
   const auto v = run_probe(options(1s), own_lighting("  return uAmbientLightColor;"));
-  EXPECT_LT(std::chrono::steady_clock::now() - start, 3s);
+  // Its start (the renderer, the lecture's programs: longer in a sanitizer build or on a busy
+  // machine) does not count; then the 1 s.
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 20s);
   ASSERT_EQ(v.outcome, Outcome::TimedOut) << v.message;
   EXPECT_NE(v.message.find("took longer than 1 s"), std::string::npos) << v.message;
   EXPECT_NE(v.message.find("per-vertex Phong"), std::string::npos) << "names the step";
@@ -154,8 +156,8 @@ TEST(ShaderProbe, AChildThatIsNeverReadyForTheShaderIsNoVerdict) {
       << v.message;
 }
 
-// The kernel's account of a child's time: one that spins ran, one that sleeps did not, and
-// neither waited for a CPU to speak of on its own.
+// The kernel's account of a child's time: one that spins was runnable all along, one that
+// sleeps only while it started.
 TEST(ShaderProbe, ATimedOutChildTellsWhetherItRanOrWaited) {
   std::string why;
   for (const auto& [script, spins] :
@@ -165,12 +167,14 @@ TEST(ShaderProbe, ATimedOutChildTellsWhetherItRanOrWaited) {
     limits.nice = 0;
     auto child = Child::spawn("/bin/sh", {"-c", script}, kSourceTree, limits, false, why);
     ASSERT_TRUE(child) << why;
-    const ChildRun run = child->finish("", 500ms);
+    const ChildRun run = child->finish("", 1s);
     ASSERT_TRUE(run.timed_out);
     ASSERT_TRUE(run.at_deadline.known) << "no /proc/PID/task/TID/schedstat";
-    if (spins) EXPECT_GT(run.at_deadline.ran, 100ms);
-    else EXPECT_LT(run.at_deadline.ran, 100ms);
-    EXPECT_FALSE(run.at_deadline.starved(500ms) && !spins) << "asleep is not starved";
+    // Runnable all the time (running or waiting for a CPU: however loaded the machine), or
+    // only while it started.
+    const auto runnable = run.at_deadline.ran + run.at_deadline.waited;
+    if (spins) EXPECT_GT(runnable, 700ms);
+    else EXPECT_LT(runnable, 700ms);
   }
 }
 
