@@ -22,9 +22,11 @@ struct ChildLimits {
   std::size_t memory_bytes = std::size_t(512) << 20;  // RLIMIT_AS (0: none)
   unsigned cpu_seconds = 10;                          // RLIMIT_CPU, every thread together
   std::chrono::milliseconds deadline{5000};           // wall clock, then SIGKILL
-  // Added to the server's niceness: a check or probe takes only the CPU the render threads
-  // leave, so that other rooms keep their frame rate while students apply shaders.
-  int nice = 10;
+  // Added to the server's niceness: a check or probe yields to the render threads, so that
+  // other rooms keep their frame rate while students apply shaders, yet still gets a share of
+  // a busy server (at +10 a probe beside two busy render threads got about a twentieth of a
+  // core and missed its deadline).
+  int nice = 5;
 };
 
 struct ChildRun {

@@ -173,12 +173,16 @@ TEST(ShaderProbe, AProbeThatCrashesOrRunsOutOfMemoryIsRefusedAndTheServerCarries
 TEST(ShaderProbe, TheWatchdogPutsARoomWhoseFramesTakeFarTooLongBackOnTheLecturesShader) {
   // With the cost check off, a shader that costs ~100x the lecture's per pixel goes live; its
   // 640x480 per-fragment frames then take far over 4x the room's budget (1/60 s).
+  // The rooms are small while the probe runs (so that the busy render threads leave it the
+  // CPU it needs: a starved probe is a 503), and the slow room large once it is live.
   ServerProcess server({"--shader-cost-factor", "0"});
   const auto port = server.port();
-  ASSERT_EQ(http(port, "PATCH", "/api/rooms/slow/params",
-                 R"({"shading":"fragment","stream":{"fps":60,"width":640,"height":480}})", kJson)
-                .status,
-            200);
+  const auto patch = [&](const std::string& room, const std::string& body) {
+    return http(port, "PATCH", "/api/rooms/" + room + "/params", body, kJson).status;
+  };
+  const std::string small = R"({"stream":{"width":160,"height":120}})";
+  ASSERT_EQ(patch("slow", small), 200);
+  ASSERT_EQ(patch("other", small), 200);
   WsClient slow(port, "/api/rooms/slow/ws");
   WsClient other(port, "/api/rooms/other/ws");
   ASSERT_TRUE(slow.read_frame(10s));
@@ -189,6 +193,8 @@ TEST(ShaderProbe, TheWatchdogPutsARoomWhoseFramesTakeFarTooLongBackOnTheLectures
   ASSERT_TRUE(applied);
   EXPECT_EQ((*applied)["version"], 2);
   EXPECT_EQ((*applied)["lighting"]["origin"], "room");
+  ASSERT_EQ(patch("slow", R"({"shading":"fragment","stream":{"fps":60,"width":640,"height":480}})"),
+            200);
   const auto back = slow.read_type("shader", scaled(60s));
   ASSERT_TRUE(back) << "the watchdog never fell back";
   EXPECT_EQ((*back)["version"], 3);
