@@ -36,7 +36,9 @@ std::string lighting(const std::string& body, const std::string& globals = "") {
 
 // Legal (64 runs of a loop; the checker allows 64) and many times the lecture's cost: each
 // run is transcendental functions on three components, `rounds` times over.
-std::string expensive(int rounds = 1) {
+// `rounds` of transcendental functions, 64 times: three are many times the lecture's cost in a
+// sanitizer build too (whose own code adds the same to both programs' frames).
+std::string expensive(int rounds = 3) {
   std::string body = "  vec3 c = normalEye;\n  for (int i = 0; i < 64; i++) {\n";
   for (int r = 0; r < rounds; ++r)
     body +=

@@ -20,6 +20,11 @@
 namespace litstream::shader {
 namespace {
 
+// One round of transcendental functions on a vec3 (the costly loop's body).
+const std::string kRounds =
+    "    c = sin(c * 1.7 + vec3(float(i))) * cos(c.yzx * 2.3) + pow(abs(c), vec3(1.3));\n"
+    "    c = normalize(c + exp(-c * c)) * inversesqrt(dot(c, c) + 1.0);\n";
+
 const std::filesystem::path kSource(LITSTREAM_SOURCE_DIR);
 
 // NearTheLimit: drawn, or refused by the cost check: its time is near kCostFactor times the
@@ -121,12 +126,10 @@ std::vector<Row> table() {
        lighting("  float s = 0.0;\n  for (int i = 0; i < 64; i++) { s += pow(abs(sin(float(i) + "
                 "positionEye.x)), 8.0); }\n  return vec3(s / 64.0);"),
        Gets::NearTheLimit, ""},
-      {"loops", "64 iterations of sin, cos, pow, exp and normalize on a vec3", File::Lighting,
-       lighting(
-           "  vec3 c = normalEye;\n  for (int i = 0; i < 64; i++) {\n"
-           "    c = sin(c * 1.7 + vec3(float(i))) * cos(c.yzx * 2.3) + pow(abs(c), vec3(1.3));\n"
-           "    c = normalize(c + exp(-c * c)) * inversesqrt(dot(c, c) + 1.0);\n  }\n"
-           "  return 0.1 * c;"),
+      {"loops", "64 iterations of three rounds of sin, cos, pow, exp and normalize on a vec3",
+       File::Lighting,
+       lighting("  vec3 c = normalEye;\n  for (int i = 0; i < 64; i++) {\n" + kRounds + kRounds +
+                kRounds + "  }\n  return 0.1 * c;"),
        Gets::TooCostly, "the shader is too costly"},
       // --- deep nesting
       {"nesting", "300 nested parentheses", File::Lighting,

@@ -42,11 +42,16 @@ SceneShader own_lighting(const std::string& body) {
   return s;
 }
 
-// 64 runs of a loop of transcendental functions per vertex and per fragment: legal (the
-// checker lets 64 runs through) and many times the lecture's cost.
+// 64 runs of a loop of transcendental functions (three rounds of them) per vertex and per
+// fragment: legal (the checker lets 64 runs through) and many times the lecture's cost, in a
+// sanitizer build too (whose own code adds the same to both programs' frames).
 const std::string kExpensive =
     "  vec3 c = normalEye;\n"
     "  for (int i = 0; i < 64; i++) {\n"
+    "    c = sin(c * 1.7 + vec3(float(i))) * cos(c.yzx * 2.3) + pow(abs(c), vec3(1.3));\n"
+    "    c = normalize(c + exp(-c * c)) * inversesqrt(dot(c, c) + 1.0);\n"
+    "    c = sin(c * 1.7 + vec3(float(i))) * cos(c.yzx * 2.3) + pow(abs(c), vec3(1.3));\n"
+    "    c = normalize(c + exp(-c * c)) * inversesqrt(dot(c, c) + 1.0);\n"
     "    c = sin(c * 1.7 + vec3(float(i))) * cos(c.yzx * 2.3) + pow(abs(c), vec3(1.3));\n"
     "    c = normalize(c + exp(-c * c)) * inversesqrt(dot(c, c) + 1.0);\n"
     "  }\n"
